@@ -1,0 +1,1 @@
+"""Aerodynamics: pure functions and small models of state and controls, no MuJoCo."""

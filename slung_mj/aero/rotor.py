@@ -1,0 +1,274 @@
+"""Main- and tail-rotor models at the level of Padfield's Helisim level 1.
+
+Main rotor (Padfield 2007, ch. 3.2):
+
+* blade-element thrust with linear twist, integrated in closed form over span
+  and azimuth in hub-wind axes (Padfield eq. 3.87 form)::
+
+      C_T = (a0 s / 2) [theta_0 (1/3 + mu^2/2) + mu/2 (theta_1sw + p_w/2)
+                        + (1 + mu^2) theta_tw / 4 + (mu_z - lambda_0) / 2]
+
+* uniform induced inflow from momentum theory (Glauert),
+  ``lambda_0 = C_T / (2 sqrt(mu^2 + (lambda_0 - mu_z)^2))``, solved by Newton
+  iteration to 1e-10 at every call, warm-started from the last solution; in
+  the vortex-ring region of steep descent, where momentum theory has no
+  physical solution, Leishman's empirical axial-flow curve is blended in;
+* quasi-steady first-harmonic flapping of a centre-spring rotor
+  (``lambda_beta^2 = 1 + K_beta / (I_beta Omega^2)``, stiffness number
+  ``S_beta = 8 (lambda_beta^2 - 1) / gamma``), from harmonic balance of the
+  rigid-blade flap equation with gyroscopic body-rate terms::
+
+      beta'' + lambda_beta^2 beta = gamma/2 int r (U_T^2 theta + U_T U_P) dr
+                                    + 2 (p cos psi - q sin psi)
+
+  (derived for this package; the coefficients are Padfield's eqs. 3.70-3.72);
+* thrust normal to the tip-path plane, plus the profile H-force
+  ``C_H = s delta mu / 4``; hub moments from the centre spring,
+  ``(N_b/2) K_beta beta_1``;
+* shaft power from energy: induced ``kappa T v_i`` + profile
+  ``rho A (Omega R)^3 s delta (1 + mu^2) / 8`` + the work rate of the rotor
+  force on the aircraft ``F . V``, with ``delta = delta_0 + delta_2 C_T^2``.
+  The torque reaction on the airframe is ``P / Omega``.
+
+Conventions: shaft axes are body FRD tilted forward by the shaft tilt.
+Azimuth psi is measured from the tail in the direction of rotation; blade pitch
+``theta(psi) = theta_0 + theta_tw r + theta_1c cos psi + theta_1s sin psi`` and
+flapping ``beta(psi) = beta_0 + beta_1c cos psi + beta_1s sin psi`` (beta_1c > 0:
+disc tilted forward, Padfield's signs).  A clockwise rotor is computed in the
+mirror image (y -> -y) and mirrored back, so that theta_1c keeps Padfield's
+meaning for it too.
+
+The hot path uses plain floats: :meth:`MainRotorModel.compute` is called every
+physics step.
+"""
+from __future__ import annotations
+
+import math
+
+from ..config import MainRotor, TailRotor
+
+# Leishman (2006), Principles of Helicopter Aerodynamics, 2nd ed., eq. 2.124:
+# empirical induced velocity in axial descent, v_i/v_h = k0 + k1 x + ... for -2 <= x = V_c/v_h <= 0
+_VRS_K = (1.0, -1.125, -1.372, -1.718, -0.655)
+
+
+def _glauert(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float) -> float:
+    """Solve lambda_0 = C_T(lambda_0) / (2 sqrt(mu^2 + (lambda_0 - mu_z)^2)) by Newton iteration.
+
+    ``ct_of_lam`` is C_T at lambda_0 = 0 and ``k_lam`` = -dC_T/dlambda_0, so
+    ``C_T = ct_of_lam - k_lam lambda_0`` (C_T is linear in lambda_0).
+    """
+    lam = lam0
+    for _ in range(30):
+        d = lam - mu_z
+        root = math.sqrt(mu * mu + d * d) + 1e-12
+        ct = ct_of_lam - k_lam * lam
+        g = 2.0 * lam * root - ct
+        dg = 2.0 * root + 2.0 * lam * d / root + k_lam
+        if dg <= 1e-9:  # Newton would step the wrong way: fall back to the hover-like start
+            dg = 2.0 * root + k_lam
+        step = g / dg
+        # limit the step so the iteration cannot jump between momentum branches
+        if step > 0.05:
+            step = 0.05
+        elif step < -0.05:
+            step = -0.05
+        lam -= step
+        if abs(step) < 1e-11:
+            break
+    return lam
+
+
+class MainRotorModel:
+    """Quasi-steady main rotor.  One instance per simulator (it keeps the inflow as warm start)."""
+
+    def __init__(self, rotor: MainRotor, air_density: float):
+        self.p = rotor
+        self.rho = air_density
+        r = rotor
+        self.R = r.radius
+        self.omega = r.omega
+        self.tip = r.omega * r.radius
+        self.area = math.pi * r.radius**2
+        self.sigma = r.solidity
+        self.a0 = r.lift_slope
+        self.k_ct = 0.5 * r.lift_slope * self.sigma  # a0 s / 2
+        self.twist = r.twist
+        self.gamma = rotor.lock_number(air_density)
+        self.lb2 = r.flap_frequency_ratio_sq
+        self.s_beta = 8.0 * (self.lb2 - 1.0) / self.gamma
+        self.hub_stiffness = 0.5 * r.blades * r.flap_spring  # N m/rad of disc tilt
+        self.kappa = r.induced_power_factor
+        self.delta0 = r.delta0
+        self.delta2 = r.delta2
+        self.mirror = -1.0 if r.rotation == "clockwise" else 1.0
+        self.force_scale = air_density * self.area * self.tip**2  # N per unit C_T
+        self.power_scale = self.force_scale * self.tip  # W per unit C_P
+        self.lam = math.sqrt(0.005 / 2.0)  # warm start for the inflow
+        # outputs of the last call (SI unless noted)
+        self.thrust = 0.0
+        self.ct = 0.0
+        self.inflow = self.lam  # lambda_0 [-], induced inflow ratio
+        self.induced_velocity = 0.0
+        self.beta_0 = 0.0
+        self.beta_1c = 0.0
+        self.beta_1s = 0.0
+        self.power = 0.0
+        self.induced_power = 0.0
+        self.profile_power = 0.0
+        self.torque = 0.0
+        self.advance_ratio = 0.0
+        self.vortex_ring = False
+
+    def compute(self, u: float, v: float, w: float, p: float, q: float,
+                theta_0: float, theta_1s: float, theta_1c: float):
+        """Rotor loads for the hub moving at (u, v, w) [m/s] relative to the air, rates (p, q) [rad/s].
+
+        All inputs are in shaft axes (FRD tilted by the shaft tilt); controls in rad.
+        Returns ``(Fx, Fy, Fz, Mx, My, Mz)`` on the airframe at the hub, shaft axes [N, N m].
+        """
+        m = self.mirror
+        v *= m
+        p *= m
+        tip = self.tip
+        mux, muy, muz = u / tip, v / tip, w / tip
+        mu2 = mux * mux + muy * muy
+        mu = math.sqrt(mu2)
+        if mu > 1e-9:
+            cx, sx = mux / mu, muy / mu
+        else:
+            cx, sx = 1.0, 0.0
+        # to hub-wind axes (x_w along the in-plane airspeed); psi_w = psi + chi
+        pb = p / self.omega
+        qb = q / self.omega
+        pw = pb * cx + qb * sx
+        qw = -pb * sx + qb * cx
+        t1sw = theta_1c * sx + theta_1s * cx
+        t1cw = theta_1c * cx - theta_1s * sx
+        tw = self.twist
+        # C_T = k [A - lambda_0 / 2]
+        k = self.k_ct
+        a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw + 0.5 * muz
+        ct0 = k * a_part
+        kl = 0.5 * k
+        lam = _glauert(ct0, kl, mu, muz, self.lam)
+        ct = ct0 - kl * lam
+        # vortex-ring state: blend Leishman's empirical axial-descent curve where momentum theory fails
+        self.vortex_ring = False
+        if ct > 0.0 and muz > 0.0:
+            lam_h = math.sqrt(0.5 * ct)
+            x = -muz / lam_h  # V_c / v_h (negative in descent)
+            if -2.0 < x < 0.0 and mu < lam_h:
+                wgt = 1.0 - (mu / lam_h) ** 2
+                for _ in range(8):
+                    lam_h = math.sqrt(max(0.5 * ct, 1e-10))
+                    x = max(-2.0, min(0.0, -muz / lam_h))
+                    ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
+                    lam_b = wgt * ratio * lam_h + (1.0 - wgt) * lam
+                    ct = ct0 - kl * lam_b
+                lam = lam_b
+                self.vortex_ring = True
+        self.lam = lam
+        lam_up = muz - lam  # U_P constant part (upflow positive)
+        # quasi-steady flapping, harmonic balance (see module docstring)
+        g8 = self.gamma / 8.0
+        beta0 = g8 / self.lb2 * (4.0 / 3.0 * lam_up + 2.0 / 3.0 * mu * pw + 4.0 / 3.0 * mu * t1sw
+                                  + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8))
+        s_b = self.s_beta
+        g16 = 16.0 / self.gamma
+        r1 = qw + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0
+        r2 = (2.0 * lam_up * mu + 8.0 / 3.0 * mu * theta_0 + 2.0 * mu * tw + pw
+              + t1sw * (1.0 + 1.5 * mu2) - g16 * qw)
+        c12 = 1.0 + 0.5 * mu2
+        c21 = 0.5 * mu2 - 1.0
+        det = s_b * s_b - c12 * c21
+        b1cw = (s_b * r1 - c12 * r2) / det
+        b1sw = (s_b * r2 - c21 * r1) / det
+        # back to shaft axes
+        b1c = b1cw * cx + b1sw * sx
+        b1s = -b1cw * sx + b1sw * cx
+        thrust = ct * self.force_scale
+        # thrust normal to the tip-path plane
+        nx, ny = b1c, -b1s
+        inv = 1.0 / math.sqrt(1.0 + nx * nx + ny * ny)
+        delta = self.delta0 + self.delta2 * ct * ct
+        h = self.force_scale * self.sigma * delta * mu / 4.0
+        fx = thrust * nx * inv - h * cx
+        fy = thrust * ny * inv - h * sx
+        fz = -thrust * inv
+        mx = -self.hub_stiffness * b1s
+        my = -self.hub_stiffness * b1c
+        # power from energy: induced + profile + work rate of the rotor force on the aircraft
+        vi = lam * tip
+        p_ind = self.kappa * thrust * vi
+        p_pro = self.power_scale * self.sigma * delta * (1.0 + mu2) / 8.0
+        power = p_ind + p_pro + fx * u + fy * v + fz * w
+        torque = power / self.omega
+        # store diagnostics (physical frame)
+        self.thrust = thrust
+        self.ct = ct
+        self.inflow = lam
+        self.induced_velocity = vi
+        self.beta_0 = beta0
+        self.beta_1c = b1c
+        self.beta_1s = b1s
+        self.power = power
+        self.induced_power = p_ind
+        self.profile_power = p_pro
+        self.torque = torque
+        self.advance_ratio = mu
+        return fx, m * fy, fz, m * mx, my, m * torque
+
+
+class TailRotorModel:
+    """Tail rotor: blade-element thrust with uniform momentum inflow, rigid in flap.
+
+    Thrust acts along +y body for positive theta_0T.  Inputs are the hub's
+    velocity relative to the air in body FRD.
+    """
+
+    def __init__(self, rotor: TailRotor, air_density: float):
+        self.p = rotor
+        self.rho = air_density
+        self.tip = rotor.omega * rotor.radius
+        self.omega = rotor.omega
+        self.area = math.pi * rotor.radius**2
+        self.sigma = rotor.solidity
+        self.k_ct = 0.5 * rotor.lift_slope * self.sigma
+        self.twist = rotor.twist
+        self.kappa = rotor.induced_power_factor
+        self.delta0 = rotor.delta0
+        self.delta2 = rotor.delta2
+        self.torque_sign = rotor.torque_sign
+        self.force_scale = air_density * self.area * self.tip**2
+        self.power_scale = self.force_scale * self.tip
+        self.lam = 0.02
+        self.thrust = 0.0
+        self.ct = 0.0
+        self.inflow = 0.0
+        self.power = 0.0
+        self.torque = 0.0
+
+    def compute(self, u: float, v: float, w: float, theta_0t: float):
+        """Return ``(thrust_y, torque_y)`` [N, N m] for the hub moving at (u, v, w) [m/s, FRD] relative to the air."""
+        tip = self.tip
+        mu2 = (u * u + w * w) / (tip * tip)
+        mu = math.sqrt(mu2)
+        muz = -v / tip  # motion along the thrust axis is "climb" for this rotor
+        k = self.k_ct
+        ct0 = k * (theta_0t * (1.0 / 3.0 + 0.5 * mu2) + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
+        kl = 0.5 * k
+        lam = _glauert(ct0, kl, mu, muz, self.lam)
+        self.lam = lam
+        ct = ct0 - kl * lam
+        thrust = ct * self.force_scale
+        delta = self.delta0 + self.delta2 * ct * ct
+        p_ind = self.kappa * abs(thrust * lam * tip)
+        p_pro = self.power_scale * self.sigma * delta * (1.0 + mu2) / 8.0
+        power = p_ind + p_pro + thrust * v
+        self.thrust = thrust
+        self.ct = ct
+        self.inflow = lam
+        self.power = power
+        self.torque = power / self.omega
+        return thrust, self.torque_sign * self.torque

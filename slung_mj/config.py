@@ -1,0 +1,552 @@
+"""Typed, validated configuration: airframe, sling, load, hook, environment, physics.
+
+Every field is SI and carries its unit and allowed range in its metadata, so a
+bad value is rejected with a message that names the field, the value and what
+is allowed.  Configurations are frozen dataclasses; change them with
+:func:`override` (dotted names, as ``--set`` on the command line) or
+:func:`dataclasses.replace`.
+
+Axes: positions and vectors on the airframe are body axes FRD (x forward,
+y right, z down) relative to the CG; the wind is in earth axes NED.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field, fields, is_dataclass
+from pathlib import Path
+from typing import Any
+
+from .units import FOOT, SI_UNIT, UnitError, parse_quantity
+
+
+CONTROL_NAMES = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
+CONTROL_INDEX = {name: i for i, name in enumerate(CONTROL_NAMES)}
+
+
+class ConfigError(ValueError):
+    """A configuration value is missing, unknown or out of range.  The message names the field."""
+
+
+def _f(unit: str = "dimensionless", *, gt: float | None = None, ge: float | None = None,
+       le: float | None = None, lt: float | None = None, doc: str = "", default: Any = dataclasses.MISSING,
+       choices: tuple[str, ...] | None = None, length: int | None = None):
+    meta = {"unit": unit, "gt": gt, "ge": ge, "le": le, "lt": lt, "doc": doc, "choices": choices, "length": length}
+    if default is dataclasses.MISSING:
+        return field(metadata=meta)
+    if isinstance(default, (list, dict)):
+        raise TypeError("use tuples for defaults")
+    return field(default=default, metadata=meta)
+
+
+# ----------------------------------------------------------------------------- airframe
+
+
+@dataclass(frozen=True)
+class MainRotor:
+    """Main-rotor data (Padfield 2007, ch. 3 and the configuration tables, pp. 277-291)."""
+
+    radius: float = _f("length", gt=0, doc="rotor radius R")
+    blades: int = _f("dimensionless", ge=1, doc="number of blades N_b")
+    chord: float = _f("length", gt=0, doc="blade chord c (constant)")
+    omega: float = _f("rate", gt=0, doc="rotor speed Omega")
+    lift_slope: float = _f("1/rad", gt=0, doc="blade section lift-curve slope a_0")
+    twist: float = _f("angle", ge=-0.6, le=0.6, doc="linear twist theta_tw, root to tip (negative = washout)")
+    flap_inertia: float = _f("inertia", gt=0, doc="blade flap moment of inertia I_beta about the hub")
+    flap_spring: float = _f("moment_stiffness", ge=0, doc="equivalent centre-spring stiffness K_beta")
+    delta0: float = _f(gt=0, doc="profile drag coefficient delta_0")
+    delta2: float = _f(ge=0, doc="lift-dependent profile drag delta_2: delta = delta_0 + delta_2 C_T^2")
+    shaft_tilt: float = _f("angle", ge=-0.35, le=0.35, doc="forward shaft tilt gamma_s")
+    hub_position: tuple[float, float, float] = _f("length", length=3, doc="hub centre relative to the CG, body FRD")
+    rotation: str = _f(choices=("anticlockwise", "clockwise"), doc="sense of rotation seen from above")
+    induced_power_factor: float = _f(ge=1.0, le=2.0, default=1.15,
+                                     doc="kappa: induced power = kappa T v_i (non-uniform inflow, tip loss)")
+
+    @property
+    def solidity(self) -> float:
+        return self.blades * self.chord / (math.pi * self.radius)
+
+    @property
+    def disc_area(self) -> float:
+        return math.pi * self.radius**2
+
+    def lock_number(self, air_density: float) -> float:
+        """gamma = rho a0 c R^4 / I_beta [-]."""
+        return air_density * self.lift_slope * self.chord * self.radius**4 / self.flap_inertia
+
+    @property
+    def flap_frequency_ratio_sq(self) -> float:
+        """lambda_beta^2 = 1 + K_beta / (I_beta Omega^2) for a centre-spring rotor."""
+        return 1.0 + self.flap_spring / (self.flap_inertia * self.omega**2)
+
+
+@dataclass(frozen=True)
+class TailRotor:
+    """Tail-rotor data.  Thrust acts along +y body (to starboard) for positive theta_0T."""
+
+    radius: float = _f("length", gt=0, doc="tail-rotor radius R_T")
+    blades: int = _f(ge=1, doc="number of blades")
+    chord: float = _f("length", gt=0, doc="blade chord")
+    omega: float = _f("rate", gt=0, doc="tail-rotor speed Omega_T")
+    lift_slope: float = _f("1/rad", gt=0, doc="lift-curve slope a_0T")
+    twist: float = _f("angle", ge=-0.6, le=0.6, doc="linear twist")
+    delta0: float = _f(gt=0, doc="profile drag coefficient")
+    delta2: float = _f(ge=0, doc="lift-dependent profile drag coefficient")
+    hub_position: tuple[float, float, float] = _f("length", length=3, doc="hub centre relative to CG, body FRD")
+    induced_power_factor: float = _f(ge=1.0, le=2.0, default=1.2, doc="kappa_T")
+    torque_sign: float = _f(ge=-1.0, le=1.0, default=1.0,
+                            doc="+1: the rotor drag torque on the airframe acts about +y body (sense not in the source data)")
+
+    @property
+    def solidity(self) -> float:
+        return self.blades * self.chord / (math.pi * self.radius)
+
+
+@dataclass(frozen=True)
+class Surface:
+    """A lifting surface: tailplane half (roll_angle 0) or fin (roll_angle pi/2)."""
+
+    name: str = _f(doc="surface name")
+    position: tuple[float, float, float] = _f("length", length=3, doc="centre of pressure relative to CG, body FRD")
+    area: float = _f("area", ge=0, doc="planform area")
+    lift_slope: float = _f("1/rad", ge=0, doc="lift-curve slope dC_L/dalpha")
+    incidence: float = _f("angle", ge=-0.5, le=0.5, doc="incidence added to the local flow angle")
+    roll_angle: float = _f("angle", ge=-3.2, le=3.2, default=0.0, doc="0 = horizontal, pi/2 = vertical fin")
+    cl_max: float = _f(gt=0, default=2.0, doc="|C_L| is capped here (stall)")
+
+
+@dataclass(frozen=True)
+class Fuselage:
+    """Fuselage aerodynamics: large-angle coefficient tables of the HEROES toolbox (Padfield's g(alpha))."""
+
+    plan_area: float = _f("area", ge=0, doc="S_p, reference area for C_X, C_Z, C_m")
+    side_area: float = _f("area", ge=0, doc="S_s, reference area for C_Y, C_n")
+    reference_length: float = _f("length", gt=0, doc="l_f, reference length for moments")
+    position: tuple[float, float, float] = _f("length", length=3, doc="aerodynamic reference point relative to CG, FRD")
+
+
+@dataclass(frozen=True)
+class ControlLimits:
+    """Pilot-control travel [rad of blade pitch]: (min, max) for each control."""
+
+    theta_0: tuple[float, float] = _f("angle", length=2, doc="collective theta_0")
+    theta_1s: tuple[float, float] = _f("angle", length=2, doc="longitudinal cyclic theta_1s (positive = aft stick)")
+    theta_1c: tuple[float, float] = _f("angle", length=2, doc="lateral cyclic theta_1c")
+    theta_0t: tuple[float, float] = _f("angle", length=2, doc="tail-rotor collective theta_0T")
+
+    def as_arrays(self):
+        return ([self.theta_0[0], self.theta_1s[0], self.theta_1c[0], self.theta_0t[0]],
+                [self.theta_0[1], self.theta_1s[1], self.theta_1c[1], self.theta_0t[1]])
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """Dimensions for the visual and collision geoms (not used by the flight model)."""
+
+    fuselage_length: float = _f("length", gt=0, doc="cabin length")
+    fuselage_width: float = _f("length", gt=0, doc="cabin width")
+    fuselage_height: float = _f("length", gt=0, doc="cabin height")
+    skid_height: float = _f("length", gt=0, doc="skid bottom below the CG")
+    skid_track: float = _f("length", gt=0, doc="lateral distance between skids")
+    skid_length: float = _f("length", gt=0, doc="skid tube length")
+
+
+@dataclass(frozen=True)
+class Airframe:
+    """A helicopter: mass, inertia, rotors, surfaces, fuselage, controls and geometry.
+
+    Inertia is about the CG in body FRD; ``Ixz`` follows Padfield's sign
+    (``Ixz = integral of x z dm``, positive for all three reference aircraft).
+    """
+
+    name: str = _f(doc="short name")
+    description: str = _f(doc="what this aircraft is, and the source of its data")
+    mass: float = _f("mass", gt=0, doc="aircraft mass")
+    Ixx: float = _f("inertia", gt=0, doc="roll inertia about CG")
+    Iyy: float = _f("inertia", gt=0, doc="pitch inertia about CG")
+    Izz: float = _f("inertia", gt=0, doc="yaw inertia about CG")
+    Ixz: float = _f("inertia", doc="roll-yaw product of inertia (Padfield sign)")
+    hook_position: tuple[float, float, float] = _f("length", length=3, doc="cargo hook relative to CG, body FRD")
+    main_rotor: MainRotor = _f(doc="main rotor")
+    tail_rotor: TailRotor = _f(doc="tail rotor")
+    surfaces: tuple[Surface, ...] = _f(doc="tailplane and fin")
+    fuselage: Fuselage = _f(doc="fuselage aerodynamics")
+    controls: ControlLimits = _f(doc="control travel")
+    geometry: Geometry = _f(doc="visual/collision dimensions")
+
+
+# ----------------------------------------------------------------------------- sling, load, scene
+
+#: Default longline: 15 m of 16 mm (5/8 in) 12-strand HMPE rope, the common
+#: synthetic external-load longline.  Linear density 0.17 kg/m and axial
+#: stiffness EA = 6.5 MN (about 1 % strain at a quarter of the 25 t minimum
+#: breaking load) are representative of manufacturers' data sheets for 5/8 in
+#: HMPE 12-strand rope; treat them as typical values, not a specific product.
+DEFAULT_SLING_LENGTH = 15.0
+DEFAULT_SLING_MASS_PER_LENGTH = 0.17
+DEFAULT_SLING_EA = 6.5e6
+
+
+@dataclass(frozen=True)
+class Sling:
+    """The sling between the cargo hook and the load.
+
+    kinds: ``rigid`` (inextensible, tension-only tendon), ``elastic`` (HALAS
+    appendix eqs. 11-20 spring-damper, tension only), ``chain`` (N capsule links
+    with axial spring-dampers and free bending, after Cao's flexible sling).
+    """
+
+    kind: str = _f(choices=("rigid", "elastic", "chain"), default="elastic", doc="sling model")
+    length: float = _f("length", gt=0, le=200, default=DEFAULT_SLING_LENGTH, doc="unstretched length L_0")
+    mass_per_length: float = _f("linear_density", ge=0, le=50, default=DEFAULT_SLING_MASS_PER_LENGTH,
+                                doc="linear density (chain: distributed; rigid/elastic: massless)")
+    axial_stiffness: float = _f("force", gt=0, default=DEFAULT_SLING_EA, doc="EA; spring constant c = EA / L_0")
+    damping_ratio: float = _f(ge=0, le=2, default=0.05, doc="D in d = 2 D sqrt(c m_L) (HALAS eq. 18)")
+    segments: int = _f(ge=2, le=200, default=8, doc="chain: number of capsule links N")
+    diameter: float = _f("length", gt=0, le=0.5, default=0.016, doc="rope diameter (capsule radius = d/2)")
+
+    @property
+    def stiffness(self) -> float:
+        """Spring constant c = EA / L_0 [N/m]."""
+        return self.axial_stiffness / self.length
+
+    @property
+    def mass(self) -> float:
+        """Sling mass [kg] (carried only by the chain model)."""
+        return self.mass_per_length * self.length if self.kind == "chain" else 0.0
+
+
+#: 8 x 6 x 6 ft cargo container (the Thanapalan seed's references; Heli-Dyn+'s rigid load)
+CONTAINER_SIZE = (8 * FOOT, 6 * FOOT, 6 * FOOT)
+
+
+@dataclass(frozen=True)
+class Load:
+    """The slung load: none, a point mass (HALAS) or a rigid box (Heli-Dyn+).
+
+    Drag (HALAS eq. 10, Heli-Dyn+ eqs. 8-9): F = -1/2 rho S C_D |V| V on the
+    airspeed V of the load, C_D = C_D0 + C_Dalpha alpha^2 (box; alpha from the
+    load-axis airflow), C_D = C_D0 for the point mass.
+    """
+
+    kind: str = _f(choices=("none", "point", "box"), default="point", doc="load model")
+    mass: float = _f("mass", gt=0, le=50000, default=500.0, doc="load mass m_L")
+    size: tuple[float, float, float] = _f("length", length=3, default=CONTAINER_SIZE,
+                                          doc="box length, width, height (point: sphere diameter = size[0] / 2)")
+    drag_area: float = _f("area", ge=0, default=1.0, doc="reference area S_L")
+    cd0: float = _f(ge=0, le=5, default=1.0, doc="C_D0")
+    cd_alpha: float = _f(ge=-5, le=5, default=0.0, doc="C_Dalpha [1/rad^2]")
+    swivel: bool = _f(default=True, doc="box: hangs from a swivel (yaw spring-damper of Heli-Dyn+ eq. 14)")
+    yaw_stiffness: float = _f("moment_stiffness", ge=0, default=100.0, doc="K in Heli-Dyn+ eq. 14")
+    yaw_damping: float = _f("moment_damping", ge=0, default=200.0, doc="C in Heli-Dyn+ eq. 14")
+
+
+@dataclass(frozen=True)
+class Hook:
+    """The cargo hook.  ``position`` None = the airframe's hook position."""
+
+    position: tuple[float, float, float] | None = _f("length", length=3, default=None,
+                                                     doc="hook relative to CG, body FRD (HALAS r_HSP)")
+
+
+@dataclass(frozen=True)
+class Wind:
+    velocity: tuple[float, float, float] = _f("speed", length=3, default=(0.0, 0.0, 0.0),
+                                              doc="steady wind, earth axes NED (the velocity of the air)")
+
+
+@dataclass(frozen=True)
+class Environment:
+    air_density: float = _f("density", gt=0, le=2, default=1.225, doc="rho (ISA sea level)")
+    gravity: float = _f("acceleration", gt=0, le=30, default=9.80665, doc="g")
+
+
+@dataclass(frozen=True)
+class Physics:
+    timestep: float = _f("time", gt=0, le=0.02, default=0.002, doc="physics step (chain slings may use less)")
+    integrator: str = _f(choices=("euler", "implicitfast", "rk4"), default="implicitfast", doc="MuJoCo integrator")
+
+
+@dataclass(frozen=True)
+class Config:
+    """Everything a run needs, SI throughout."""
+
+    airframe: Airframe
+    sling: Sling = Sling()
+    load: Load = Load()
+    hook: Hook = Hook()
+    wind: Wind = Wind()
+    environment: Environment = Environment()
+    physics: Physics = Physics()
+    seed: int = _f(ge=0, default=0, doc="random seed for anything random in a run")
+
+    @property
+    def hook_position(self) -> tuple[float, float, float]:
+        return self.hook.position if self.hook.position is not None else self.airframe.hook_position
+
+    @property
+    def load_mass(self) -> float:
+        return 0.0 if self.load.kind == "none" else self.load.mass
+
+    @property
+    def total_mass(self) -> float:
+        """Helicopter + sling + load [kg]."""
+        return self.airframe.mass + self.sling.mass * (self.load.kind != "none") + self.load_mass
+
+
+# ----------------------------------------------------------------------------- validation
+
+
+def _check_number(path: str, value: Any, meta: dict) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{path} = {value!r}: expected a number in {SI_UNIT.get(meta['unit'], meta['unit'])}")
+    unit = SI_UNIT.get(meta["unit"], meta["unit"])
+    if math.isnan(value) or math.isinf(value):
+        raise ConfigError(f"{path} = {value}: must be a finite number ({_range_text(meta)} {unit})")
+    for key, ok in (("gt", value > (meta["gt"] if meta["gt"] is not None else -math.inf)),
+                    ("ge", value >= (meta["ge"] if meta["ge"] is not None else -math.inf)),
+                    ("lt", value < (meta["lt"] if meta["lt"] is not None else math.inf)),
+                    ("le", value <= (meta["le"] if meta["le"] is not None else math.inf))):
+        if not ok:
+            raise ConfigError(f"{path} = {value:g} {unit}: out of range, allowed {_range_text(meta)} {unit}")
+
+
+def _range_text(meta: dict) -> str:
+    lo = f"> {meta['gt']:g}" if meta["gt"] is not None else (f">= {meta['ge']:g}" if meta["ge"] is not None else "")
+    hi = f"< {meta['lt']:g}" if meta["lt"] is not None else (f"<= {meta['le']:g}" if meta["le"] is not None else "")
+    return " and ".join(t for t in (lo, hi) if t) or "any finite value"
+
+
+def validate(obj: Any, path: str = "") -> None:
+    """Check every field of a configuration dataclass; raise :class:`ConfigError` naming the first bad one."""
+    for f in fields(obj):
+        value = getattr(obj, f.name)
+        name = f"{path}{f.name}"
+        meta = f.metadata
+        if is_dataclass(value):
+            validate(value, name + ".")
+            continue
+        if isinstance(value, tuple) and value and is_dataclass(value[0]):
+            for i, item in enumerate(value):
+                validate(item, f"{name}[{i}].")
+            continue
+        if value is None:
+            continue
+        if not meta:
+            continue
+        if meta.get("choices"):
+            if value not in meta["choices"]:
+                raise ConfigError(f"{name} = {value!r}: unknown; allowed: {', '.join(meta['choices'])}")
+            continue
+        if isinstance(value, str):
+            continue
+        if isinstance(value, bool):
+            continue
+        if meta.get("length"):
+            if not isinstance(value, tuple) or len(value) != meta["length"]:
+                raise ConfigError(f"{name} = {value!r}: expected {meta['length']} numbers")
+            for i, v in enumerate(value):
+                _check_number(f"{name}[{i}]", v, meta)
+            continue
+        _check_number(name, value, meta)
+    if isinstance(obj, ControlLimits):
+        for f in fields(obj):
+            lo, hi = getattr(obj, f.name)
+            if not lo < hi:
+                raise ConfigError(f"{path}{f.name} = ({lo:g}, {hi:g}): the minimum must be below the maximum")
+    if isinstance(obj, Config):
+        if obj.load.kind == "box" and min(obj.load.size) <= 0:
+            raise ConfigError(f"load.size = {obj.load.size}: all three dimensions must be > 0 m")
+        if obj.load.kind == "point" and obj.load.size[0] <= 0:
+            raise ConfigError(f"load.size[0] = {obj.load.size[0]}: must be > 0 m")
+
+
+# ----------------------------------------------------------------------------- TOML I/O
+
+
+AIRFRAME_DIR = Path(__file__).parent / "airframes"
+BUILTIN_AIRFRAMES = ("bo105", "lynx", "puma")
+
+
+def _from_dict(cls, data: dict, path: str):
+    """Build dataclass ``cls`` from a TOML table, rejecting unknown keys."""
+    names = {f.name: f for f in fields(cls)}
+    unknown = set(data) - set(names)
+    if unknown:
+        raise ConfigError(f"{path}{sorted(unknown)[0]}: unknown key; allowed: {', '.join(names)}")
+    kwargs = {}
+    for name, f in names.items():
+        if name not in data:
+            if f.default is dataclasses.MISSING:
+                raise ConfigError(f"{path}{name}: missing ({f.metadata.get('doc', '')})")
+            continue
+        value = data[name]
+        sub = _FIELD_TYPES.get((cls, name))
+        if sub is not None:
+            if isinstance(value, list):
+                kwargs[name] = tuple(_from_dict(sub, v, f"{path}{name}[{i}].") for i, v in enumerate(value))
+            else:
+                kwargs[name] = _from_dict(sub, value, f"{path}{name}.")
+        elif isinstance(value, list):
+            kwargs[name] = tuple(float(v) if isinstance(v, (int, float)) else v for v in value)
+        else:
+            kwargs[name] = value
+    return cls(**kwargs)
+
+
+_FIELD_TYPES = {
+    (Airframe, "main_rotor"): MainRotor,
+    (Airframe, "tail_rotor"): TailRotor,
+    (Airframe, "surfaces"): Surface,
+    (Airframe, "fuselage"): Fuselage,
+    (Airframe, "controls"): ControlLimits,
+    (Airframe, "geometry"): Geometry,
+}
+
+
+def load_airframe(name_or_path: str | Path) -> Airframe:
+    """Load a built-in airframe by name (``bo105``, ``lynx``, ``puma``) or any TOML file with the same schema."""
+    text = str(name_or_path)
+    if text.lower() in BUILTIN_AIRFRAMES:
+        path = AIRFRAME_DIR / f"{text.lower()}.toml"
+    else:
+        path = Path(text)
+        if not path.suffix == ".toml" or not path.exists():
+            raise ConfigError(f"airframe = {text!r}: unknown; allowed: {', '.join(BUILTIN_AIRFRAMES)} "
+                              f"or the path of an airframe .toml file")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"airframe file {path}: not valid TOML ({exc})") from None
+    data.pop("source", None)
+    af = _from_dict(Airframe, data.get("airframe", data), "airframe.")
+    validate(af, "airframe.")
+    return af
+
+
+def make_config(airframe: str | Path | Airframe = "bo105", **sections) -> Config:
+    """A validated :class:`Config`; ``sections`` are dataclass instances or dicts of fields."""
+    af = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)
+    kwargs = {}
+    types = {"sling": Sling, "load": Load, "hook": Hook, "wind": Wind, "environment": Environment, "physics": Physics}
+    for key, value in sections.items():
+        if key == "seed":
+            kwargs[key] = value
+        elif key not in types:
+            raise ConfigError(f"{key}: unknown section; allowed: airframe, {', '.join(types)}, seed")
+        elif isinstance(value, dict):
+            kwargs[key] = _from_dict(types[key], {k: tuple(v) if isinstance(v, list) else v for k, v in value.items()},
+                                     key + ".")
+        else:
+            kwargs[key] = value
+    cfg = Config(airframe=af, **kwargs)
+    validate(cfg)
+    return cfg
+
+
+# ----------------------------------------------------------------------------- --set overrides
+
+
+def _parse_value(path: str, text: str, f: dataclasses.Field, current: Any) -> Any:
+    meta = f.metadata
+    unit = meta.get("unit", "dimensionless")
+    dim = None if unit in ("dimensionless", "1/rad") else unit
+    try:
+        if meta.get("choices"):
+            return text.strip().lower()
+        if isinstance(current, bool) or f.type in ("bool",):
+            low = text.strip().lower()
+            if low in ("1", "true", "yes", "on"):
+                return True
+            if low in ("0", "false", "no", "off"):
+                return False
+            raise ConfigError(f"{path} = {text!r}: expected true or false")
+        if meta.get("length"):
+            parts = [p for p in text.strip().strip("[]()").split(",")]
+            if len(parts) != meta["length"]:
+                raise ConfigError(f"{path} = {text!r}: expected {meta['length']} comma-separated values")
+            return tuple(_quantity(p, dim) for p in parts)
+        if isinstance(current, str):
+            return text
+        value = _quantity(text, dim)
+        if isinstance(current, int) and not isinstance(current, bool):
+            if value != int(value):
+                raise ConfigError(f"{path} = {text!r}: expected a whole number")
+            return int(value)
+        return value
+    except UnitError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def _quantity(text: str, dim: str | None) -> float:
+    try:
+        return parse_quantity(text, dim)
+    except UnitError:
+        if dim is None:
+            raise
+        # allow a bare number for a dimensioned field, and a suffix of the same dimension
+        raise
+
+
+def override(cfg: Config, assignments: list[str] | dict[str, str]) -> Config:
+    """Apply ``key=value`` overrides by dotted field name; return a new validated Config.
+
+    ``airframe=NAME_OR_PATH`` replaces the airframe; ``airframe.main_rotor.omega=42``
+    changes one field.  Values take unit suffixes (``60kt``, ``1100lb``, ``50ft``).
+    """
+    items = assignments.items() if isinstance(assignments, dict) else [_split(a) for a in assignments]
+    for key, text in items:
+        key = key.strip()
+        if key == "airframe":
+            cfg = dataclasses.replace(cfg, airframe=load_airframe(text.strip()))
+            continue
+        cfg = _set_path(cfg, key.split("."), text, key, "")
+    validate(cfg)
+    return cfg
+
+
+def _split(assignment: str) -> tuple[str, str]:
+    if "=" not in assignment:
+        raise ConfigError(f"--set {assignment!r}: expected key=value, e.g. load.mass=900kg")
+    key, _, value = assignment.partition("=")
+    return key, value
+
+
+def _set_path(obj: Any, parts: list[str], text: str, full: str, prefix: str) -> Any:
+    name = parts[0]
+    index = None
+    if name.endswith("]") and "[" in name:
+        name, _, idx = name[:-1].partition("[")
+        index = int(idx)
+    names = {f.name: f for f in fields(obj)}
+    if name not in names:
+        raise ConfigError(f"--set {full}: unknown key {prefix}{name}; allowed here: {', '.join(names)}")
+    f = names[name]
+    current = getattr(obj, name)
+    if index is not None:
+        if not isinstance(current, tuple) or not (0 <= index < len(current)):
+            raise ConfigError(f"--set {full}: {name} has no element [{index}]")
+        item = _set_path(current[index], parts[1:], text, full, f"{prefix}{name}[{index}].") if len(parts) > 1 else None
+        if item is None:
+            raise ConfigError(f"--set {full}: name a field of {name}[{index}]")
+        new = current[:index] + (item,) + current[index + 1:]
+        return dataclasses.replace(obj, **{name: new})
+    if len(parts) > 1:
+        if not is_dataclass(current):
+            raise ConfigError(f"--set {full}: {name} has no fields")
+        return dataclasses.replace(obj, **{name: _set_path(current, parts[1:], text, full, f"{prefix}{name}.")})
+    if is_dataclass(current):
+        raise ConfigError(f"--set {full}: {name} is a section; set one of its fields, e.g. {full}.{fields(current)[0].name}")
+    if current is None and f.metadata.get("length"):
+        current = (0.0,) * f.metadata["length"]
+    return dataclasses.replace(obj, **{name: _parse_value(full, text, f, current)})
+
+
+def to_dict(obj: Any) -> Any:
+    """A configuration as plain JSON-able data (for summaries and log metadata)."""
+    if is_dataclass(obj):
+        return {f.name: to_dict(getattr(obj, f.name)) for f in fields(obj)}
+    if isinstance(obj, tuple):
+        return [to_dict(v) for v in obj]
+    return obj

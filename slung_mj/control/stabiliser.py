@@ -1,0 +1,92 @@
+"""A minimal hands-off hover hold: attitude, vertical and horizontal position/velocity.
+
+Design: dynamic inversion of the model's own control sensitivity at trim.
+``control_sensitivity`` differentiates the full nonlinear model (MuJoCo + rotor
+callback) to get the 4x4 matrix from (theta_0, theta_1s, theta_1c, theta_0t)
+to (vertical acceleration, p-dot, q-dot, r-dot); the stabiliser asks for
+second-order responses in height, roll, pitch and heading and solves that
+matrix for the control increments.  Horizontal position and velocity are held
+through the attitude commands (``u-dot = -g theta``, ``v-dot = g phi``).  The
+gains are natural frequencies and damping ratios, so the same law holds the
+Bo105, the Lynx and the Puma.  The flight-control issue replaces this with
+SCAS and autopilot designs from the linear model.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from ..sim import FlightState, PilotControls, Simulator
+from .base import Reference
+
+
+def control_sensitivity(sim: Simulator, delta: float = 1e-4) -> np.ndarray:
+    """d[a_down, pdot, qdot, rdot]/d[theta_0, theta_1s, theta_1c, theta_0t] at the current state, shape (4, 4).
+
+    Central differences of the full model; a_down [m/s^2] in earth axes, angular
+    accelerations [rad/s^2] in body FRD.  Leaves the state and controls as found.
+    """
+    m, d = sim.model, sim.data
+    base = sim.controls.as_tuple()
+    out = np.zeros((4, 4))
+    for j in range(4):
+        acc = []
+        for sgn in (1.0, -1.0):
+            c = list(base)
+            c[j] += sgn * delta
+            sim.set_controls(c, clip=False)
+            mujoco.mj_forward(m, d)
+            a = d.qacc[0:6]
+            acc.append(np.array([-a[2], a[3], -a[4], -a[5]]))
+        out[:, j] = (acc[0] - acc[1]) / (2 * delta)
+    sim.set_controls(base, clip=False)
+    mujoco.mj_forward(m, d)
+    return out
+
+
+@dataclass
+class HoverStabiliser:
+    """Hands-off hover hold.  Frequencies [rad/s] and damping ratios of the commanded responses."""
+
+    sensitivity: np.ndarray  # from control_sensitivity(), (4, 4)
+    gravity: float = 9.80665
+    omega_height: float = 0.8
+    omega_roll: float = 3.5
+    omega_pitch: float = 2.5
+    omega_yaw: float = 1.5
+    omega_position: float = 0.25
+    zeta: float = 0.9
+    max_attitude: float = math.radians(15.0)
+
+    def __post_init__(self):
+        self._inv = np.linalg.inv(self.sensitivity)
+
+    def update(self, t: float, state: FlightState, ref: Reference) -> PilotControls:
+        phi, theta, psi = state.euler
+        p, q, r = state.rates
+        n, e, dn = state.position
+        vn, ve, vd = state.velocity_earth
+        z = self.zeta
+        # horizontal hold in the heading frame: forward error -> pitch up, starboard error -> roll left
+        cp, sp = math.cos(ref.psi), math.sin(ref.psi)
+        dx = cp * (n - ref.position[0]) + sp * (e - ref.position[1])
+        dy = -sp * (n - ref.position[0]) + cp * (e - ref.position[1])
+        vx = cp * vn + sp * ve
+        vy = -sp * vn + cp * ve
+        wo = self.omega_position
+        theta_cmd = ref.theta + max(-self.max_attitude, min(self.max_attitude, (2 * z * wo * vx + wo * wo * dx) / self.gravity))
+        phi_cmd = ref.phi - max(-self.max_attitude, min(self.max_attitude, (2 * z * wo * vy + wo * wo * dy) / self.gravity))
+        wh, wr, wp, wy = self.omega_height, self.omega_roll, self.omega_pitch, self.omega_yaw
+        dpsi = (psi - ref.psi + math.pi) % (2 * math.pi) - math.pi
+        want = np.array([
+            -wh * wh * (dn - ref.position[2]) - 2 * z * wh * vd,
+            wr * wr * (phi_cmd - phi) - 2 * z * wr * p,
+            wp * wp * (theta_cmd - theta) - 2 * z * wp * q,
+            -wy * wy * dpsi - 2 * z * wy * r,
+        ])
+        du = self._inv @ want
+        tr = ref.trim
+        return PilotControls(tr.theta_0 + du[0], tr.theta_1s + du[1], tr.theta_1c + du[2], tr.theta_0t + du[3])

@@ -1,0 +1,140 @@
+"""The one place where MuJoCo's frames meet the rotorcraft conventions.
+
+Frames
+------
+* **MuJoCo world** ``W``: x north, y west, z up (right-handed, z-up as MuJoCo
+  expects).  Gravity is ``(0, 0, -g)``.
+* **Earth axes** ``E`` (flight mechanics): x north, y east, z down (NED).
+* **MuJoCo body** ``B``: the helicopter body frame as MuJoCo stores it:
+  x forward, y left, z up (FLU), origin at the CG.
+* **Body axes** ``F`` (flight mechanics): x forward, y right, z down (FRD).
+
+``W -> E`` and ``B -> F`` are the same flip ``S = diag(1, -1, -1)`` (a rotation
+of pi about x), so ``R_FE = S R_BW S`` where ``R_BW`` is MuJoCo's body-to-world
+rotation (``xmat``).  Euler angles are the aerospace 3-2-1 set (psi yaw,
+theta pitch, phi roll) of ``R_FE`` (body-to-earth).
+
+Quaternions: MuJoCo stores ``(w, x, y, z)``; SciPy and Rerun use
+``(x, y, z, w)``.  Every function here says which it takes.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: the flip between z-up and z-down frames (rotation of pi about x); S = S^-1 = S^T
+S = np.diag([1.0, -1.0, -1.0])
+
+
+def world_to_ned(v_w) -> np.ndarray:
+    """Vector(s) in the MuJoCo world frame (NWU) -> earth axes (NED). Shape (..., 3)."""
+    v = np.asarray(v_w, dtype=float)
+    return v * np.array([1.0, -1.0, -1.0])
+
+
+def ned_to_world(v_e) -> np.ndarray:
+    """Vector(s) in earth axes (NED) -> MuJoCo world frame (NWU). Shape (..., 3)."""
+    return world_to_ned(v_e)
+
+
+def flu_to_frd(v_b) -> np.ndarray:
+    """Vector(s) in MuJoCo body axes (FLU) -> flight-mechanics body axes (FRD). Shape (..., 3)."""
+    return world_to_ned(v_b)
+
+
+frd_to_flu = flu_to_frd
+
+
+def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:
+    """Euler 3-2-1 angles [rad] -> R_FE, the body(FRD)-to-earth(NED) rotation, shape (3, 3).
+
+    ``v_E = R_FE @ v_F``.
+    """
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    return np.array([
+        [ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
+        [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
+        [-st, sf * ct, cf * ct],
+    ])
+
+
+def dcm_to_euler(r_fe) -> tuple[float, float, float]:
+    """R_FE (body FRD -> earth NED), shape (3, 3) -> Euler 3-2-1 ``(phi, theta, psi)`` [rad].
+
+    theta is in [-pi/2, pi/2]; phi and psi in (-pi, pi].
+    """
+    r = np.asarray(r_fe)
+    theta = -math.asin(max(-1.0, min(1.0, r[2, 0])))
+    phi = math.atan2(r[2, 1], r[2, 2])
+    psi = math.atan2(r[1, 0], r[0, 0])
+    return phi, theta, psi
+
+
+def mj_xmat_to_dcm(xmat) -> np.ndarray:
+    """MuJoCo body-to-world rotation (``xmat``, 9 values or (3, 3)) -> R_FE (FRD -> NED)."""
+    r_bw = np.asarray(xmat, dtype=float).reshape(3, 3)
+    return S @ r_bw @ S
+
+
+def dcm_to_mj_quat(r_fe) -> np.ndarray:
+    """R_FE (FRD -> NED) -> MuJoCo body quaternion ``(w, x, y, z)`` of R_BW."""
+    r = S @ np.asarray(r_fe, dtype=float) @ S
+    q = np.empty(4)
+    tr = r[0, 0] + r[1, 1] + r[2, 2]
+    if tr > 0.0:
+        s = math.sqrt(tr + 1.0) * 2.0
+        q[:] = (0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s)
+    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
+        s = math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2]) * 2.0
+        q[:] = ((r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s)
+    elif r[1, 1] > r[2, 2]:
+        s = math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2]) * 2.0
+        q[:] = ((r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s)
+    else:
+        s = math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1]) * 2.0
+        q[:] = ((r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s)
+    if q[0] < 0.0:
+        q = -q
+    return q / np.linalg.norm(q)
+
+
+def euler_to_mj_quat(phi: float, theta: float, psi: float) -> np.ndarray:
+    """Euler 3-2-1 [rad] -> MuJoCo body quaternion ``(w, x, y, z)``."""
+    return dcm_to_mj_quat(euler_to_dcm(phi, theta, psi))
+
+
+def mj_quat_to_dcm(quat_wxyz) -> np.ndarray:
+    """MuJoCo quaternion ``(w, x, y, z)`` of R_BW -> R_FE (FRD -> NED)."""
+    w, x, y, z = (float(v) for v in quat_wxyz)
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    r_bw = np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+    return S @ r_bw @ S
+
+
+def mj_quat_to_euler(quat_wxyz) -> tuple[float, float, float]:
+    """MuJoCo quaternion ``(w, x, y, z)`` -> Euler 3-2-1 ``(phi, theta, psi)`` [rad]."""
+    return dcm_to_euler(mj_quat_to_dcm(quat_wxyz))
+
+
+def wxyz_to_xyzw(q) -> np.ndarray:
+    """MuJoCo ``(w, x, y, z)`` -> SciPy/Rerun ``(x, y, z, w)``, shape (..., 4)."""
+    q = np.asarray(q)
+    return np.concatenate([q[..., 1:], q[..., :1]], axis=-1)
+
+
+def euler_rates(phi: float, theta: float, p: float, q: float, r: float) -> tuple[float, float, float]:
+    """Body rates (p, q, r) [rad/s, FRD] -> Euler angle rates (phidot, thetadot, psidot) [rad/s].
+
+    The 3-2-1 kinematic equations (Padfield 2007, eq. 3.37).
+    """
+    sf, cf = math.sin(phi), math.cos(phi)
+    tt, ct = math.tan(theta), math.cos(theta)
+    return (p + (q * sf + r * cf) * tt, q * cf - r * sf, (q * sf + r * cf) / ct)

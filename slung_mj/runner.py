@@ -1,0 +1,204 @@
+"""The run loop: trim, stabilise, step, record; writes a run folder.
+
+Two clocks: the physics step (``model.opt.timestep``) and the control rate;
+the record is sampled at the log rate.  The pilot's inputs are added to the
+stabiliser's output at the control rate.
+"""
+from __future__ import annotations
+
+import json
+import math
+import platform
+import sys
+import time
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .config import Config, ConfigError, make_config, override, to_dict
+from .control import HoverStabiliser, Reference, control_sensitivity
+from .record import CsvSink, Record, sample, save_npz, write_atomic
+from .scenario import Scenario
+from .sim import PilotControls, Simulator
+from .trim import hover_trim
+
+
+@dataclass
+class RunResult:
+    """What a run produced.  ``status`` is ``ok``, ``diverged``, ``crashed``, ``upset`` or ``interrupted``."""
+
+    status: str
+    reason: str
+    sim_time: float
+    wall_time: float
+    folder: Path | None
+    files: list[str]
+    arrays: dict[str, np.ndarray]
+    summary: dict = field(default_factory=dict)
+
+
+def versions() -> dict[str, str]:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__}
+    for pkg in ("slung-mj", "scipy", "dm-control", "mcap", "rerun-sdk"):
+        try:
+            out[pkg] = version(pkg)
+        except PackageNotFoundError:
+            pass
+    return out
+
+
+def scenario_config(scenario: Scenario, assignments=()) -> Config:
+    """The scenario's configuration with the user's ``--set`` assignments on top."""
+    cfg = override(make_config("bo105"), list(scenario.overrides))
+    return override(cfg, list(assignments)) if assignments else cfg
+
+
+def new_run_folder(out: Path, name: str) -> Path:
+    """A fresh folder ``out/<name>-<UTC time>[-k]``; never reuses one that exists."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    for k in range(1000):
+        folder = out / (f"{name}-{stamp}" + (f"-{k}" if k else ""))
+        try:
+            folder.mkdir()
+            return folder
+        except FileExistsError:
+            continue
+    raise RuntimeError(f"could not create a new run folder in {out}")
+
+
+def _progress(enabled: bool):
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm
+
+
+def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None = None, out: Path | None = Path("runs"),
+                 log_rate: float = 50.0, control_rate: float = 100.0, progress: bool | None = None) -> RunResult:
+    """Run ``scenario`` headless.
+
+    Args:
+        assignments: ``key=value`` configuration overrides.
+        duration: sim time [s]; default the scenario's.
+        out: parent folder for the run folder; ``None`` keeps everything in memory.
+        log_rate, control_rate: [Hz].
+        progress: show a progress bar; default when stderr is a terminal.
+    """
+    cfg = scenario_config(scenario, assignments)
+    duration = scenario.duration if duration is None else float(duration)
+    if not (duration > 0 and math.isfinite(duration)):
+        raise ConfigError(f"duration = {duration}: must be a positive number of seconds")
+    for name, rate in (("log_rate", log_rate), ("control_rate", control_rate)):
+        if not (rate > 0 and math.isfinite(rate)):
+            raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
+    if progress is None:
+        progress = sys.stderr.isatty()
+    sim = Simulator(cfg, altitude=scenario.altitude)
+    position = (0.0, 0.0, -scenario.altitude)
+    trim = hover_trim(sim, position=position, psi=scenario.heading)
+    stab = HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
+    ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta)
+    dt = sim.timestep
+    n_steps = int(round(duration / dt))
+    n_ctrl = max(1, int(round(1.0 / (control_rate * dt))))
+    n_log = max(1, int(round(1.0 / (log_rate * dt))))
+
+    folder = new_run_folder(out, scenario.name) if out is not None else None
+    files: list[str] = []
+    sinks = []
+    meta = {"scenario": scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
+            "physics_timestep": dt, "control_rate": 1.0 / (n_ctrl * dt), "log_rate": 1.0 / (n_log * dt),
+            "trim": trim.as_dict(), "time_epoch": "sim time t = 0 at the trimmed start"}
+    if folder is not None:
+        write_atomic(folder / "config.json", json.dumps(meta, indent=2).encode())
+        sinks.append(CsvSink(folder / "trajectory.csv"))
+        files += ["config.json", "trajectory.csv"]
+    record = Record(sinks)
+    skid = cfg.airframe.geometry.skid_height
+    status, reason = "ok", f"ran {duration:g} s"
+    bar_cls = _progress(progress)
+    bar = bar_cls(total=n_steps, unit="step", desc=scenario.name, leave=False) if bar_cls else None
+    t0 = time.perf_counter()
+    d = sim.data
+    k = 0
+    try:
+        for k in range(n_steps + 1):
+            if k % n_ctrl == 0:
+                st = sim.flight_state()
+                c = stab.update(st.t, st, ref)
+                dp = scenario.pilot(st.t)
+                sim.set_controls((c.theta_0 + dp[0], c.theta_1s + dp[1], c.theta_1c + dp[2], c.theta_0t + dp[3]))
+            if k % n_log == 0:
+                sim.forward()
+                row = sample(sim)
+                record.append(row)
+                if not all(math.isfinite(v) for v in (row["x"], row["z"], row["u"], row["p"], row["tension"])) \
+                        or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+                    status, reason = "diverged", f"non-finite state or MuJoCo bad-acceleration warning at t = {row['t']:.3f} s"
+                    break
+                if -row["z"] < skid:
+                    status, reason = "crashed", f"helicopter reached the ground at t = {row['t']:.3f} s"
+                    break
+                if abs(row["phi"]) > math.radians(80) or abs(row["theta"]) > math.radians(80):
+                    status, reason = "upset", f"attitude beyond 80 deg at t = {row['t']:.3f} s"
+                    break
+                if bar is not None:
+                    bar.update(n_log)
+            if k < n_steps:
+                mujoco.mj_step(sim.model, d)
+    except KeyboardInterrupt:
+        status, reason = "interrupted", f"interrupted at t = {sim.time:.3f} s"
+    finally:
+        record.close()
+        if bar is not None:
+            bar.close()
+        sim.close()
+    wall = time.perf_counter() - t0
+    arrays = record.arrays()
+    summary = {
+        "scenario": scenario.name,
+        "status": status,
+        "reason": reason,
+        "sim_time": float(arrays["t"][-1]) if len(record) else 0.0,
+        "wall_time": wall,
+        "realtime_factor": (float(arrays["t"][-1]) / wall) if len(record) and wall > 0 else None,
+        "max_cable_angle_deg": _max_deg(arrays, ("cable_angle_long", "cable_angle_lat")),
+        "max_cable_angle_long_deg": _max_deg(arrays, ("cable_angle_long",)),
+        "max_cable_angle_lat_deg": _max_deg(arrays, ("cable_angle_lat",)),
+        "max_tension_N": float(np.nanmax(arrays["tension"])) if len(record) else None,
+        "static_tension_N": cfg.load_mass * cfg.environment.gravity,
+        "trim": trim.as_dict(),
+        "airframe": cfg.airframe.name,
+        "sling": cfg.sling.kind,
+        "load": cfg.load.kind,
+        "physics_timestep": dt,
+        "rows": len(record),
+    }
+    if folder is not None:
+        save_npz(folder / "trajectory.npz", arrays, meta)
+        files.append("trajectory.npz")
+        summary["folder"] = str(folder)
+        summary["files"] = [str(folder / f) for f in files + ["summary.json"]]
+        write_atomic(folder / "summary.json", json.dumps(summary, indent=2).encode())
+        files.append("summary.json")
+    else:
+        summary["files"] = []
+    return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
+
+
+def _max_deg(arrays, names) -> float | None:
+    vals = [np.nanmax(np.abs(arrays[n])) for n in names if len(arrays[n]) and np.any(np.isfinite(arrays[n]))]
+    return float(np.degrees(max(vals))) if vals else None
+
+
+__all__ = ["run_scenario", "RunResult", "scenario_config", "PilotControls"]

@@ -1,0 +1,83 @@
+"""Scenario definition and discovery.
+
+A scenario is one short file in the top-level ``scenarios/`` folder (installed
+as the package ``slung_mj.scenarios``) that defines ``SCENARIO``, a
+:class:`Scenario`: configuration overrides on top of the defaults, the
+initial condition and the pilot's inputs on top of the stabiliser.
+"""
+from __future__ import annotations
+
+import importlib
+import math
+import pkgutil
+from dataclasses import dataclass, field
+from typing import Callable
+
+from .config import CONTROL_INDEX
+
+
+def _no_input(t: float) -> tuple[float, float, float, float]:
+    return (0.0, 0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A named run: configuration, start, pilot inputs.
+
+    Attributes:
+        name: as on the command line.
+        description: one line.
+        duration: default length [s].
+        overrides: ``--set``-style assignments applied before the user's.
+        altitude: start height of the CG above the ground [m].
+        heading: start heading psi [rad].
+        pilot: ``t -> (d_theta_0, d_theta_1s, d_theta_1c, d_theta_0t)`` [rad], added to the stabiliser's output.
+    """
+
+    name: str
+    description: str
+    duration: float = 60.0
+    overrides: tuple[str, ...] = ()
+    altitude: float = 50.0
+    heading: float = 0.0
+    pilot: Callable[[float], tuple[float, float, float, float]] = field(default=_no_input)
+
+
+def doublet(control: str, start: float, width: float, amplitude: float):
+    """A doublet on one control: +amplitude for ``width`` s from ``start``, then -amplitude for ``width`` s [rad]."""
+    idx = CONTROL_INDEX[control]
+
+    def pilot(t: float) -> tuple[float, float, float, float]:
+        out = [0.0, 0.0, 0.0, 0.0]
+        if start <= t < start + width:
+            out[idx] = amplitude
+        elif start + width <= t < start + 2 * width:
+            out[idx] = -amplitude
+        return tuple(out)
+
+    pilot.__doc__ = f"{control} doublet, {math.degrees(amplitude):.2f} deg, {width} s each way from {start} s"
+    return pilot
+
+
+def available() -> dict[str, Scenario]:
+    """All scenarios found in ``slung_mj.scenarios``, by name."""
+    from . import scenarios as pkg
+
+    found = {}
+    for info in pkgutil.iter_modules(pkg.__path__):
+        if info.name.startswith("_"):
+            continue
+        mod = importlib.import_module(f"{pkg.__name__}.{info.name}")
+        sc = getattr(mod, "SCENARIO", None)
+        if isinstance(sc, Scenario):
+            found[sc.name] = sc
+    return dict(sorted(found.items()))
+
+
+def get(name: str) -> Scenario:
+    scs = available()
+    if name not in scs:
+        from .config import ConfigError
+
+        raise ConfigError(f"scenario = {name!r}: unknown; available: {', '.join(scs) or 'none'}")
+    return scs[name]
