@@ -62,6 +62,9 @@ class MainRotor:
     rotation: str = _f(choices=("anticlockwise", "clockwise"), doc="sense of rotation seen from above")
     induced_power_factor: float = _f(ge=1.0, le=2.0, default=1.15,
                                      doc="kappa: induced power = kappa T v_i (non-uniform inflow, tip loss)")
+    shaft_rate_coupling: bool = _f(default=False,
+                                   doc="resolve the yaw rate into shaft axes (r sin gamma_s acts as a roll rate "
+                                       "on the rotor); Helisim omits it, see README")
 
     @property
     def solidity(self) -> float:

@@ -153,16 +153,19 @@ class MainRotorModel:
         kl = 0.5 * k
         lam = _glauert(ct0, kl, mu, muz, self.lam)
         ct = ct0 - kl * lam
-        # vortex-ring state: blend Leishman's empirical axial-descent curve where momentum theory fails
+        # vortex-ring state: blend in Leishman's empirical axial-descent curve where momentum theory fails.
+        # The blend starts at a descent rate of 0.25 v_h and is complete at 0.75 v_h, so hover and its
+        # derivatives are pure momentum theory (the empirical curve's slope at V_c = 0 is not).
         self.vortex_ring = False
         if ct > 0.0 and muz > 0.0:
             lam_h = math.sqrt(0.5 * ct)
-            x = -muz / lam_h  # V_c / v_h (negative in descent)
-            if -2.0 < x < 0.0 and mu < lam_h:
-                wgt = 1.0 - (mu / lam_h) ** 2
+            if muz > 0.25 * lam_h and muz < 2.0 * lam_h and mu < lam_h:
+                lam_b = lam
                 for _ in range(8):
                     lam_h = math.sqrt(max(0.5 * ct, 1e-10))
                     x = max(-2.0, min(0.0, -muz / lam_h))
+                    ramp = min(1.0, max(0.0, (-x - 0.25) / 0.5))
+                    wgt = ramp * ramp * (3.0 - 2.0 * ramp) * (1.0 - (mu / lam_h) ** 2)
                     ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
                     lam_b = wgt * ratio * lam_h + (1.0 - wgt) * lam
                     ct = ct0 - kl * lam_b
@@ -170,23 +173,31 @@ class MainRotorModel:
                 self.vortex_ring = True
         self.lam = lam
         lam_up = muz - lam  # U_P constant part (upflow positive)
+        # first-harmonic inflow from the skewed wake (Glauert/Coleman): lambda_1cw = lambda_0 tan(chi/2),
+        # chi = wake skew angle from the disc normal (Padfield 2007, sec. 3.2.1); more downwash at the rear
+        chi = math.atan2(mu, abs(lam - muz))
+        lam1c = lam * math.tan(0.5 * chi)
         # quasi-steady flapping, harmonic balance (see module docstring)
         g8 = self.gamma / 8.0
         beta0 = g8 / self.lb2 * (4.0 / 3.0 * lam_up + 2.0 / 3.0 * mu * pw + 4.0 / 3.0 * mu * t1sw
                                   + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8))
         s_b = self.s_beta
         g16 = 16.0 / self.gamma
-        r1 = qw + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0
+        r1 = qw - lam1c + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0
         r2 = (2.0 * lam_up * mu + 8.0 / 3.0 * mu * theta_0 + 2.0 * mu * tw + pw
               + t1sw * (1.0 + 1.5 * mu2) - g16 * qw)
-        c12 = 1.0 + 0.5 * mu2
-        c21 = 0.5 * mu2 - 1.0
+        mu2f = mu2 if mu2 < 1.0 else 1.0  # the first-harmonic flap solution is not valid beyond mu ~ 1
+        c12 = 1.0 + 0.5 * mu2f
+        c21 = 0.5 * mu2f - 1.0
         det = s_b * s_b - c12 * c21
         b1cw = (s_b * r1 - c12 * r2) / det
         b1sw = (s_b * r2 - c21 * r1) / det
         # back to shaft axes
         b1c = b1cw * cx + b1sw * sx
         b1s = -b1cw * sx + b1sw * cx
+        # the blades reach their flap stops near 0.35 rad: beyond that the quasi-steady solution is meaningless
+        b1c = max(-0.35, min(0.35, b1c))
+        b1s = max(-0.35, min(0.35, b1s))
         thrust = ct * self.force_scale
         # thrust normal to the tip-path plane
         nx, ny = b1c, -b1s

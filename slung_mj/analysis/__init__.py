@@ -1,0 +1,1 @@
+"""Analysis on the Simulator directly (no sinks): derivatives and linear models."""
