@@ -12,10 +12,10 @@ Sling models
   ``F = c dL + d dLdot`` for ``dL > 0``, else 0, with ``d = 2 D sqrt(c m_L)``
   (eq. 18) and additionally ``F >= 0`` (a rope cannot push).
 * ``chain``: N capsule links from the hook, each hung on a universal joint
-  (two hinges, free bending) and a slide joint along the link with stiffness
-  ``N EA / L_0`` and damping ``N d`` (N springs in series make the whole
-  sling's c and d).  The slide cannot compress below the natural length
-  (a joint limit): a rope folds instead.  The link mass is ``mu L_0 / N``,
+  (a ball joint: free bending) and a slide joint along the link with a
+  tension-only spring ``N EA / L_0`` (a fixed tendon with a dead band below the
+  natural length: a shortened link is slack) and damping ``N d`` (N springs in
+  series make the whole sling's c and d).  The link mass is ``mu L_0 / N``,
   after Cao's lumped-mass flexible sling (vibration seed, sec. 3.1).
 
 Contact bits: 1 ground, 2 helicopter, 4 load, 8 sling.  The load touches the
@@ -83,7 +83,7 @@ def shaft_site_quat(shaft_tilt: float) -> np.ndarray:
 
 
 def chain_timestep(cfg: Config) -> float:
-    """Largest stable step for the chain's axial springs (explicit in MuJoCo): 0.5 / omega_max.
+    """Largest stable step for the chain's axial springs (explicit in MuJoCo): 1 / omega_max.
 
     omega_max ~ 2 sqrt(k_s / m_s) is the highest axial mode of N equal masses on
     springs of stiffness k_s = N EA / L.
@@ -93,7 +93,8 @@ def chain_timestep(cfg: Config) -> float:
     k_s = n * s.axial_stiffness / s.length
     m_s = max(s.mass_per_length * s.length / n, 1e-3)
     omega_max = 2.0 * math.sqrt(k_s / m_s)
-    return min(cfg.physics.timestep, 0.5 / omega_max)
+    # semi-implicit Euler is stable below omega dt = 2; 1 leaves margin for the bending coupling
+    return min(cfg.physics.timestep, 1.0 / omega_max)
 
 
 def build_spec(cfg: Config, *, mount: str = "free", position_world=(0.0, 0.0, 20.0)) -> mujoco.MjSpec:
@@ -208,6 +209,8 @@ def _add_load_geoms(body, cfg: Config, attach_at_top: bool) -> None:
         body.add_geom(name="load", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0, 0], material="load", group=1,
                       contype=4, conaffinity=3, density=0, friction=[0.8, 0.01, 0.001], solref=[0.01, 1])
         body.mass = ld.mass
+        # a uniform sphere; on a chain it turns on a ball joint at its centre, so its rotational
+        # inertia stays out of the swing (it behaves as a point mass) but it rolls properly on the ground
         body.inertia = [0.4 * ld.mass * r * r] * 3
         body.ipos = [0, 0, 0]
         body.explicitinertial = True
@@ -252,13 +255,23 @@ def _add_sling_and_load(spec: mujoco.MjSpec, cfg: Config) -> None:
     d_s = n * 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * (ld.mass + sl.mass_per_length * sl.length))
     parent = spec.body(NAMES.helicopter)
     pos = _frd(cfg.hook_position)
+    # Bending is a ball joint (a pair of hinges would lock at a 90 deg bend, where a whipped slack chain
+    # goes).  Its third DOF, spin about the link's own axis, has almost no inertia (m r^2 / 2); a small
+    # armature, 1e-3 of the link's swing inertia, keeps the mass matrix well conditioned and moves the
+    # swing modes by < 1e-5.
+    link_inertia = max(sl.mass_per_length * ls, 1e-4) * ls * ls / 3  # about its top [kg m^2]
+    armature = 1e-3 * link_inertia
+    # rope bending damping: zeta of a free link's swing, c = 2 zeta I omega, omega = sqrt(3 g / (2 l))
+    bend_damping = 2 * sl.bend_damping_ratio * link_inertia * math.sqrt(1.5 * cfg.environment.gravity / ls)
     for i in range(n):
         b = parent.add_body(name=NAMES.segment.format(i=i), pos=pos)
-        b.add_joint(name=f"sling_{i}_bend_x", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
-        b.add_joint(name=f"sling_{i}_bend_y", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0])
+        b.add_joint(name=f"sling_{i}_bend", type=mujoco.mjtJoint.mjJNT_BALL, armature=armature, damping=bend_damping)
         b.add_joint(name=f"sling_{i}_stretch", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, -1],
-                    stiffness=k_s, damping=d_s, springref=0.0, range=[0.0, 0.5 * ls],
-                    limited=mujoco.mjtLimited.mjLIMITED_TRUE)
+                    damping=d_s, range=[-0.5 * ls, 0.5 * ls], limited=mujoco.mjtLimited.mjLIMITED_TRUE)
+        # tension-only axial spring: a fixed tendon on the slide with a dead band below the natural length,
+        # so a shortened (slack) link carries no force; the damping is the joint's (implicit in MuJoCo)
+        ax = spec.add_tendon(name=f"sling_{i}_axial", stiffness=k_s, springlength=[-0.5 * ls, 0.0])
+        ax.wrap_joint(f"sling_{i}_stretch", 1.0)
         b.add_geom(name=f"sling_{i}", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[sl.diameter / 2, 0, 0],
                    fromto=[0, 0, 0, 0, 0, -ls], material="rope", group=1, contype=8, conaffinity=1,
                    mass=max(sl.mass_per_length * ls, 1e-4))
@@ -269,4 +282,5 @@ def _add_sling_and_load(spec: mujoco.MjSpec, cfg: Config) -> None:
         body.add_joint(name="load_swing", type=mujoco.mjtJoint.mjJNT_BALL, pos=[0, 0, ld.size[2] / 2])
     else:
         body = parent.add_body(name=NAMES.load, pos=[0, 0, -ls])
+        body.add_joint(name="load_swing", type=mujoco.mjtJoint.mjJNT_BALL)
     _add_load_geoms(body, cfg, attach_at_top=True)

@@ -50,6 +50,8 @@ def build_parser() -> argparse.ArgumentParser:
         "Run a scenario headless and write a new run folder with the trajectory (CSV, NPZ) and summary.json. "
         "Values take SI or unit suffixes: kt, ft, lb, m, kg, deg, s."))
     r.add_argument("scenario", nargs="?", default="hover", help="scenario name (default: hover); see 'slung-mj list'")
+    r.add_argument("--airframe", default=None, metavar="NAME_OR_TOML",
+                   help="bo105, lynx, puma, or the path of an airframe .toml file with the same schema")
     r.add_argument("--out", type=Path, default=Path("runs"), help="parent folder for the run folder (default: runs)")
     r.add_argument("--duration", type=_duration, default=None, help="sim time, e.g. 60 or 2min (default: the scenario's)")
     r.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
@@ -94,7 +96,8 @@ def _dispatch(args) -> int:
         from .runner import run_scenario
 
         sc = scn.get(args.scenario)
-        res = run_scenario(sc, assignments=args.assignments, duration=args.duration, out=args.out,
+        assignments = ([f"airframe={args.airframe}"] if args.airframe else []) + args.assignments
+        res = run_scenario(sc, assignments=assignments, duration=args.duration, out=args.out,
                            log_rate=args.log_rate, control_rate=args.control_rate, progress=args.progress)
         s = res.summary
         if args.json:

@@ -207,6 +207,8 @@ class Sling:
     axial_stiffness: float = _f("force", gt=0, default=DEFAULT_SLING_EA, doc="EA; spring constant c = EA / L_0")
     damping_ratio: float = _f(ge=0, le=2, default=0.05, doc="D in d = 2 D sqrt(c m_L) (HALAS eq. 18)")
     segments: int = _f(ge=2, le=200, default=8, doc="chain: number of capsule links N")
+    bend_damping_ratio: float = _f(ge=0, le=2, default=0.1,
+                                   doc="chain: bending damping as a damping ratio of one free link's own swing")
     diameter: float = _f("length", gt=0, le=0.5, default=0.016, doc="rope diameter (capsule radius = d/2)")
 
     @property

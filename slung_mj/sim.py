@@ -180,6 +180,8 @@ class Simulator:
         if self.has_load and self.sling_kind == "chain":
             self._stretch_dofs = [m.joint(f"sling_{i}_stretch").dofadr[0] for i in range(config.sling.segments)]
             self._stretch_qpos = [m.joint(f"sling_{i}_stretch").qposadr[0] for i in range(config.sling.segments)]
+            self._k_seg = float(m.tendon_stiffness[m.tendon(NAMES.segment.format(i=0) + "_axial").id])
+            self._d_seg = float(m.dof_damping[self._stretch_dofs[0]])
         if self.has_load and self.sling_kind == "rigid":
             self._limit_sensor = m.sensor(NAMES.sling_limit_sensor).adr[0]
         # constants for the hot path
@@ -426,16 +428,18 @@ class Simulator:
             return self.tension
         if self.sling_kind == "rigid":
             return abs(float(d.sensordata[self._limit_sensor]))
-        dof = self._stretch_dofs[0]
-        return max(0.0, -float(d.qfrc_passive[dof] + d.qfrc_constraint[dof]))
+        return float(self.segment_tensions()[0])
 
     def segment_tensions(self) -> np.ndarray:
         """Chain sling: tension in each link's axial spring, hook first [N], shape (N,)."""
         if not (self.has_load and self.sling_kind == "chain"):
             return np.array([self.sling_tension()])
+        # the link's own spring-damper force while stretched (slack links carry none); qfrc_constraint is not
+        # used, since it also carries every contact and limit force below the link projected onto this DOF
         d = self.data
-        idx = self._stretch_dofs
-        return np.maximum(0.0, -(d.qfrc_passive[idx] + d.qfrc_constraint[idx]))
+        q = d.qpos[self._stretch_qpos]
+        qd = d.qvel[self._stretch_dofs]
+        return np.where(q > 0.0, np.maximum(0.0, self._k_seg * q + self._d_seg * qd), 0.0)
 
     def rotor_state(self) -> RotorState:
         mr, tr = self.rotor, self.tail
@@ -524,23 +528,19 @@ class Simulator:
             if self.sling_kind == "rigid":
                 self._settle_rigid(adr + 2, vadr + 2)
             return
-        # chain: bend the first link so the chain hangs vertically; stretch each link by the weight below it
+        # chain: turn the first link so the chain hangs vertically; stretch each link by the weight below it
         n = sl.segments
         ls = sl.length / n
         k_s = n * sl.axial_stiffness / sl.length
         m_seg = sl.mass_per_length * ls
-        down_body = frames.frd_to_flu(r_fe.T @ np.array([0.0, 0.0, 1.0]))  # world down in body FLU
-        b = -math.asin(max(-1.0, min(1.0, down_body[0])))
-        a = math.atan2(down_body[1], -down_body[2])
+        q_heli = frames.dcm_to_mj_quat(r_fe)
+        q_inv = np.array([q_heli[0], -q_heli[1], -q_heli[2], -q_heli[3]])  # link 0 aligned with the world
         for i in range(n):
-            jx = m.joint(f"sling_{i}_bend_x")
-            jy = m.joint(f"sling_{i}_bend_y")
-            d.qpos[jx.qposadr[0]] = a if i == 0 else 0.0
-            d.qpos[jy.qposadr[0]] = b if i == 0 else 0.0
+            adr = m.joint(f"sling_{i}_bend").qposadr[0]
+            d.qpos[adr:adr + 4] = q_inv if i == 0 else (1.0, 0.0, 0.0, 0.0)
             d.qpos[self._stretch_qpos[i]] = g * (ld.mass + m_seg * (n - i)) / k_s
-        if ld.kind == "box":
-            jb = m.joint("load_swing")
-            d.qpos[jb.qposadr[0]:jb.qposadr[0] + 4] = (1.0, 0.0, 0.0, 0.0)
+        jb = m.joint("load_swing")
+        d.qpos[jb.qposadr[0]:jb.qposadr[0] + 4] = (1.0, 0.0, 0.0, 0.0)
         # the chain's joint velocities stay zero: it moves with the helicopter (steady, no rotation)
         del v_hook_w
         if np.linalg.norm(rates_frd) > 0:

@@ -152,6 +152,9 @@ class MainRotorModel:
         ct0 = k * a_part
         kl = 0.5 * k
         lam = _glauert(ct0, kl, mu, muz, self.lam)
+        if not (-1.0 < lam < 1.0):  # no physical inflow ratio is this large: restart from hover
+            lam = _glauert(ct0, kl, mu, muz, 0.05)
+            lam = max(-1.0, min(1.0, lam))
         ct = ct0 - kl * lam
         # vortex-ring state: blend in Leishman's empirical axial-descent curve where momentum theory fails.
         # The blend starts at a descent rate of 0.25 v_h and is complete at 0.75 v_h, so hover and its
@@ -160,14 +163,16 @@ class MainRotorModel:
         if ct > 0.0 and muz > 0.0:
             lam_h = math.sqrt(0.5 * ct)
             if muz > 0.25 * lam_h and muz < 2.0 * lam_h and mu < lam_h:
+                # relaxed fixed point on (lambda_0, C_T); kept inside [0, 3 v_h] so it cannot run away
                 lam_b = lam
-                for _ in range(8):
+                for _ in range(12):
                     lam_h = math.sqrt(max(0.5 * ct, 1e-10))
                     x = max(-2.0, min(0.0, -muz / lam_h))
                     ramp = min(1.0, max(0.0, (-x - 0.25) / 0.5))
-                    wgt = ramp * ramp * (3.0 - 2.0 * ramp) * (1.0 - (mu / lam_h) ** 2)
+                    wgt = ramp * ramp * (3.0 - 2.0 * ramp) * max(0.0, 1.0 - (mu / lam_h) ** 2)
                     ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
-                    lam_b = wgt * ratio * lam_h + (1.0 - wgt) * lam
+                    target = wgt * ratio * lam_h + (1.0 - wgt) * lam
+                    lam_b = min(3.0 * lam_h, max(0.0, 0.5 * (lam_b + target)))
                     ct = ct0 - kl * lam_b
                 lam = lam_b
                 self.vortex_ring = True
@@ -270,6 +275,8 @@ class TailRotorModel:
         ct0 = k * (theta_0t * (1.0 / 3.0 + 0.5 * mu2) + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
         kl = 0.5 * k
         lam = _glauert(ct0, kl, mu, muz, self.lam)
+        if not (-1.0 < lam < 1.0):
+            lam = max(-1.0, min(1.0, _glauert(ct0, kl, mu, muz, 0.02)))
         self.lam = lam
         ct = ct0 - kl * lam
         thrust = ct * self.force_scale
