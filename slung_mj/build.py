@@ -83,7 +83,7 @@ def shaft_site_quat(shaft_tilt: float) -> np.ndarray:
 
 
 def chain_timestep(cfg: Config) -> float:
-    """Largest stable step for the chain's axial springs (explicit in MuJoCo): 1 / omega_max.
+    """Stable step for the chain's axial springs (explicit in MuJoCo): base / ceil(base omega_max).
 
     omega_max ~ 2 sqrt(k_s / m_s) is the highest axial mode of N equal masses on
     springs of stiffness k_s = N EA / L.
@@ -93,8 +93,10 @@ def chain_timestep(cfg: Config) -> float:
     k_s = n * s.axial_stiffness / s.length
     m_s = max(s.mass_per_length * s.length / n, 1e-3)
     omega_max = 2.0 * math.sqrt(k_s / m_s)
-    # semi-implicit Euler is stable below omega dt = 2; 1 leaves margin for the bending coupling
-    return min(cfg.physics.timestep, 1.0 / omega_max)
+    # semi-implicit Euler is stable below omega dt = 2; 1 leaves margin for the bending coupling.  The step
+    # divides the configured one exactly, so control and log ticks stay on the same clock.
+    base = cfg.physics.timestep
+    return base / math.ceil(base * omega_max)
 
 
 def build_spec(cfg: Config, *, mount: str = "free", position_world=(0.0, 0.0, 20.0)) -> mujoco.MjSpec:

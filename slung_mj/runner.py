@@ -138,7 +138,7 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
                 c = stab.update(st.t, st, ref)
                 dp = scenario.pilot(st.t)
                 sim.set_controls((c.theta_0 + dp[0], c.theta_1s + dp[1], c.theta_1c + dp[2], c.theta_0t + dp[3]))
-            if k % n_log == 0:
+            if k % n_log == 0 or k == n_steps:
                 sim.forward()
                 row = sample(sim)
                 record.append(row)
