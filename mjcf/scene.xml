@@ -8,7 +8,7 @@
 
   <visual>
     <global offwidth="1920" offheight="1080" azimuth="150" elevation="-15"/>
-    <headlight ambient="0.35 0.35 0.35" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1"/>
+    <headlight ambient="0.45 0.45 0.45" diffuse="0.55 0.55 0.55" specular="0.1 0.1 0.1"/>
     <quality shadowsize="4096"/>
     <map znear="0.02" zfar="5000" haze="0.2"/>
     <rgba haze="0.75 0.82 0.9 1"/>
@@ -16,7 +16,7 @@
 
   <asset>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.45 0.65 0.9" rgb2="0.9 0.95 1" width="512" height="512"/>
-    <texture name="ground" type="2d" builtin="checker" rgb1="0.42 0.52 0.36" rgb2="0.38 0.47 0.32" width="512" height="512" mark="edge" markrgb="0.5 0.6 0.45"/>
+    <texture name="ground" type="2d" builtin="checker" rgb1="0.58 0.68 0.48" rgb2="0.52 0.62 0.43" width="512" height="512" mark="edge" markrgb="0.5 0.6 0.45"/>
     <material name="ground" texture="ground" texrepeat="200 200" reflectance="0.05"/>
     <material name="body" rgba="0.85 0.25 0.15 1" specular="0.4" shininess="0.5"/>
     <material name="glass" rgba="0.3 0.45 0.6 0.7" specular="0.8" shininess="0.9"/>
@@ -38,6 +38,7 @@
 
   <worldbody>
     <light name="sun" pos="0 0 200" dir="0.3 0.2 -1" directional="true" diffuse="0.8 0.8 0.75" castshadow="true"/>
+    <light name="fill" pos="0 0 200" dir="-0.4 -0.3 -0.8" directional="true" diffuse="0.35 0.35 0.35" castshadow="false"/>
     <geom name="ground" type="plane" size="0 0 1" material="ground" contype="1" conaffinity="0" friction="0.9 0.01 0.001"/>
     <camera name="ground_observer" mode="targetbody" target="helicopter" pos="-60 -60 2"/>
   </worldbody>

@@ -8,11 +8,26 @@ Quick start::
     trim = hover_trim(sim)
     sim.step(500)
     print(sim.flight_state(), sim.sling_state())
+
+The names below are imported on first use, so that ``MUJOCO_GL`` can still be chosen (for offscreen
+rendering) after ``import slung_mj`` and before anything imports ``mujoco``.
 """
-from .config import Config, ConfigError, load_airframe, make_config, override
-from .sim import FlightState, PilotControls, RotorState, Simulator, SlingState
-from .trim import HoverTrim, TrimError, hover_trim
+from __future__ import annotations
+
+import importlib
 
 __version__ = "0.1.0"
-__all__ = ["Config", "ConfigError", "load_airframe", "make_config", "override", "Simulator", "PilotControls",
-           "FlightState", "SlingState", "RotorState", "hover_trim", "HoverTrim", "TrimError"]
+
+_LAZY = {
+    "Config": "config", "ConfigError": "config", "load_airframe": "config", "make_config": "config",
+    "override": "config",
+    "Simulator": "sim", "PilotControls": "sim", "FlightState": "sim", "SlingState": "sim", "RotorState": "sim",
+    "hover_trim": "trim", "HoverTrim": "trim", "TrimError": "trim",
+}
+__all__ = list(_LAZY)
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'slung_mj' has no attribute {name!r}")

@@ -234,7 +234,8 @@ def _add_sling_and_load(spec: mujoco.MjSpec, cfg: Config) -> None:
             for axis, name in (((1, 0, 0), "x"), ((0, 1, 0), "y"), ((0, 0, 1), "z")):
                 body.add_joint(name=f"load_{name}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis))
         _add_load_geoms(body, cfg, attach_at_top=True)
-        ten = spec.add_tendon(name=NAMES.sling, width=sl.diameter / 2, material="rope", group=1)
+        # the drawn width is at least 4 cm, so that the rope shows in a video of a 15 m sling
+        ten = spec.add_tendon(name=NAMES.sling, width=max(sl.diameter / 2, 0.04), material="rope", group=1)
         ten.wrap_site(NAMES.hook)
         ten.wrap_site(NAMES.load_attach)
         if sl.kind == "rigid":

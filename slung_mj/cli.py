@@ -1,13 +1,20 @@
-"""Command line: ``slung-mj list | run`` (thin: parses, calls the API, prints).
+"""Command line: ``slung-mj list | run | replay | render`` (thin: parses, calls the API, prints).
 
-Exit status: 0 ok; 1 the run ended abnormally (diverged, crashed, upset) or an
-unexpected error; 2 bad input (the message names the field); 130 interrupted.
+Exit status: 0 ok; 1 the run ended abnormally (diverged, crashed, upset) or an unexpected error;
+2 bad input (the message names the option or field); 130 interrupted (files written so far are closed
+properly and kept).
+
+MuJoCo chooses its OpenGL backend when it is first imported, so this module sets ``MUJOCO_GL``
+(``osmesa`` unless ``--gl egl`` or the environment says otherwise) before importing anything that
+imports mujoco, whenever a command renders.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
+import signal
 import sys
 from pathlib import Path
 
@@ -42,12 +49,30 @@ def _rate(text: str) -> float:
     return value
 
 
+def _size(text: str):
+    from .io.video import VideoError, parse_size
+
+    try:
+        return parse_size(text)
+    except VideoError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _video_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
+                   help="video size, even, up to 1920x1080 (default 1280x720)")
+    p.add_argument("--camera", choices=("chase", "side", "ground"), default="chase", help="camera preset (default chase)")
+    p.add_argument("--gl", choices=("osmesa", "egl"), default=None,
+                   help="offscreen OpenGL backend (default: $MUJOCO_GL, else osmesa)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="slung-mj", description="Helicopter with an external slung load in MuJoCo.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sub.add_parser("list", help="list the scenarios, one line each", description="List the scenarios, one line each.")
     r = sub.add_parser("run", help="run a scenario headless", description=(
-        "Run a scenario headless and write a new run folder with the trajectory (CSV, NPZ) and summary.json. "
+        "Run a scenario headless and write a new run folder: trajectory.mcap (Foxglove), trajectory.rrd (Rerun), "
+        "trajectory.csv (streamed), trajectory.npz, config.json and summary.json. "
         "Values take SI or unit suffixes: kt, ft, lb, m, kg, deg, s."))
     r.add_argument("scenario", nargs="?", default="hover", help="scenario name (default: hover); see 'slung-mj list'")
     r.add_argument("--airframe", default=None, metavar="NAME_OR_TOML",
@@ -62,27 +87,80 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     r.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar (default: when stderr is a terminal)")
+    r.add_argument("--no-mcap", action="store_true", help="do not write trajectory.mcap")
+    r.add_argument("--no-rrd", action="store_true", help="do not write trajectory.rrd")
+    r.add_argument("--mp4", action="store_true", help="render video.mp4 while running (offscreen)")
+    r.add_argument("--spawn", action="store_true", help="stream to a newly started Rerun viewer")
+    r.add_argument("--connect", nargs="?", const="rerun+http://127.0.0.1:9876/proxy", default=None, metavar="URL",
+                   help="stream to a running Rerun viewer (default URL rerun+http://127.0.0.1:9876/proxy)")
+    _video_args(r)
+    rp = sub.add_parser("replay", help="open a run's Rerun recording, or convert an MCAP to one", description=(
+        "Open a run (folder, .rrd or .mcap written by slung-mj) in the Rerun viewer; an MCAP is converted to a "
+        "Rerun recording first. --save writes the recording instead, for headless use."))
+    rp.add_argument("source", type=Path, metavar="RUN_OR_FILE")
+    rp.add_argument("--save", type=Path, default=None, metavar="OUT.rrd", help="write the recording here, no viewer")
+    rd = sub.add_parser("render", help="render a run's log to MP4 without re-simulating", description=(
+        "Render the recorded states of a run (folder or .mcap) to an MP4 (H.264, yuv420p, 30 fps)."))
+    rd.add_argument("source", type=Path, metavar="RUN_OR_MCAP")
+    rd.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.mp4")
+    rd.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
+    _video_args(rd)
     return p
+
+
+def _set_gl(args) -> None:
+    if getattr(args, "gl", None):
+        os.environ["MUJOCO_GL"] = args.gl
+    os.environ.setdefault("MUJOCO_GL", "osmesa")
+    if os.environ["MUJOCO_GL"] == "osmesa":
+        os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
+
+
+def _sigterm(signum, frame):  # a terminated run closes its logs like an interrupted one
+    raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command == "render" or (args.command == "run" and args.mp4):
+        _set_gl(args)
+    try:
+        signal.signal(signal.SIGTERM, _sigterm)
+    except ValueError:  # not the main thread
+        pass
     try:
         return _dispatch(args)
-    except (ConfigError, UnitError) as exc:
+    except (ConfigError, UnitError, FileExistsError, FileNotFoundError) as exc:
         print(f"slung-mj: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("slung-mj: interrupted", file=sys.stderr)
         return 130
-    except Exception as exc:  # a readable reason, not a traceback; --debug-style detail via SLUNG_MJ_DEBUG
-        import os
+    except Exception as exc:  # a readable reason, not a traceback
+        from .io.video import VideoError
 
+        if isinstance(exc, VideoError):
+            print(f"slung-mj: error: {exc}", file=sys.stderr)
+            return 2
         if os.environ.get("SLUNG_MJ_DEBUG"):
             raise
         print(f"slung-mj: failed: {type(exc).__name__}: {exc} (set SLUNG_MJ_DEBUG=1 for the traceback)",
               file=sys.stderr)
         return 1
+
+
+def _find(source: Path, suffixes: tuple[str, ...]) -> Path:
+    if source.is_dir():
+        for suffix in suffixes:
+            cand = source / f"trajectory{suffix}"
+            if cand.exists():
+                return cand
+        raise FileNotFoundError(f"{source}: no trajectory{'/'.join(suffixes)} in this run folder")
+    if not source.exists():
+        raise FileNotFoundError(f"{source}: no such run folder or file")
+    if source.suffix not in suffixes:
+        raise ConfigError(f"{source}: expected a run folder or a {' or '.join(suffixes)} file")
+    return source
 
 
 def _dispatch(args) -> int:
@@ -93,12 +171,15 @@ def _dispatch(args) -> int:
             print(f"{name:12s} {sc.description}")
         return 0
     if args.command == "run":
-        from .runner import run_scenario
+        from .runner import Outputs, run_scenario
 
         sc = scn.get(args.scenario)
         assignments = ([f"airframe={args.airframe}"] if args.airframe else []) + args.assignments
+        outputs = Outputs(mcap=not args.no_mcap, rrd=not args.no_rrd, mp4=args.mp4, mp4_size=args.size,
+                          mp4_camera=args.camera, rerun_spawn=args.spawn, rerun_connect=args.connect)
         res = run_scenario(sc, assignments=assignments, duration=args.duration, out=args.out,
-                           log_rate=args.log_rate, control_rate=args.control_rate, progress=args.progress)
+                           log_rate=args.log_rate, control_rate=args.control_rate, progress=args.progress,
+                           outputs=outputs)
         s = res.summary
         if args.json:
             keys = ("scenario", "status", "reason", "sim_time", "wall_time", "realtime_factor", "max_cable_angle_deg",
@@ -107,10 +188,61 @@ def _dispatch(args) -> int:
         else:
             print(f"{sc.name}: {s['status']} ({s['reason']}); {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s wall "
                   f"({s['realtime_factor']:.1f}x real time)")
-            print(f"  max cable angle {s['max_cable_angle_deg']:.2f} deg, max tension {s['max_tension_N']:.0f} N "
-                  f"(static {s['static_tension_N']:.0f} N)")
+            if s["max_cable_angle_deg"] is not None:
+                print(f"  max cable angle {s['max_cable_angle_deg']:.2f} deg, max tension {s['max_tension_N']:.0f} N "
+                      f"(static {s['static_tension_N']:.0f} N)")
             print(f"  written: {s.get('folder')}")
         return {"ok": 0, "interrupted": 130}.get(res.status, 1)
+    if args.command == "replay":
+        from .io import rerun_log
+
+        src = _find(args.source, (".rrd", ".mcap"))
+        if src.suffix == ".mcap":
+            from .io.mcap_log import read_record
+            from .record import scene_info
+
+            arrays, meta = read_record(src)
+            from .config import from_dict
+
+            cfg = from_dict(meta["config"])
+            dst = args.save or src.with_suffix(".from_mcap.rrd")
+            rerun_log.write_rrd(arrays, dst, scene=scene_info(cfg), meta=meta)
+            src = dst
+        elif args.save is not None:
+            if args.save.exists():
+                raise FileExistsError(f"{args.save} exists: replay never overwrites a file")
+            import shutil
+
+            shutil.copyfile(src, args.save)
+            src = args.save
+        if args.save is not None:
+            print(f"saved {src}")
+            return 0
+        rerun_log.spawn_viewer(src)
+        return 0
+    if args.command == "render":
+        from .config import from_dict
+        from .io.video import render_arrays
+
+        src = _find(args.source, (".mcap", ".npz"))
+        if src.suffix == ".mcap":
+            from .io.mcap_log import read_record
+
+            arrays, meta = read_record(src)
+        else:
+            from .record import load_npz
+
+            arrays, meta = load_npz(src)
+        if "qpos" not in arrays or not len(arrays.get("t", [])):
+            raise ConfigError(f"{src}: no recorded MuJoCo states (qpos) to render")
+        from .build import build_model
+
+        cfg = from_dict(meta["config"])
+        model = build_model(cfg, mount=meta.get("mount", "free"), position_world=(0.0, 0.0, meta.get("altitude", 30.0)))
+        progress = sys.stderr.isatty() if args.progress is None else args.progress
+        n = render_arrays(model, arrays, args.output, size=args.size, camera=args.camera, progress=progress)
+        print(f"rendered {n} frames to {args.output}")
+        return 0
     raise AssertionError(args.command)
 
 

@@ -548,6 +548,17 @@ def _set_path(obj: Any, parts: list[str], text: str, full: str, prefix: str) -> 
     return dataclasses.replace(obj, **{name: _parse_value(full, text, f, current)})
 
 
+def from_dict(data: dict) -> Config:
+    """The inverse of :func:`to_dict` for a whole :class:`Config` (e.g. read back from a log's metadata)."""
+    types = {"sling": Sling, "load": Load, "hook": Hook, "wind": Wind, "environment": Environment, "physics": Physics}
+    af = _from_dict(Airframe, data["airframe"], "airframe.")
+    kwargs = {k: _from_dict(t, {n: tuple(v) if isinstance(v, list) else v for n, v in data[k].items()}, k + ".")
+              for k, t in types.items() if k in data}
+    cfg = Config(airframe=af, seed=int(data.get("seed", 0)), **kwargs)
+    validate(cfg)
+    return cfg
+
+
 def to_dict(obj: Any) -> Any:
     """A configuration as plain JSON-able data (for summaries and log metadata)."""
     if is_dataclass(obj):

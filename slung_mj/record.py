@@ -38,12 +38,55 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "load_x": ("m", "load CG, earth NED"), "load_y": ("m", ""), "load_z": ("m", ""),
     "load_vx": ("m/s", "load velocity, earth NED"), "load_vy": ("m/s", ""), "load_vz": ("m/s", ""),
     "hook_x": ("m", "hook, earth NED"), "hook_y": ("m", ""), "hook_z": ("m", ""),
+    "hook_fx": ("N", "sling force on the helicopter at the hook, body FRD"), "hook_fy": ("N", ""), "hook_fz": ("N", ""),
+    "hook_mx": ("N m", "its moment about the CG, body FRD"), "hook_my": ("N m", ""), "hook_mz": ("N m", ""),
+    "ap_theta_0": ("rad", "autopilot (stabiliser) command"), "ap_theta_1s": ("rad", ""), "ap_theta_1c": ("rad", ""),
+    "ap_theta_0t": ("rad", ""),
+    "pilot_theta_0": ("rad", "pilot input added to the autopilot"), "pilot_theta_1s": ("rad", ""),
+    "pilot_theta_1c": ("rad", ""), "pilot_theta_0t": ("rad", ""),
+    "wind_n": ("m/s", "wind, earth NED"), "wind_e": ("m/s", ""), "wind_d": ("m/s", ""),
+}
+
+#: name -> (unit, description) of the array-valued channels (one array per row)
+VECTORS: dict[str, tuple[str, str]] = {
+    "qpos": ("SI", "MuJoCo generalized positions (world frame, quaternions w-x-y-z): for exact replay"),
+    "sling_points": ("m", "sling polyline hook -> load, earth NED, flattened (K x 3)"),
+    "segment_tensions": ("N", "tension in each chain link, hook first (tendon slings: one value)"),
+    "load_quat": ("-", "load attitude, MuJoCo world, quaternion w-x-y-z"),
 }
 
 
-def sample(sim: Simulator) -> dict[str, float]:
-    """One row of the record from the simulator's current state (call after ``sim.forward()``)."""
+#: channel -> the record fields it carries (MCAP topics and Rerun plot groups use the same grouping)
+TOPICS: dict[str, tuple[str, ...]] = {
+    "/helicopter/state": ("t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "airspeed"),
+    "/load/state": ("t", "load_x", "load_y", "load_z", "load_vx", "load_vy", "load_vz", "load_quat"),
+    "/sling/state": ("t", "tension", "sling_length", "cable_angle_long", "cable_angle_lat", "hook_x", "hook_y",
+                     "hook_z", "sling_points", "segment_tensions"),
+    "/controls/pilot": ("t", "pilot_theta_0", "pilot_theta_1s", "pilot_theta_1c", "pilot_theta_0t"),
+    "/controls/autopilot": ("t", "ap_theta_0", "ap_theta_1s", "ap_theta_1c", "ap_theta_0t"),
+    "/controls/applied": ("t", "theta_0", "theta_1s", "theta_1c", "theta_0t"),
+    "/rotor/main": ("t", "thrust", "ct", "inflow_ratio", "beta_0", "beta_1c", "beta_1s", "power", "induced_power",
+                    "torque"),
+    "/rotor/tail": ("t", "tail_thrust"),
+    "/hook/reaction": ("t", "hook_fx", "hook_fy", "hook_fz", "hook_mx", "hook_my", "hook_mz"),
+    "/wind": ("t", "wind_n", "wind_e", "wind_d"),
+    "/mujoco/qpos": ("t", "qpos"),
+}
+
+
+def sample(sim: Simulator, autopilot=None, pilot=None) -> dict:
+    """One row of the record from the simulator's current state (call after ``sim.forward()``).
+
+    Args:
+        autopilot, pilot: the two parts of the applied controls (4 values each) [rad].
+    Returns:
+        floats for :data:`COLUMNS` and numpy arrays for :data:`VECTORS`.
+    """
     fs = sim.flight_state()
+    hf, hm = sim.hook_reaction()
+    ap = tuple(autopilot) if autopilot is not None else sim.controls.as_tuple()
+    pl = tuple(pilot) if pilot is not None else (0.0, 0.0, 0.0, 0.0)
+    wind = sim.config.wind.velocity
     ss = sim.sling_state()
     rs = sim.rotor_state()
     c = sim.controls
@@ -61,6 +104,29 @@ def sample(sim: Simulator) -> dict[str, float]:
         "load_x": ss.load_position[0], "load_y": ss.load_position[1], "load_z": ss.load_position[2],
         "load_vx": ss.load_velocity[0], "load_vy": ss.load_velocity[1], "load_vz": ss.load_velocity[2],
         "hook_x": ss.hook_position[0], "hook_y": ss.hook_position[1], "hook_z": ss.hook_position[2],
+        "hook_fx": float(hf[0]), "hook_fy": float(hf[1]), "hook_fz": float(hf[2]),
+        "hook_mx": float(hm[0]), "hook_my": float(hm[1]), "hook_mz": float(hm[2]),
+        "ap_theta_0": ap[0], "ap_theta_1s": ap[1], "ap_theta_1c": ap[2], "ap_theta_0t": ap[3],
+        "pilot_theta_0": pl[0], "pilot_theta_1s": pl[1], "pilot_theta_1c": pl[2], "pilot_theta_0t": pl[3],
+        "wind_n": wind[0], "wind_e": wind[1], "wind_d": wind[2],
+        "qpos": np.array(sim.data.qpos, dtype=float),
+        "sling_points": sim.sling_points().reshape(-1),
+        "segment_tensions": np.asarray(sim.segment_tensions(), dtype=float).reshape(-1),
+        "load_quat": np.array(sim.data.xquat[sim.load_bid] if sim.has_load else (1.0, 0.0, 0.0, 0.0), dtype=float),
+    }
+
+
+def scene_info(cfg) -> dict:
+    """Geometry the 3D sinks draw (MCAP scene, Rerun), from a configuration: sizes [m], MuJoCo body axes (FLU)."""
+    af = cfg.airframe
+    g = af.geometry
+    hub, tail = af.main_rotor.hub_position, af.tail_rotor.hub_position
+    return {
+        "fuselage": (g.fuselage_length, g.fuselage_width, g.fuselage_height),
+        "hub": (hub[0], -hub[1], -hub[2]), "hub_flu": (hub[0], -hub[1], -hub[2]),
+        "tail_flu": (tail[0], -tail[1], -tail[2]),
+        "rotor_radius": af.main_rotor.radius, "tail_radius": af.tail_rotor.radius,
+        "load_kind": cfg.load.kind, "load_size": tuple(cfg.load.size),
     }
 
 
@@ -76,7 +142,7 @@ class Record:
     """Columns of floats, one row per log tick; :meth:`arrays` gives numpy arrays."""
 
     def __init__(self, sinks: list[Sink] | None = None):
-        self._rows: dict[str, list[float]] = {name: [] for name in COLUMNS}
+        self._rows: dict[str, list] = {name: [] for name in (*COLUMNS, *VECTORS)}
         self.sinks = list(sinks or [])
 
     def __len__(self) -> int:
@@ -89,7 +155,14 @@ class Record:
             s.write(row)
 
     def arrays(self) -> dict[str, np.ndarray]:
-        return {name: np.asarray(col, dtype=float) for name, col in self._rows.items()}
+        """Scalar columns as shape (T,), array channels as (T, k)."""
+        out = {}
+        for name, col in self._rows.items():
+            if name in VECTORS:
+                out[name] = np.array(col, dtype=float) if col else np.zeros((0, 0))
+            else:
+                out[name] = np.asarray(col, dtype=float)
+        return out
 
     def close(self) -> None:
         for s in self.sinks:
@@ -136,7 +209,7 @@ def save_npz(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> None:
     import io
 
     buf = io.BytesIO()
-    units = json.dumps({n: COLUMNS[n][0] for n in arrays})
+    units = json.dumps({n: (COLUMNS.get(n) or VECTORS[n])[0] for n in arrays})
     np.savez_compressed(buf, **arrays, __units__=np.array(units), __meta__=np.array(json.dumps(meta)))
     write_atomic(path, buf.getvalue())
 

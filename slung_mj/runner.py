@@ -83,16 +83,32 @@ def _progress(enabled: bool):
     return tqdm
 
 
+@dataclass(frozen=True)
+class Outputs:
+    """Which sinks a run writes.  ``mp4_size`` is (width, height); ``rerun_connect`` a viewer URL."""
+
+    csv: bool = True
+    mcap: bool = True
+    rrd: bool = True
+    mp4: bool = False
+    mp4_size: tuple[int, int] = (1280, 720)
+    mp4_camera: str = "chase"
+    rerun_spawn: bool = False
+    rerun_connect: str | None = None
+
+
 def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None = None, out: Path | None = Path("runs"),
-                 log_rate: float = 50.0, control_rate: float = 100.0, progress: bool | None = None) -> RunResult:
+                 log_rate: float = 50.0, control_rate: float = 100.0, progress: bool | None = None,
+                 outputs: Outputs = Outputs()) -> RunResult:
     """Run ``scenario`` headless.
 
     Args:
         assignments: ``key=value`` configuration overrides.
         duration: sim time [s]; default the scenario's.
-        out: parent folder for the run folder; ``None`` keeps everything in memory.
+        out: parent folder for the run folder; ``None`` keeps everything in memory (no sinks).
         log_rate, control_rate: [Hz].
         progress: show a progress bar; default when stderr is a terminal.
+        outputs: the sinks (CSV, MCAP, Rerun .rrd, MP4, live Rerun viewer).
     """
     cfg = scenario_config(scenario, assignments)
     duration = scenario.duration if duration is None else float(duration)
@@ -112,17 +128,30 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
     n_steps = int(round(duration / dt))
     n_ctrl = max(1, int(round(1.0 / (control_rate * dt))))
     n_log = max(1, int(round(1.0 / (log_rate * dt))))
+    for name, rate, n in (("log_rate", log_rate, n_log), ("control_rate", control_rate, n_ctrl)):
+        if abs(n * dt * rate - 1.0) > 1e-6:
+            base = cfg.physics.timestep
+            ok = [f"{1 / (k * base):g}" for k in (1, 2, 4, 5, 10, 20) if 1 / (k * base) <= 1000]
+            sim.close()
+            raise ConfigError(f"{name} = {rate:g} Hz: must divide the physics rate {1 / base:g} Hz "
+                              f"(e.g. {', '.join(ok)} Hz)")
 
     folder = new_run_folder(out, scenario.name) if out is not None else None
     files: list[str] = []
     sinks = []
     meta = {"scenario": scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
             "physics_timestep": dt, "control_rate": 1.0 / (n_ctrl * dt), "log_rate": 1.0 / (n_log * dt),
-            "trim": trim.as_dict(), "time_epoch": "sim time t = 0 at the trimmed start"}
+            "trim": trim.as_dict(), "time_epoch": "sim time t = 0 at the trimmed start", "mount": "free",
+            "altitude": scenario.altitude}
     if folder is not None:
         write_atomic(folder / "config.json", json.dumps(meta, indent=2).encode())
-        sinks.append(CsvSink(folder / "trajectory.csv"))
-        files += ["config.json", "trajectory.csv"]
+        files.append("config.json")
+        try:
+            sinks += _open_sinks(folder, outputs, meta, cfg, sim, duration, progress, files)
+        except BaseException:
+            for s_ in sinks:
+                s_.close()
+            raise
     record = Record(sinks)
     skid = cfg.airframe.geometry.skid_height
     status, reason = "ok", f"ran {duration:g} s"
@@ -131,16 +160,17 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
     t0 = time.perf_counter()
     d = sim.data
     k = 0
+    ap = dp = (0.0, 0.0, 0.0, 0.0)
     try:
         for k in range(n_steps + 1):
             if k % n_ctrl == 0:
                 st = sim.flight_state()
-                c = stab.update(st.t, st, ref)
+                ap = stab.update(st.t, st, ref).as_tuple()
                 dp = scenario.pilot(st.t)
-                sim.set_controls((c.theta_0 + dp[0], c.theta_1s + dp[1], c.theta_1c + dp[2], c.theta_0t + dp[3]))
+                sim.set_controls((ap[0] + dp[0], ap[1] + dp[1], ap[2] + dp[2], ap[3] + dp[3]))
             if k % n_log == 0 or k == n_steps:
                 sim.forward()
-                row = sample(sim)
+                row = sample(sim, ap, dp)
                 record.append(row)
                 if not all(math.isfinite(v) for v in (row["x"], row["z"], row["u"], row["p"], row["tension"])) \
                         or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
@@ -194,6 +224,36 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
     else:
         summary["files"] = []
     return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
+
+
+def _open_sinks(folder: Path, outputs: Outputs, meta: dict, cfg: Config, sim: Simulator, duration: float,
+                progress: bool, files: list[str]) -> list:
+    from .record import scene_info
+
+    sinks = []
+    scene = scene_info(cfg)
+    if outputs.csv:
+        sinks.append(CsvSink(folder / "trajectory.csv"))
+        files.append("trajectory.csv")
+    if outputs.mcap:
+        from .io.mcap_log import McapSink
+
+        sinks.append(McapSink(folder / "trajectory.mcap", meta, scene))
+        files.append("trajectory.mcap")
+    if outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
+        from .io.rerun_log import RerunSink
+
+        path = folder / "trajectory.rrd" if outputs.rrd else None
+        sinks.append(RerunSink(path, spawn=outputs.rerun_spawn, connect=outputs.rerun_connect, scene=scene, meta=meta))
+        if path is not None:
+            files.append("trajectory.rrd")
+    if outputs.mp4:
+        from .io.video import VideoWriter
+
+        sinks.append(VideoWriter(sim.model, folder / "video.mp4", size=outputs.mp4_size, camera=outputs.mp4_camera,
+                                 progress=progress, total_time=duration))
+        files.append("video.mp4")
+    return sinks
 
 
 def _max_deg(arrays, names) -> float | None:

@@ -441,6 +441,41 @@ class Simulator:
         qd = d.qvel[self._stretch_dofs]
         return np.where(q > 0.0, np.maximum(0.0, self._k_seg * q + self._d_seg * qd), 0.0)
 
+    def hook_reaction(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force of the sling on the helicopter at the hook [N] and its moment about the CG [N m], body FRD.
+
+        Tendon slings: tension along the sling (HALAS eq. 14).  Chain: the joint force MuJoCo computes
+        between the helicopter and the first link (``cfrc_int``), so it includes the link's inertia.
+        """
+        if not self.has_load:
+            return np.zeros(3), np.zeros(3)
+        m, d = self.model, self.data
+        r_fe = frames.mj_xmat_to_dcm(d.xmat[self.hid])
+        if self.sling_kind == "chain":
+            mujoco.mj_rnePostConstraint(m, d)
+            f_world = -d.cfrc_int[m.body(NAMES.segment.format(i=0)).id, 3:6]
+        else:
+            vec = d.site_xpos[self.attach_sid] - d.site_xpos[self.hook_sid]
+            n = np.linalg.norm(vec)
+            f_world = self.sling_tension() * vec / n if n > 0 else np.zeros(3)
+        f_body = r_fe.T @ frames.world_to_ned(f_world)
+        moment = np.cross(np.asarray(self.config.hook_position, float), f_body)
+        return f_body, moment
+
+    def sling_points(self) -> np.ndarray:
+        """The sling as a polyline from the hook to the load attachment, earth NED [m], shape (K, 3)."""
+        d = self.data
+        if not self.has_load:
+            return np.zeros((0, 3))
+        pts = [d.site_xpos[self.hook_sid]]
+        if self.sling_kind == "chain":
+            m = self.model
+            for i in range(self.config.sling.segments):
+                pts.append(d.xpos[m.body(NAMES.segment.format(i=i)).id])
+            pts = pts[:1] + pts[2:]  # link i's origin is the bottom of link i-1; link 0's is the hook
+        pts.append(d.site_xpos[self.attach_sid])
+        return frames.world_to_ned(np.array(pts))
+
     def rotor_state(self) -> RotorState:
         mr, tr = self.rotor, self.tail
         return RotorState(mr.thrust, mr.ct, mr.inflow, mr.induced_velocity, mr.beta_0, mr.beta_1c, mr.beta_1s,

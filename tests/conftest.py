@@ -1,6 +1,12 @@
 """Shared helpers for the physics tests: fixed-hook rigs and period measurement."""
 from __future__ import annotations
 
+import os
+
+# offscreen rendering: MuJoCo reads this when it is first imported, which happens below
+os.environ.setdefault("MUJOCO_GL", "osmesa")
+os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"] if os.environ["MUJOCO_GL"] != "glfw" else "")
+
 import numpy as np
 import pytest
 

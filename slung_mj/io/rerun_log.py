@@ -1,0 +1,196 @@
+"""Rerun recordings of a run.  The only module in slung-mj that imports rerun (its API changes between
+versions; this one is written for rerun-sdk 0.41).
+
+Contents
+--------
+* ``/world`` (view coordinates: right-handed, z up; MuJoCo's world: x north, y west, z up):
+  ``/world/helicopter`` (Transform3D per row, with static child geometry: cabin, tail boom, main- and
+  tail-rotor discs), ``/world/load`` (Transform3D + box or sphere), ``/world/sling`` (a line strip per row),
+  ``/world/hook`` (point).
+* ``/plots/<topic>/<field>``: every scalar of the record as a time series (topics as in the MCAP log).
+* All on the ``sim_time`` timeline (seconds since the run's start), sent with ``send_columns`` in blocks.
+* A default blueprint: the 3D view beside the key plots (cable angles, tension, attitude, controls).
+
+:class:`RerunSink` streams rows in blocks (to a file, a spawned viewer or a running one);
+:func:`write_rrd` writes a whole trajectory at once.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from ..frames import ned_to_world, wxyz_to_xyzw
+from ..record import COLUMNS, TOPICS, VECTORS
+
+TIMELINE = "sim_time"
+APP_ID = "slung_mj"
+KEY_PLOTS = ("/plots/sling/state/cable_angle_long", "/plots/sling/state/cable_angle_lat")
+
+
+def _plot_path(topic: str, field: str) -> str:
+    return f"/plots{topic}/{field}"
+
+
+def blueprint() -> rrb.Blueprint:
+    """3D view on the left; cable angles, tension, attitude and controls on the right."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="/world", name="helicopter + slung load"),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="/plots/sling/state", name="cable angles [rad]",
+                                   contents=["/plots/sling/state/cable_angle_long", "/plots/sling/state/cable_angle_lat"]),
+                rrb.TimeSeriesView(origin="/plots/sling/state/tension", name="sling tension [N]"),
+                rrb.TimeSeriesView(origin="/plots/helicopter/state", name="attitude [rad]",
+                                   contents=["/plots/helicopter/state/phi", "/plots/helicopter/state/theta"]),
+                rrb.TimeSeriesView(origin="/plots/controls/applied", name="controls [rad]"),
+            ),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=False,
+    )
+
+
+def _static_scene(rec: rr.RecordingStream, scene: dict) -> None:
+    rec.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    lf, wf, hf = scene.get("fuselage", (4.0, 1.6, 1.7))
+    rec.log("/world/helicopter/cabin", rr.Ellipsoids3D(half_sizes=[[lf / 2, wf / 2, hf / 2]], colors=[[217, 64, 38]],
+                                                        fill_mode="solid"), static=True)
+    hub = np.asarray(scene.get("hub_flu", (0.0, 0.0, 1.5)))
+    tail = np.asarray(scene.get("tail_flu", (-6.0, 0.3, 1.7)))
+    r = scene.get("rotor_radius", 5.0)
+    rt = scene.get("tail_radius", 1.0)
+    rec.log("/world/helicopter/rotor", rr.Cylinders3D(lengths=[0.05], radii=[r], centers=[hub],
+                                                      colors=[[40, 40, 40, 90]], fill_mode="solid"), static=True)
+    rec.log("/world/helicopter/tail_rotor", rr.Cylinders3D(lengths=[0.03], radii=[rt], centers=[tail],
+                                                           rotation_axis_angles=[rr.RotationAxisAngle(axis=[1, 0, 0], degrees=90)],
+                                                           colors=[[40, 40, 40, 90]], fill_mode="solid"), static=True)
+    rec.log("/world/helicopter/tail_boom", rr.Capsules3D(lengths=[float(np.linalg.norm(tail - [-0.3 * lf, 0, 0]))],
+                                                         radii=[0.15], translations=[[-0.3 * lf, 0, 0.2 * hf]],
+                                                         rotation_axis_angles=[rr.RotationAxisAngle(axis=[0, 1, 0], degrees=-90)],
+                                                         colors=[[217, 64, 38]]), static=True)
+    kind = scene.get("load_kind", "none")
+    size = scene.get("load_size", (2.4, 1.8, 1.8))
+    if kind == "box":
+        rec.log("/world/load/body", rr.Boxes3D(half_sizes=[[s / 2 for s in size]], colors=[[64, 102, 191]],
+                                               fill_mode="solid"), static=True)
+    elif kind == "point":
+        rec.log("/world/load/body", rr.Ellipsoids3D(half_sizes=[[size[0] / 4] * 3], colors=[[64, 102, 191]],
+                                                    fill_mode="solid"), static=True)
+
+
+def _send_block(rec: rr.RecordingStream, rows: dict[str, np.ndarray], has_load: bool) -> None:
+    t = rows["t"]
+    idx = [rr.TimeColumn(TIMELINE, duration=t)]
+    pos = ned_to_world(np.stack([rows["x"], rows["y"], rows["z"]], axis=1))
+    quat = wxyz_to_xyzw(rows["qpos"][:, 3:7])
+    rec.send_columns("/world/helicopter", indexes=idx, columns=rr.Transform3D.columns(translation=pos, quaternion=quat))
+    hook = ned_to_world(np.stack([rows["hook_x"], rows["hook_y"], rows["hook_z"]], axis=1))
+    rec.send_columns("/world/hook", indexes=idx, columns=rr.Points3D.columns(positions=hook).partition([1] * len(t)))
+    if has_load:
+        lpos = ned_to_world(np.stack([rows["load_x"], rows["load_y"], rows["load_z"]], axis=1))
+        lq = wxyz_to_xyzw(rows["load_quat"])
+        rec.send_columns("/world/load", indexes=idx, columns=rr.Transform3D.columns(translation=lpos, quaternion=lq))
+        pts = ned_to_world(rows["sling_points"].reshape(len(t), -1, 3))
+        rec.send_columns("/world/sling", indexes=idx,
+                         columns=rr.LineStrips3D.columns(strips=[[p] for p in pts], colors=[[242, 204, 51]] * len(t),
+                                                         radii=[0.04] * len(t)))
+    for topic, fields in TOPICS.items():
+        if topic == "/load/state" and not has_load:
+            continue
+        for name in fields:
+            if name == "t" or name in VECTORS:
+                continue
+            rec.send_columns(_plot_path(topic, name), indexes=idx, columns=rr.Scalars.columns(scalars=rows[name]))
+
+
+def _series_names(rec: rr.RecordingStream) -> None:
+    for topic, fields in TOPICS.items():
+        for name in fields:
+            if name == "t" or name in VECTORS:
+                continue
+            unit = COLUMNS[name][0]
+            rec.log(_plot_path(topic, name), rr.SeriesLines(names=[f"{name} [{unit}]"]), static=True)
+
+
+class RerunSink:
+    """Streams record rows to Rerun in blocks of ``block`` rows with ``send_columns``.
+
+    Args:
+        path: write an .rrd file (new; never overwritten).
+        spawn: also start a Rerun viewer and stream to it.
+        connect: URL of a running viewer (e.g. ``rerun+http://127.0.0.1:9876/proxy``) to stream to.
+        scene: geometry for the static 3D scene (see :func:`scene_info`).
+        meta: run metadata; the scenario name becomes the recording name.
+    """
+
+    def __init__(self, path: Path | None = None, *, spawn: bool = False, connect: str | None = None,
+                 scene: dict | None = None, meta: dict | None = None, block: int = 250):
+        self.rec = rr.RecordingStream(APP_ID)
+        sinks = []
+        if path is not None:
+            path = Path(path)
+            if path.exists():
+                raise FileExistsError(f"{path} exists: a run never overwrites a file")
+            sinks.append(rr.FileSink(str(path)))
+        if connect:
+            sinks.append(rr.GrpcSink(connect))
+        if spawn:
+            rr.spawn(connect=False)
+            sinks.append(rr.GrpcSink())
+        if sinks:
+            self.rec.set_sinks(*sinks)
+        self.path = path
+        self._scene = scene or {}
+        self._has_load = self._scene.get("load_kind", "none") != "none"
+        if meta and "scenario" in meta:
+            self.rec.send_recording_name(str(meta["scenario"]))
+        self.rec.send_blueprint(blueprint())
+        _static_scene(self.rec, self._scene)
+        _series_names(self.rec)
+        self._block = block
+        self._rows: list[dict] = []
+        self._closed = False
+
+    def write(self, row: dict) -> None:
+        self._rows.append(row)
+        if len(self._rows) >= self._block:
+            self._flush()
+
+    def _flush(self) -> None:
+        if not self._rows:
+            return
+        cols = {k: np.array([r[k] for r in self._rows], dtype=float) for k in self._rows[0]}
+        _send_block(self.rec, cols, self._has_load)
+        self._rows = []
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._flush()
+            self.rec.flush()
+            self.rec.disconnect()
+
+
+def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None = None, meta: dict | None = None) -> Path:
+    """Write a whole trajectory (``Record.arrays()`` layout) to a new .rrd file."""
+    sink = RerunSink(path, scene=scene, meta=meta, block=10**9)
+    n = len(arrays["t"])
+    has_load = bool(n) and math.isfinite(float(arrays["load_x"][0])) if "load_x" in arrays else False
+    if scene is None:
+        sink._has_load = has_load
+    if n:
+        _send_block(sink.rec, arrays, sink._has_load)
+    sink.close()
+    return Path(path)
+
+
+def spawn_viewer(path: Path) -> None:
+    """Open an .rrd in the Rerun viewer (the ``rerun`` program shipped with rerun-sdk)."""
+    import subprocess
+    import sys
+
+    subprocess.Popen([sys.executable, "-m", "rerun", str(path)])

@@ -1,0 +1,230 @@
+"""Offscreen MP4 rendering of a run or a log (H.264, yuv420p, 30 fps), with a text overlay.
+
+MuJoCo picks its OpenGL backend from ``MUJOCO_GL`` when ``mujoco`` is first imported: the command
+line sets it (``osmesa`` by default, ``egl`` when asked) before importing anything that imports
+mujoco; :func:`check_gl` says what to do if that came too late.
+
+The renderer replays recorded ``qpos`` (no re-simulation): frames fall on exact multiples of
+1/fps, each interpolated between the two recorded rows around it with ``mj_differentiatePos`` and
+``mj_integratePos`` (exact for free, ball and slide joints).  The camera is a free camera aimed at the
+midpoint of helicopter and load, far enough to keep both in view; presets ``chase`` (behind, above),
+``side`` (from the left) and ``ground`` (a fixed observer on the ground).  The overlay (Pillow) shows
+time, airspeed, cable angles and tension.
+"""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+CAMERAS = ("chase", "side", "ground")
+MAX_SIZE = (1920, 1080)
+FPS = 30
+
+
+class VideoError(ValueError):
+    """Bad video settings (the message names the option)."""
+
+
+def check_gl() -> None:
+    import sys
+
+    if "mujoco" in sys.modules and not os.environ.get("MUJOCO_GL"):
+        raise VideoError("MUJOCO_GL was not set before mujoco was imported; set MUJOCO_GL=osmesa (or egl) "
+                         "in the environment to render offscreen")
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"1280x720"`` -> (1280, 720); even sizes up to 1920 x 1080 (H.264 yuv420p needs even sizes)."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise VideoError(f"--size {text!r}: expected WIDTHxHEIGHT, e.g. 1280x720") from None
+    if not (16 <= w <= MAX_SIZE[0] and 16 <= h <= MAX_SIZE[1]) or w % 2 or h % 2:
+        raise VideoError(f"--size {text!r}: width and height must be even, 16..{MAX_SIZE[0]} x 16..{MAX_SIZE[1]}")
+    return w, h
+
+
+def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target):
+    cam = mujoco.MjvCamera()
+    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+    mid = 0.5 * (heli_w + load_w) if load_w is not None else heli_w
+    span = float(np.linalg.norm(heli_w - load_w)) if load_w is not None else 0.0
+    dist = max(20.0, 1.3 * span + 10.0)
+    if preset == "chase":
+        cam.lookat[:] = mid
+        cam.distance = dist
+        cam.azimuth = math.degrees(heading) + 180.0 + 30.0
+        cam.elevation = -12.0
+    elif preset == "side":
+        cam.lookat[:] = mid
+        cam.distance = dist
+        cam.azimuth = math.degrees(heading) + 90.0
+        cam.elevation = -3.0
+    else:  # ground observer: fixed spot on the ground, 60 m from the start, looking at the midpoint
+        eye = np.array([first_target[0] - 45.0, first_target[1] - 45.0, 1.8])
+        d = mid - eye
+        cam.lookat[:] = mid
+        cam.distance = float(np.linalg.norm(d))
+        cam.azimuth = math.degrees(math.atan2(d[1], d[0]))
+        cam.elevation = math.degrees(math.asin(d[2] / cam.distance))
+    return cam
+
+
+def _overlay(img: np.ndarray, row: dict) -> np.ndarray:
+    from PIL import Image, ImageDraw, ImageFont
+
+    from ..units import kt
+
+    h = img.shape[0]
+    pil = Image.fromarray(img)
+    draw = ImageDraw.Draw(pil)
+    size = max(12, h // 32)
+    try:
+        font = ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1
+        font = ImageFont.load_default()
+    lines = [f"t = {row['t']:6.2f} s", f"airspeed {kt(row['airspeed']):5.1f} kt"]
+    if math.isfinite(row["cable_angle_long"]):
+        lines += [f"cable angle long {math.degrees(row['cable_angle_long']):+6.2f} deg",
+                  f"cable angle lat  {math.degrees(row['cable_angle_lat']):+6.2f} deg",
+                  f"tension {row['tension'] / 1000.0:6.2f} kN"]
+    pad = size // 2
+    box_h = (size + 4) * len(lines) + pad
+    draw.rectangle([0, 0, int(size * 16), box_h], fill=(0, 0, 0))
+    for i, line in enumerate(lines):
+        draw.text((pad, pad // 2 + i * (size + 4)), line, fill=(255, 255, 255), font=font)
+    return np.asarray(pil)
+
+
+class VideoWriter:
+    """Renders rows of a run into an MP4 as they come (the ``run --mp4`` sink) or from a whole log.
+
+    Args:
+        model: the run's MjModel (rebuilt from the configuration when rendering a log).
+        path: new .mp4 file.
+        size: (width, height), even, up to 1920 x 1080.
+        camera: ``chase``, ``side`` or ``ground``.
+    """
+
+    def __init__(self, model, path: Path, *, size=(1280, 720), camera: str = "chase", fps: int = FPS,
+                 progress: bool = False, total_time: float | None = None):
+        check_gl()
+        import imageio_ffmpeg
+        import mujoco
+
+        if camera not in CAMERAS:
+            raise VideoError(f"--camera {camera!r}: allowed {', '.join(CAMERAS)}")
+        w, h = size
+        if w > model.vis.global_.offwidth or h > model.vis.global_.offheight:
+            raise VideoError(f"--size {w}x{h}: above the model's offscreen buffer "
+                             f"{model.vis.global_.offwidth}x{model.vis.global_.offheight}")
+        import copy
+
+        self.mujoco = mujoco
+        # a copy, drawn with a thicker rope (a 16 mm rope is under a pixel wide at 30 m); the simulation's
+        # own model is not touched
+        model = copy.copy(model)
+        model.tendon_width[:] = np.maximum(model.tendon_width, 0.1)
+        for g in range(model.ngeom):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+            if name.startswith("sling_"):
+                model.geom_size[g, 0] = max(model.geom_size[g, 0], 0.06)
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.path = Path(path)
+        if self.path.exists():
+            raise FileExistsError(f"{self.path} exists: rendering never overwrites a file")
+        self.renderer = mujoco.Renderer(model, height=h, width=w)
+        self.camera = camera
+        self.fps = fps
+        self.frames = 0
+        self._next = 0.0
+        self._prev = None
+        self._target0 = None
+        self._gen = imageio_ffmpeg.write_frames(str(self.path), (w, h), fps=fps, codec="libx264",
+                                                pix_fmt_out="yuv420p", quality=7, macro_block_size=2)
+        self._gen.send(None)
+        self._hid = model.body("helicopter").id
+        self._lid = model.body("load").id if _has_body(model, "load") else -1
+        self._bar = None
+        if progress and total_time:
+            try:
+                from tqdm import tqdm
+
+                self._bar = tqdm(total=int(total_time * fps) + 1, unit="frame", desc="render", leave=False)
+            except ImportError:
+                pass
+        self._closed = False
+
+    def write(self, row: dict) -> None:
+        """Add every frame whose time falls between the previous row and this one."""
+        prev = self._prev
+        self._prev = row
+        if prev is None:
+            if row["t"] >= self._next - 1e-9:
+                self._frame(row, row["qpos"])
+            return
+        t0, t1 = prev["t"], row["t"]
+        while self._next <= t1 + 1e-9:
+            a = 0.0 if t1 <= t0 else (self._next - t0) / (t1 - t0)
+            self._frame(row if a > 0.5 else prev, self._interp(prev["qpos"], row["qpos"], min(max(a, 0.0), 1.0)))
+
+    def _interp(self, q0, q1, a):
+        mj = self.mujoco
+        v = np.zeros(self.model.nv)
+        mj.mj_differentiatePos(self.model, v, 1.0, np.asarray(q0, float), np.asarray(q1, float))
+        q = np.array(q0, dtype=float)
+        mj.mj_integratePos(self.model, q, v, a)
+        return q
+
+    def _frame(self, row, qpos) -> None:
+        mj = self.mujoco
+        d = self.data
+        d.qpos[:] = qpos
+        mj.mj_kinematics(self.model, d)
+        heli = d.xpos[self._hid].copy()
+        load = d.xpos[self._lid].copy() if self._lid >= 0 else None
+        if self._target0 is None:
+            self._target0 = heli.copy()
+        xm = d.xmat[self._hid]
+        heading = math.atan2(xm[3], xm[0])
+        self.renderer.update_scene(d, camera=_camera(mj, self.camera, heli, load, heading, self._target0))
+        img = _overlay(self.renderer.render(), row)
+        self._gen.send(np.ascontiguousarray(img))
+        self.frames += 1
+        self._next = self.frames / self.fps
+        if self._bar is not None:
+            self._bar.update(1)
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._gen.close()
+            self.renderer.close()
+            if self._bar is not None:
+                self._bar.close()
+
+
+def _has_body(model, name: str) -> bool:
+    try:
+        model.body(name)
+        return True
+    except KeyError:
+        return False
+
+
+def render_arrays(model, arrays: dict, path: Path, **kwargs) -> int:
+    """Render a whole recorded trajectory (``Record.arrays()`` layout); returns the number of frames."""
+    names = [k for k in arrays if k != "qpos" and np.ndim(arrays[k]) == 1]
+    vw = VideoWriter(model, path, total_time=float(arrays["t"][-1]) if len(arrays["t"]) else 0.0, **kwargs)
+    try:
+        for i in range(len(arrays["t"])):
+            row = {k: float(arrays[k][i]) for k in names}
+            row["qpos"] = arrays["qpos"][i]
+            vw.write(row)
+    finally:
+        vw.close()
+    return vw.frames

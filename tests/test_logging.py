@@ -1,0 +1,187 @@
+"""Logs: MCAP (schemas, Foxglove types, metadata, exact round trip, crash safety), Rerun (.rrd verifies and
+loads with the expected entities), MP4 (decodes, frame count and size, shows the helicopter)."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+
+from slung_mj.io.mcap_log import read_mcap, read_record
+from slung_mj.record import TOPICS, load_npz
+from slung_mj.runner import Outputs, run_scenario
+from slung_mj.scenario import get
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("runs")
+    res = run_scenario(get("hover"), duration=6.0, out=out, progress=False,
+                       assignments=["sling.kind=chain", "load.kind=box", "sling.axial_stiffness=1e6"])
+    assert res.status == "ok"
+    return res
+
+
+def test_mcap_messages_validate_against_their_schemas(short_run):
+    path = short_run.folder / "trajectory.mcap"
+    decoder = DecoderFactory()
+    seen = {}
+    with open(path, "rb") as fh:
+        reader = make_reader(fh)
+        summary = reader.get_summary()
+        assert all(ci.compression == "zstd" for ci in summary.chunk_indexes)
+        for schema, channel, message in reader.iter_messages():
+            seen[channel.topic] = schema.name
+            if channel.message_encoding == "json":
+                assert schema.encoding == "jsonschema"
+                jsonschema.validate(json.loads(message.data), json.loads(schema.data))
+            else:
+                assert schema.encoding == "protobuf"
+                decode = decoder.decoder_for(channel.message_encoding, schema)
+                msg = decode(message.data)
+                assert msg.SerializeToString() == message.data
+    assert seen["/tf"] == "foxglove.FrameTransform"
+    assert seen["/scene"] == "foxglove.SceneUpdate"
+    assert set(TOPICS) <= set(seen)
+
+
+def test_mcap_metadata_and_time(short_run):
+    path = short_run.folder / "trajectory.mcap"
+    arrays, meta = read_record(path)
+    assert meta["config"]["sling"]["kind"] == "chain" and meta["seed"] == 0
+    assert "mujoco" in meta["versions"] and "slung-mj" in meta["versions"]
+    with open(path, "rb") as fh:
+        times = [m.log_time for _, _, m in make_reader(fh).iter_messages(topics=["/helicopter/state"])]
+    assert times[0] == 0 and np.allclose(np.diff(times), 1e9 / 50)  # sim time in ns, 50 Hz
+
+
+def test_mcap_round_trip_is_exact(short_run):
+    arrays, _ = read_record(short_run.folder / "trajectory.mcap")
+    mem = short_run.arrays
+    for k, v in mem.items():
+        assert np.array_equal(arrays[k], v, equal_nan=True), k
+    npz, _ = load_npz(short_run.folder / "trajectory.npz")
+    for k, v in mem.items():
+        assert np.array_equal(npz[k], v, equal_nan=True), k
+
+
+def _start_long_run(tmp_path):
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    return subprocess.Popen([sys.executable, "-m", "slung_mj.cli", "run", "--duration", "600", "--out", str(tmp_path),
+                             "--no-rrd", "--log-rate", "250"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+
+def _wait_for_data(tmp_path, min_bytes=600_000, timeout=120):
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        files = list(tmp_path.glob("*/trajectory.mcap"))
+        if files and files[0].stat().st_size > min_bytes:
+            return files[0]
+        time.sleep(0.2)
+    raise AssertionError("the run did not write its MCAP in time")
+
+
+def test_mcap_survives_a_killed_process(tmp_path):
+    proc = _start_long_run(tmp_path)
+    path = _wait_for_data(tmp_path)
+    proc.kill()  # SIGKILL: no chance to finish the file
+    proc.wait(timeout=30)
+    topics = read_mcap(path)
+    n = len(topics["/helicopter/state"]["t"])
+    assert n > 100
+    t = topics["/helicopter/state"]["t"]
+    assert np.allclose(np.diff(t), 1.0 / 250)  # complete, in order, nothing corrupted
+    assert (tmp_path / path.parent.name / "trajectory.csv").stat().st_size > 0
+
+
+def test_interrupted_run_finishes_its_files(tmp_path):
+    proc = _start_long_run(tmp_path)
+    path = _wait_for_data(tmp_path)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    with open(path, "rb") as fh:
+        summary = make_reader(fh).get_summary()  # a proper footer and summary were written
+    assert summary is not None and summary.statistics.message_count > 0
+    s = json.loads((path.parent / "summary.json").read_text())
+    assert s["status"] == "interrupted"
+
+
+def test_rrd_verifies_and_loads_with_expected_entities(short_run):
+    path = short_run.folder / "trajectory.rrd"
+    rerun = Path(sys.executable).with_name("rerun")
+    res = subprocess.run([str(rerun), "rrd", "verify", str(path)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    from rerun.chunk import RrdReader
+
+    entities = set(RrdReader(path).store().schema().entity_paths())
+    for e in ("/world/helicopter", "/world/load", "/world/sling", "/plots/sling/state/tension",
+              "/plots/helicopter/state/phi", "/plots/controls/applied/theta_1c"):
+        assert e in entities, (e, sorted(entities)[:20])
+
+
+def test_replay_converts_mcap_to_rrd(short_run, tmp_path):
+    out = tmp_path / "from_mcap.rrd"
+    res = subprocess.run([sys.executable, "-m", "slung_mj.cli", "replay", str(short_run.folder / "trajectory.mcap"),
+                          "--save", str(out)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    from rerun.chunk import RrdReader
+
+    assert "/world/sling" in set(RrdReader(out).store().schema().entity_paths())
+
+
+def _decode(path):
+    import imageio_ffmpeg
+
+    gen = imageio_ffmpeg.read_frames(str(path))
+    meta = next(gen)
+    w, h = meta["size"]
+    frames = [np.frombuffer(f, np.uint8).reshape(h, w, 3) for f in gen]
+    return meta, frames
+
+
+def test_render_from_log_and_frame_shows_the_helicopter(short_run, tmp_path):
+    out = tmp_path / "v.mp4"
+    res = subprocess.run([sys.executable, "-m", "slung_mj.cli", "render", str(short_run.folder), "-o", str(out),
+                          "--size", "320x240", "--camera", "side"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    meta, frames = _decode(out)
+    assert meta["size"] == (320, 240) and abs(meta["fps"] - 30) < 1e-6 and meta["codec"] == "h264"
+    assert "yuv420p" in meta["pix_fmt"]
+    assert len(frames) == int(6.0 * 30) + 1
+    frame = frames[30].astype(float)
+    assert frame.std() > 10  # not blank
+    # the same camera, time and overlay with the helicopter, sling and load made invisible: the empty scene
+    from slung_mj.build import build_model
+    from slung_mj.config import from_dict
+    from slung_mj.io.video import render_arrays
+
+    arrays, meta_run = read_record(short_run.folder / "trajectory.mcap")
+    model = build_model(from_dict(meta_run["config"]), position_world=(0.0, 0.0, meta_run["altitude"]))
+    ground = model.geom("ground").id
+    for g in range(model.ngeom):
+        if g != ground:
+            model.geom_rgba[g, 3] = 0.0
+    model.tendon_rgba[:, 3] = 0.0
+    model.mat_rgba[:, 3] = np.where(np.arange(model.nmat) == model.geom_matid[ground], model.mat_rgba[:, 3], 0.0)
+    empty = {k: v[:80].copy() for k, v in arrays.items()}
+    render_arrays(model, empty, tmp_path / "empty.mp4", size=(320, 240), camera="side")
+    _, eframes = _decode(tmp_path / "empty.mp4")
+    diff = np.abs(frame - eframes[30].astype(float)).mean(axis=2)
+    assert (diff > 30).sum() > 200, (diff > 30).sum()  # a few hundred pixels of helicopter and load
+
+
+def test_run_mp4_renders_while_running(tmp_path):
+    res = run_scenario(get("hover"), duration=1.0, out=tmp_path, progress=False,
+                       outputs=Outputs(mp4=True, mp4_size=(160, 120)))
+    meta, frames = _decode(res.folder / "video.mp4")
+    assert len(frames) == 31 and meta["size"] == (160, 120)
