@@ -177,6 +177,7 @@ class Airframe:
     fuselage: Fuselage = _f(doc="fuselage aerodynamics")
     controls: ControlLimits = _f(doc="control travel")
     geometry: Geometry = _f(doc="visual/collision dimensions")
+    installed_power: float = _f("power", gt=0, default=1e9, doc="power available to the rotors (trim limit)")
 
 
 # ----------------------------------------------------------------------------- sling, load, scene

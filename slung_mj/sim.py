@@ -238,15 +238,19 @@ class Simulator:
     def controls(self, value) -> None:
         self.set_controls(value)
 
-    def set_controls(self, value, *, clip: bool = True) -> PilotControls:
+    def set_controls(self, value, *, clip: bool = True, check: bool = True) -> PilotControls:
         """Set the pilot controls [rad]; a tuple is (theta_0, theta_1s, theta_1c, theta_0t).
 
-        Values outside the airframe's control travel are clipped (a pilot hits
-        the stop) unless ``clip=False``, which raises a ValueError instead.
+        Values outside the airframe's control travel are clipped (a pilot hits the stop) unless
+        ``clip=False``, which raises a ValueError instead.  ``check=False`` takes the values as they are
+        (trim and linearisation probe beyond the travel and report it afterwards).
         """
         vals = value.as_tuple() if isinstance(value, PilotControls) else tuple(float(v) for v in value)
         if len(vals) != 4:
             raise ValueError(f"controls: expected 4 values {CONTROL_NAMES}, got {len(vals)}")
+        if not check:
+            self._controls = PilotControls(*vals)
+            return self._controls
         out = []
         for name, v, lo, hi in zip(CONTROL_NAMES, vals, self.control_min, self.control_max):
             if not math.isfinite(v):

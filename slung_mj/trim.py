@@ -1,83 +1,370 @@
-"""Steady hover: the four controls and the pitch and roll attitude, with the load hanging in equilibrium.
+"""Trim: steady straight flight (0-140 kt, climb/descent, sideslip) and steady coordinated turns,
+for the helicopter alone or with its slung load at equilibrium.
 
-The unknowns are ``(theta_0, theta_1s, theta_1c, theta_0t, phi, theta)``; the
-residuals are the helicopter's six accelerations from the full MuJoCo model
-(``mj_forward`` with the rotor callback), with the load hung statically below
-the hook, so the hook force and its moment about the CG come out of the
-multibody physics.  Solved with :func:`scipy.optimize.root` (MINPACK hybrd).
-Forward-flight and turning trim belong to the stability analysis.
+Unknowns: ``theta_0, theta_1s, theta_1c, theta_0t, phi, theta`` plus the sling/load configuration:
+
+* tendon slings: the load's position (and, for the box, its pitch and roll), with the residual that the
+  load moves with the helicopter: zero acceleration in straight flight, the co-rotating centripetal
+  acceleration in a turn;
+* chain: every link's swing (two angles) and stretch, and the box's swing, with the residual that all
+  the chain's joint accelerations vanish (its coordinates are relative to the helicopter, so in a
+  steady state they stay constant).
+
+Residuals for the helicopter: the rates of change of its body-axes velocities and rates (zero in any
+steady flight: in a turn the body sees constant u v w p q r).  Everything comes from the full MuJoCo
+model with the rotor callback (``mj_forward``); :func:`scipy.optimize.root` (MINPACK hybrd) solves it.
+The load starts from its analytic equilibrium (gravity + drag + centripetal force along the cable).
+
+Heading axes: the velocity is given by airspeed V, climb rate (vertical speed, up positive) and
+sideslip beta (velocity to the right of the nose positive); the flight path is along the heading plus
+the sideslip.  Air-relative: with a steady wind the ground track differs.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 from scipy.optimize import root
 
+from . import frames
+from .build import NAMES
 from .sim import PilotControls, Simulator
+
+G_MAX_SPEED = 140 * 1852 / 3600 * 1.05  # the data cover 0-140 kt
 
 
 class TrimError(RuntimeError):
-    """No trim: the message names the limit hit (control travel or convergence)."""
+    """No trim: the message names the limit hit (control travel, power, or no convergence)."""
 
 
 @dataclass(frozen=True)
-class HoverTrim:
-    controls: PilotControls  # [rad]
-    phi: float  # roll attitude [rad]
-    theta: float  # pitch attitude [rad]
-    psi: float  # heading [rad] (given)
-    thrust: float  # main-rotor thrust [N]
-    power: float  # main-rotor shaft power [W]
+class TrimPoint:
+    """A trimmed flight condition.  SI; angles [rad]; body FRD; Euler 3-2-1."""
+
+    controls: PilotControls
+    phi: float
+    theta: float
+    psi: float
+    airspeed: float  # [m/s]
+    climb_rate: float  # [m/s], up positive
+    sideslip: float  # [rad]
+    turn_rate: float  # [rad/s], psi-dot
+    velocity_body: tuple[float, float, float]
+    rates: tuple[float, float, float]
+    position: tuple[float, float, float]  # NED [m]
+    thrust: float  # main rotor [N]
+    power: float  # main rotor shaft power [W]
     tail_power: float  # [W]
-    residual: float  # max |acceleration| left [m/s^2 or rad/s^2]
+    residual: float  # max |residual|
+    sling: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the sling/load unknowns at trim
+    cable_angle_long: float = float("nan")
+    cable_angle_lat: float = float("nan")
+    tension: float = float("nan")
+
+    @property
+    def total_power(self) -> float:
+        return self.power + self.tail_power
 
     def as_dict(self) -> dict:
         c = self.controls
         return {"theta_0": c.theta_0, "theta_1s": c.theta_1s, "theta_1c": c.theta_1c, "theta_0t": c.theta_0t,
-                "phi": self.phi, "theta": self.theta, "psi": self.psi, "thrust": self.thrust,
-                "power": self.power, "tail_power": self.tail_power, "residual": self.residual}
+                "phi": self.phi, "theta": self.theta, "psi": self.psi, "power": self.power,
+                "tail_power": self.tail_power, "thrust": self.thrust, "airspeed": self.airspeed,
+                "climb_rate": self.climb_rate, "sideslip": self.sideslip, "turn_rate": self.turn_rate,
+                "cable_angle_long": self.cable_angle_long, "cable_angle_lat": self.cable_angle_lat,
+                "tension": self.tension, "residual": self.residual}
 
 
-def hover_residual(sim: Simulator, x, position, psi: float) -> np.ndarray:
-    """Helicopter accelerations [udot vdot wdot (world), pdot qdot rdot (body)] at hover state ``x``."""
-    th0, th1s, th1c, th0t, phi, theta = x
-    sim.set_controls((th0, th1s, th1c, th0t), clip=False)
-    sim.set_state(position=position, euler=(phi, theta, psi))
-    return np.array(sim.data.qacc[0:6])
+#: kept for the hover-only API of the first release
+HoverTrim = TrimPoint
 
 
-def hover_trim(sim: Simulator, *, position=(0.0, 0.0, -30.0), psi: float = 0.0, tol: float = 1e-9) -> HoverTrim:
-    """Find steady hover for ``sim`` (free mount) and leave the simulator in it.
+def steady_kinematics(phi: float, theta: float, psi: float, airspeed: float, climb_rate: float, sideslip: float,
+                      turn_rate: float):
+    """Body-axes velocity and rates of a steady (turning) flight condition.
+
+    Returns ``(v_body (3,), rates (3,), v_earth (3,))``; rates from the 3-2-1 kinematics with
+    ``phidot = thetadot = 0``, ``psidot = turn_rate``.
+    """
+    if abs(climb_rate) > airspeed + 1e-12:
+        raise TrimError(f"climb rate {climb_rate:g} m/s exceeds the airspeed {airspeed:g} m/s")
+    vh = math.sqrt(max(airspeed**2 - climb_rate**2, 0.0))
+    track = psi + sideslip
+    v_e = np.array([vh * math.cos(track), vh * math.sin(track), -climb_rate])
+    r_fe = frames.euler_to_dcm(phi, theta, psi)
+    v_b = r_fe.T @ v_e
+    rates = np.array([-turn_rate * math.sin(theta), turn_rate * math.sin(phi) * math.cos(theta),
+                      turn_rate * math.cos(phi) * math.cos(theta)])
+    return v_b, rates, v_e
+
+
+def _body_derivatives(sim: Simulator, v_b, rates) -> np.ndarray:
+    """[udot vdot wdot pdot qdot rdot] of the helicopter, body FRD, from the current mj_forward."""
+    d = sim.data
+    r_fe = frames.mj_quat_to_dcm(d.qpos[3:7])
+    a_b = r_fe.T @ frames.world_to_ned(d.qacc[0:3])
+    vdot = a_b - np.cross(rates, v_b)
+    return np.concatenate([vdot, frames.flu_to_frd(d.qacc[3:6])])
+
+
+class _SlingTrim:
+    """The sling/load part of the trim: unknowns, how they set the MuJoCo state, and their residuals."""
+
+    def __init__(self, sim: Simulator):
+        self.sim = sim
+        m = sim.model
+        cfg = sim.config
+        self.kind = sim.sling_kind if sim.has_load else "none"
+        self.load_kind = cfg.load.kind
+        self.n = cfg.sling.segments
+        if self.kind in ("rigid", "elastic"):
+            self.qadr = m.jnt_qposadr[m.body_jntadr[sim.load_bid]]
+            self.vadr = m.body_dofadr[sim.load_bid]
+            self.size = 3 + (2 if self.load_kind == "box" else 0)
+        elif self.kind == "chain":
+            self.bend = [(m.joint(f"sling_{i}_bend").qposadr[0], m.joint(f"sling_{i}_bend").dofadr[0])
+                         for i in range(self.n)]
+            self.stretch = [(m.joint(f"sling_{i}_stretch").qposadr[0], m.joint(f"sling_{i}_stretch").dofadr[0])
+                            for i in range(self.n)]
+            js = m.joint("load_swing")
+            self.swing = (js.qposadr[0], js.dofadr[0])
+            self.size = 3 * self.n + (2 if self.load_kind == "box" else 0)
+            self.chain_dofs = np.arange(m.body_dofadr[m.body(NAMES.segment.format(i=0)).id], m.nv)
+        else:
+            self.size = 0
+
+    # -- the analytic guess: cable along gravity + drag + centripetal force
+    def guess(self, v_e, turn_rate, psi: float = 0.0) -> np.ndarray:
+        if self.size == 0:
+            return np.zeros(0)
+        cfg = self.sim.config
+        ld, sl = cfg.load, cfg.sling
+        g = cfg.environment.gravity
+        rho = cfg.environment.air_density
+        v_air = v_e - np.asarray(cfg.wind.velocity)
+        drag = -0.5 * rho * ld.drag_area * ld.cd0 * np.linalg.norm(v_air) * v_air
+        cent = -ld.mass * np.cross([0.0, 0.0, turn_rate], v_e)  # -m a, a = Omega x v (NED, z down)
+        f = np.array([0.0, 0.0, ld.mass * g]) + drag + cent  # what the cable must hold, NED
+        tension = float(np.linalg.norm(f))
+        direction = f / tension  # from the hook towards the load, NED
+        # rigid: start just inside the soft length limit, where its force (and the solver's gradient) exists
+        length = sl.length + (tension / sl.stiffness if self.kind in ("elastic", "chain") else 1e-5 * sl.length)
+        self._dir_e = direction
+        # the box hangs with its CG on the cable line: its "down" axis along the cable (pitch, roll)
+        cp, sp = math.cos(psi), math.sin(psi)
+        dx, dy, dz = cp * direction[0] + sp * direction[1], -sp * direction[0] + cp * direction[1], direction[2]
+        box = [math.atan2(dx, dz), -math.asin(max(-1.0, min(1.0, dy)))]
+        if self.kind in ("rigid", "elastic"):
+            out = list(direction * length)
+            if self.load_kind == "box":
+                out += box
+            return np.array(out)
+        out = []
+        ls = sl.length / self.n
+        k_s = self.n * sl.axial_stiffness / sl.length
+        for i in range(self.n):
+            t_i = tension + (self.n - i) * sl.mass_per_length * ls * g
+            out += [0.0, 0.0, t_i / k_s]
+        if self.load_kind == "box":
+            out += [0.0, 0.0]
+        return np.array(out)
+
+    def apply(self, x, v_e_cg, turn_rate, r_fe) -> None:
+        """Write the sling/load configuration ``x`` into the MuJoCo state (after the helicopter's)."""
+        if self.size == 0:
+            return
+        sim, d, m = self.sim, self.sim.data, self.sim.model
+        mujoco.mj_kinematics(m, d)
+        omega_e = np.array([0.0, 0.0, turn_rate])
+        cg_w = d.xpos[sim.hid].copy()
+        if self.kind in ("rigid", "elastic"):
+            hook_w = d.site_xpos[sim.hook_sid].copy()
+            rel_w = frames.ned_to_world(x[0:3])
+            attach_w = hook_w + rel_w
+            if self.load_kind == "box":
+                # box: CG below the attachment along the box's own z; swing angles (pitch, roll) in heading axes
+                psi = frames.dcm_to_euler(r_fe)[2]
+                r_box = frames.euler_to_dcm(x[4], x[3], psi)
+                quat = frames.dcm_to_mj_quat(r_box)
+                half = sim.config.load.size[2] / 2
+                cg_l = attach_w - frames.ned_to_world(r_box @ np.array([0.0, 0.0, -half]))
+                d.qpos[self.qadr:self.qadr + 3] = cg_l
+                d.qpos[self.qadr + 3:self.qadr + 7] = quat
+                v = v_e_cg + np.cross(omega_e, frames.world_to_ned(cg_l - cg_w))
+                d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v)
+                d.qvel[self.vadr + 3:self.vadr + 6] = frames.frd_to_flu(r_box.T @ omega_e)
+            else:
+                d.qpos[self.qadr:self.qadr + 3] = attach_w - m.body_pos[sim.load_bid]
+                v = v_e_cg + np.cross(omega_e, frames.world_to_ned(attach_w - cg_w))
+                d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v)
+            return
+        # chain: link 0 starts along the analytic cable direction; each link then swings by (a_i, b_i)
+        dir_body_flu = frames.frd_to_flu(r_fe.T @ self._dir_e)
+        base = _quat_from_to(np.array([0.0, 0.0, -1.0]), dir_body_flu)
+        for i in range(self.n):
+            qa, _ = self.bend[i]
+            rot = _quat_rotvec(np.array([x[3 * i], x[3 * i + 1], 0.0]))
+            d.qpos[qa:qa + 4] = _quat_mul(base, rot) if i == 0 else rot
+            d.qpos[self.stretch[i][0]] = x[3 * i + 2]
+        qs, _ = self.swing
+        if self.load_kind == "box":
+            # the box hangs along the last link: swing relative to it
+            d.qpos[qs:qs + 4] = _quat_rotvec(np.array([x[-2], x[-1], 0.0]))
+        else:
+            d.qpos[qs:qs + 4] = (1.0, 0.0, 0.0, 0.0)
+        d.qvel[self.chain_dofs] = 0.0
+
+    def residual(self, v_e_cg, turn_rate) -> np.ndarray:
+        if self.size == 0:
+            return np.zeros(0)
+        sim, d = self.sim, self.sim.data
+        if self.kind in ("rigid", "elastic"):
+            omega_e = np.array([0.0, 0.0, turn_rate])
+            v_l = frames.world_to_ned(d.qvel[self.vadr:self.vadr + 3])
+            a_req = np.cross(omega_e, v_l)
+            a = frames.world_to_ned(d.qacc[self.vadr:self.vadr + 3]) - a_req
+            if self.load_kind == "box":
+                return np.concatenate([a, d.qacc[self.vadr + 3:self.vadr + 5]])
+            return a
+        out = []
+        for i in range(self.n):
+            _, va = self.bend[i]
+            out += [d.qacc[va], d.qacc[va + 1], d.qacc[self.stretch[i][1]]]
+        if self.load_kind == "box":
+            out += [d.qacc[self.swing[1]], d.qacc[self.swing[1] + 1]]
+        return np.array(out)
+
+
+def _quat_mul(a, b):
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+
+def _quat_rotvec(v):
+    a = float(np.linalg.norm(v))
+    if a < 1e-12:
+        return np.array([1.0, 0.5 * v[0], 0.5 * v[1], 0.5 * v[2]]) / math.sqrt(1 + 0.25 * a * a)
+    s = math.sin(a / 2) / a
+    return np.array([math.cos(a / 2), v[0] * s, v[1] * s, v[2] * s])
+
+
+def _quat_from_to(a, b):
+    """Unit quaternion rotating unit vector a onto b."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    c = np.cross(a, b)
+    w = 1.0 + float(np.dot(a, b))
+    if w < 1e-9:
+        return np.array([0.0, 1.0, 0.0, 0.0])
+    q = np.array([w, *c])
+    return q / np.linalg.norm(q)
+
+
+def set_steady_state(sim: Simulator, controls, phi, theta, *, psi, airspeed, climb_rate, sideslip, turn_rate,
+                     position, sling_x) -> tuple[np.ndarray, np.ndarray]:
+    """Put ``sim`` in the steady condition (helicopter, then sling/load) and run mj_forward; returns (v_b, rates)."""
+    v_b, rates, v_e = steady_kinematics(phi, theta, psi, airspeed, climb_rate, sideslip, turn_rate)
+    sim.set_controls(controls, check=False)
+    sim.set_state(position=position, euler=(phi, theta, psi), velocity_body=tuple(v_b + 0.0),
+                  rates=tuple(rates), hang_load=False)
+    sling = getattr(sim, "_trim_sling", None)
+    if sling is None:
+        sling = sim._trim_sling = _SlingTrim(sim)
+    r_fe = frames.euler_to_dcm(phi, theta, psi)
+    # the world wind is steady: the ground velocity of the CG is the air velocity plus the wind
+    v_e_ground = v_e + np.asarray(sim.config.wind.velocity)
+    if np.any(np.asarray(sim.config.wind.velocity) != 0.0):
+        sim.set_state(position=position, euler=(phi, theta, psi), velocity_body=tuple(r_fe.T @ v_e_ground),
+                      rates=tuple(rates), hang_load=False)
+    sling.apply(np.asarray(sling_x, float), v_e_ground, turn_rate, r_fe)
+    mujoco.mj_forward(sim.model, sim.data)
+    return r_fe.T @ v_e_ground, rates
+
+
+def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
+         turn_rate: float = 0.0, psi: float = 0.0, position=(0.0, 0.0, -300.0), tol: float = 1e-10) -> TrimPoint:
+    """Trim ``sim`` (free mount) in a steady flight condition and leave it there.
 
     Args:
-        position: CG in earth axes NED [m], high enough that the load clears the ground.
+        airspeed: true airspeed V [m/s] (0 to about 72 m/s = 140 kt).
+        climb_rate: vertical speed [m/s], up positive (|climb_rate| <= V, or any value in hover-climb).
+        sideslip: beta [rad], velocity to the right of the nose positive.
+        turn_rate: psi-dot [rad/s], coordinated turn (positive = to the right).
         psi: heading [rad].
+        position: CG in earth axes NED [m]; high enough that the load clears the ground.
     Raises:
-        TrimError: no solution, or one outside the control travel (the message says which control).
+        TrimError: naming the limit hit: a control at its travel, the installed power
+        (``airframe.installed_power``), or no convergence.
     """
     if sim.mount != "free":
-        raise ValueError("hover_trim needs a free-flying helicopter (mount='free')")
-    x0 = np.array([0.2, 0.0, 0.0, 0.05, 0.0, 0.0])
+        raise ValueError("trim needs a free-flying helicopter (mount='free')")
+    for name, v in (("airspeed", airspeed), ("climb_rate", climb_rate), ("sideslip", sideslip),
+                    ("turn_rate", turn_rate), ("psi", psi)):
+        if not math.isfinite(v):
+            raise ValueError(f"{name} = {v}: must be finite")
+    if airspeed < 0 or airspeed > G_MAX_SPEED:
+        raise ValueError(f"airspeed = {airspeed:g} m/s: allowed 0 to {G_MAX_SPEED:.1f} m/s (140 kt, the data's range)")
+    if abs(sideslip) > math.radians(45):
+        raise ValueError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
+    speed = max(airspeed, abs(climb_rate))
+    sling = sim._trim_sling = _SlingTrim(sim)
+    v_e0 = steady_kinematics(0.0, 0.0, psi, speed, climb_rate, sideslip, turn_rate)[2]
+    xs0 = sling.guess(v_e0 + np.asarray(sim.config.wind.velocity), turn_rate, psi)
+    n_s = len(xs0)
+    g = sim.config.environment.gravity
+    bank = math.atan2(turn_rate * speed, g)
+    x0 = np.concatenate([[0.2, -0.01 * speed / 10, 0.0, 0.05, bank, -0.002 * speed], xs0])
     lo = np.array(sim.control_min)
     hi = np.array(sim.control_max)
 
     def fun(x):
-        # beyond the travel the model still answers (the limit check comes after convergence)
-        return hover_residual(sim, x, position, psi)
+        # probes far outside any physical range (the solver's early steps) are held at +-1.5 rad, so that the
+        # model is never handed a meaningless blade pitch; every real trim lies well inside this box
+        x = np.concatenate([np.clip(x[:6], -1.5, 1.5), x[6:]])
+        v_b, rates = set_steady_state(sim, x[:4], x[4], x[5], psi=psi, airspeed=speed, climb_rate=climb_rate,
+                                      sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=x[6:])
+        r = _body_derivatives(sim, v_b, rates)
+        return np.concatenate([r, sling.residual(None, turn_rate)])
 
-    sol = root(fun, x0, method="hybr", options={"xtol": tol})
+    sol = root(fun, x0, method="hybr", options={"xtol": tol, "maxfev": 400 * (len(x0) + 1)})
     res = fun(sol.x)
     err = float(np.max(np.abs(res)))
     if not np.all(np.isfinite(sol.x)) or err > 1e-5:
-        raise TrimError(f"hover trim did not converge (max residual {err:.2e}): {sol.message}")
+        # a second start from the first answer often finishes the job (hybrd restarts its Jacobian)
+        sol = root(fun, sol.x if np.all(np.isfinite(sol.x)) else x0, method="hybr", options={"xtol": tol})
+        res = fun(sol.x)
+        err = float(np.max(np.abs(res)))
+    if not np.all(np.isfinite(sol.x)) or err > 1e-5:
+        raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}")
     names = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
     for name, v, a, b in zip(names, sol.x[:4], lo, hi):
         if v < a or v > b:
-            raise TrimError(f"hover trim needs {name} = {math.degrees(v):.2f} deg, outside its travel "
-                            f"[{math.degrees(a):.1f}, {math.degrees(b):.1f}] deg: control limit")
-    th0, th1s, th1c, th0t, phi, theta = (float(v) for v in sol.x)
-    hover_residual(sim, sol.x, position, psi)
+            raise TrimError(f"trim at V = {speed:.1f} m/s needs {name} = {math.degrees(v):.2f} deg, outside its "
+                            f"travel [{math.degrees(a):.1f}, {math.degrees(b):.1f}] deg: control limit")
+    if abs(sol.x[4]) > math.radians(75) or abs(sol.x[5]) > math.radians(60):
+        raise TrimError(f"trim at V = {speed:.1f} m/s needs an attitude of phi = {math.degrees(sol.x[4]):.1f}, "
+                        f"theta = {math.degrees(sol.x[5]):.1f} deg: outside the steady-flight envelope")
+    v_b, rates = set_steady_state(sim, sol.x[:4], sol.x[4], sol.x[5], psi=psi, airspeed=speed, climb_rate=climb_rate,
+                                  sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=sol.x[6:])
     r = sim.rotor_state()
-    return HoverTrim(PilotControls(th0, th1s, th1c, th0t), phi, theta, psi, r.thrust, r.power, r.tail_power, err)
+    available = sim.config.airframe.installed_power
+    if r.power + r.tail_power > available:
+        raise TrimError(f"trim at V = {speed:.1f} m/s needs {(r.power + r.tail_power) / 1e3:.0f} kW, more than the "
+                        f"{available / 1e3:.0f} kW installed (airframe.installed_power): power limit")
+    ss = sim.sling_state()
+    c = PilotControls(*(float(v) for v in sol.x[:4]))
+    return TrimPoint(controls=c, phi=float(sol.x[4]), theta=float(sol.x[5]), psi=psi, airspeed=speed,
+                     climb_rate=climb_rate, sideslip=sideslip, turn_rate=turn_rate,
+                     velocity_body=tuple(float(v) for v in v_b), rates=tuple(float(v) for v in rates),
+                     position=tuple(position), thrust=r.thrust, power=r.power, tail_power=r.tail_power,
+                     residual=err, sling=sol.x[6:].copy(), cable_angle_long=ss.cable_angle_long,
+                     cable_angle_lat=ss.cable_angle_lat, tension=ss.tension if n_s else float("nan"))
+
+
+def hover_trim(sim: Simulator, *, position=(0.0, 0.0, -30.0), psi: float = 0.0, tol: float = 1e-10) -> TrimPoint:
+    """Steady hover with the load hanging in equilibrium; leaves the simulator there (see :func:`trim`)."""
+    return trim(sim, airspeed=0.0, psi=psi, position=position, tol=tol)

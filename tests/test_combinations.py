@@ -27,7 +27,7 @@ def test_combination_steps_without_warnings(airframe, sling, load):
     n_hold = int(round(0.5 / sim.timestep))
     for _ in range(20):  # 10 s: a new random setting every 0.5 s, trim +- 15 % of the travel, inside the limits
         c = np.clip(trim + rng.uniform(-0.15, 0.15, 4) * (hi - lo), lo, hi)
-        sim.set_controls(c, clip=False)
+        sim.set_controls(c, check=False)
         sim.step(n_hold)
     warnings = {mujoco.mjtWarning(i).name: int(sim.data.warning[i].number) for i in range(len(sim.data.warning))
                 if sim.data.warning[i].number}

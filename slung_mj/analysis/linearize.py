@@ -76,12 +76,12 @@ def helicopter_linear_model(sim: Simulator, *, position=(0.0, 0.0, -30.0), step:
     for j in range(4):
         du = np.zeros(4)
         du[j] = step
-        sim.set_controls(u0 + du, clip=False)
+        sim.set_controls(u0 + du, check=False)
         fp = _state_derivative(sim, x0, position)
-        sim.set_controls(u0 - du, clip=False)
+        sim.set_controls(u0 - du, check=False)
         fm = _state_derivative(sim, x0, position)
         B[:, j] = (fp - fm) / (2 * step)
-    sim.set_controls(u0, clip=False)
+    sim.set_controls(u0, check=False)
     _state_derivative(sim, x0, position)
     mujoco.mj_forward(sim.model, sim.data)
     return LinearModel(A, B, STATES, CONTROLS)

@@ -37,12 +37,12 @@ def control_sensitivity(sim: Simulator, delta: float = 1e-4) -> np.ndarray:
         for sgn in (1.0, -1.0):
             c = list(base)
             c[j] += sgn * delta
-            sim.set_controls(c, clip=False)
+            sim.set_controls(c, check=False)
             mujoco.mj_forward(m, d)
             a = d.qacc[0:6]
             acc.append(np.array([-a[2], a[3], -a[4], -a[5]]))
         out[:, j] = (acc[0] - acc[1]) / (2 * delta)
-    sim.set_controls(base, clip=False)
+    sim.set_controls(base, check=False)
     mujoco.mj_forward(m, d)
     return out
 
