@@ -330,15 +330,19 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
         r = _body_derivatives(sim, v_b, rates)
         return np.concatenate([r, sling.residual(None, turn_rate)])
 
+    def converged(res):
+        # helicopter: 1e-5 m/s^2 or rad/s^2 (1e-6 g); sling and load DOFs (light chain links amplify round-off): 1e-3
+        return np.all(np.isfinite(res)) and np.max(np.abs(res[:6])) < 1e-5 and (
+            len(res) == 6 or np.max(np.abs(res[6:])) < 1e-3)
+
     sol = root(fun, x0, method="hybr", options={"xtol": tol, "maxfev": 400 * (len(x0) + 1)})
     res = fun(sol.x)
-    err = float(np.max(np.abs(res)))
-    if not np.all(np.isfinite(sol.x)) or err > 1e-5:
+    if not converged(res):
         # a second start from the first answer often finishes the job (hybrd restarts its Jacobian)
         sol = root(fun, sol.x if np.all(np.isfinite(sol.x)) else x0, method="hybr", options={"xtol": tol})
         res = fun(sol.x)
-        err = float(np.max(np.abs(res)))
-    if not np.all(np.isfinite(sol.x)) or err > 1e-5:
+    err = float(np.max(np.abs(res))) if np.all(np.isfinite(res)) else float("inf")
+    if not np.all(np.isfinite(sol.x)) or not converged(res):
         raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}")
     names = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
     for name, v, a, b in zip(names, sol.x[:4], lo, hi):
