@@ -130,7 +130,7 @@ class _SlingTrim:
                             for i in range(self.n)]
             js = m.joint("load_swing")
             self.swing = (js.qposadr[0], js.dofadr[0])
-            self.size = 3 * self.n + (2 if self.load_kind == "box" else 0)
+            self.size = 3 * self.n + (3 if self.load_kind == "box" else 0)
             self.chain_dofs = np.arange(m.body_dofadr[m.body(NAMES.segment.format(i=0)).id], m.nv)
         else:
             self.size = 0
@@ -168,7 +168,7 @@ class _SlingTrim:
             t_i = tension + (self.n - i) * sl.mass_per_length * ls * g
             out += [0.0, 0.0, t_i / k_s]
         if self.load_kind == "box":
-            out += [0.0, 0.0]
+            out += [0.0, 0.0, 0.0]  # swing and twist relative to the last link (the twist balances the swivel)
         return np.array(out)
 
     def apply(self, x, v_e_cg, turn_rate, r_fe) -> None:
@@ -211,7 +211,7 @@ class _SlingTrim:
         qs, _ = self.swing
         if self.load_kind == "box":
             # the box hangs along the last link: swing relative to it
-            d.qpos[qs:qs + 4] = _quat_rotvec(np.array([x[-2], x[-1], 0.0]))
+            d.qpos[qs:qs + 4] = _quat_rotvec(np.array([x[-3], x[-2], x[-1]]))
         else:
             d.qpos[qs:qs + 4] = (1.0, 0.0, 0.0, 0.0)
         d.qvel[self.chain_dofs] = 0.0
@@ -233,7 +233,7 @@ class _SlingTrim:
             _, va = self.bend[i]
             out += [d.qacc[va], d.qacc[va + 1], d.qacc[self.stretch[i][1]]]
         if self.load_kind == "box":
-            out += [d.qacc[self.swing[1]], d.qacc[self.swing[1] + 1]]
+            out += [d.qacc[self.swing[1]], d.qacc[self.swing[1] + 1], d.qacc[self.swing[1] + 2]]
         return np.array(out)
 
 
