@@ -244,6 +244,9 @@ def _add_sling_and_load(spec: mujoco.MjSpec, cfg: Config) -> None:
             # stiff, critically damped limit: an inextensible rope (stretch ~1e-4 L under 1 g)
             ten.solref_limit = [max(2 * spec.option.timestep, 0.004), 1.0]
             ten.solimp_limit = [0.99, 0.999, 0.001, 0.5, 2]
+            # active from 2 mm before the length limit: the equilibrium sits inside the band, so the force is
+            # smooth under the small perturbations of a linearisation (effective length L - 2 mm)
+            ten.margin = 0.002
             spec.add_sensor(name=NAMES.sling_limit_sensor, type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
                             objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=NAMES.sling)
         else:

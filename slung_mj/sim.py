@@ -204,6 +204,7 @@ class Simulator:
         self._kyaw, self._cyaw = ld.yaw_stiffness, ld.yaw_damping
         self.tension = 0.0
         self._n_heli_act = 14
+        self._frozen_aero = None
         _REGISTRY[id(self.data)] = self
         _install_dispatcher()
         mujoco.mj_forward(self.model, self.data)
@@ -263,6 +264,10 @@ class Simulator:
         self._controls = PilotControls(*out)
         return self._controls
 
+    def freeze_aero(self, on: bool) -> None:
+        """Hold the rotor and airframe loads at their present values (body-fixed), or release them."""
+        self._frozen_aero = tuple(float(v) for v in self.data.ctrl[0:14]) if on else None
+
     # ------------------------------------------------------------------ stepping
 
     def step(self, n: int = 1) -> None:
@@ -297,7 +302,9 @@ class Simulator:
         w = -(xm[2] * a0 + xm[5] * a1 + xm[8] * a2)
         p, q, r = o0, -o1, -o2
         ctrl = d.ctrl
-        if self.aero:
+        if self._frozen_aero is not None:
+            ctrl[0:14] = self._frozen_aero
+        elif self.aero:
             th0, th1s, th1c, th0t = self._controls.as_tuple()
             # main rotor: hub velocity = V + omega x r_hub, then to shaft axes
             hx, hy, hz = self._hub

@@ -1,0 +1,153 @@
+"""Eigen-analysis: damping, frequency and a physical name for every mode, from its eigenvector.
+
+Names come from modal participation factors ``p_ki = |w_ik v_ki|`` (left and right eigenvectors, so they
+do not depend on the units of the states), summed over groups of states: longitudinal (u w q theta),
+lateral (v p phi r psi), cable angles (longitudinal, lateral), sling stretch.  Rules:
+
+* sling stretch (or vertical load motion relative to the hook) dominant: ``bounce``;
+* chain bending dominant and well above the pendulum frequency: ``sling mode``;
+* cable angles (or the load's swing, or the chain's bending near the pendulum frequency) dominant:
+  ``longitudinal pendulum`` / ``lateral pendulum``; the box's yaw on its swivel: ``load yaw``;
+* otherwise the helicopter's modes: longitudinal oscillatory ``phugoid``, lateral oscillatory
+  ``dutch roll``; real: ``heave`` (w), ``pitch subsidence`` (q, theta), ``roll subsidence`` (p, phi,
+  fast), ``spiral`` (other real lateral), ``surge`` (u); zero eigenvalues: ``heading`` / ``position``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+LONG = ("u", "w", "q", "theta")
+LAT = ("v", "p", "phi", "r", "psi")
+
+
+@dataclass(frozen=True)
+class Mode:
+    name: str
+    eigenvalue: complex
+    damping: float  # zeta = -Re / |lambda| (1 for a stable real pole, -1 unstable)
+    frequency: float  # |lambda| [rad/s]
+    participation: dict
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
+                "damping": self.damping, "frequency": self.frequency,
+                "period": (2 * math.pi / abs(self.eigenvalue.imag)) if abs(self.eigenvalue.imag) > 1e-9 else None,
+                "time_to_half_or_double": (math.log(2) / abs(self.eigenvalue.real)) if abs(self.eigenvalue.real) > 1e-12 else None,
+                "participation": {k: round(v, 4) for k, v in self.participation.items() if v > 0.01}}
+
+
+def _roles(model) -> list[str]:
+    if model.kind != "full":
+        return list(model.states)
+    return [model.groups.get(i, "other") for i in range(len(model.states))]
+
+
+def _groups(roles, part):
+    g = {"long": 0.0, "lat": 0.0, "load_long": 0.0, "load_lat": 0.0, "bounce": 0.0, "bend": 0.0, "twist": 0.0,
+         "load_yaw": 0.0}
+    top = {}
+    for role, p in zip(roles, part):
+        top[role] = top.get(role, 0.0) + p
+        if role in LONG or role in ("x", "z", "pitch"):
+            g["long"] += p
+        elif role in LAT or role in ("y", "roll", "yaw"):
+            g["lat"] += p
+        elif role in ("theta_c", "theta_c_dot", "load_x", "load_rot_y"):
+            g["load_long"] += p
+        elif role in ("phi_c", "phi_c_dot", "load_y", "load_rot_x"):
+            g["load_lat"] += p
+        elif role in ("stretch", "load_z"):
+            g["bounce"] += p
+        elif role in ("bend_x", "bend_y"):
+            g["bend"] += p
+        elif role == "bend_twist":
+            g["twist"] += p
+        elif role == "load_rot_z":
+            g["load_yaw"] += p
+    return g, top
+
+
+def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
+    osc = abs(lam.imag) > 1e-6 * max(1.0, abs(lam))
+    if abs(lam) < 1e-5:
+        return "heading" if top.get("psi", 0) + top.get("yaw", 0) >= max(top.values()) - 1e-9 else "position"
+    if g["bounce"] > 0.4:
+        return "bounce"
+    if g["twist"] > 0.4:
+        return "sling mode"
+    if g["load_yaw"] > 0.4:
+        return "load yaw"
+    if g["bend"] > 0.4 and pend_freq is not None and abs(lam) > 3.0 * pend_freq:
+        return "sling mode"
+    load = g["load_long"] + g["load_lat"] + g["bend"]
+    if load > 0.4:
+        return "longitudinal pendulum" if g["load_long"] + top.get("bend_y", 0) >= g["load_lat"] + top.get("bend_x", 0) \
+            else "lateral pendulum"
+    heli_top = max(((k, v) for k, v in top.items() if k in LONG + LAT + ("x", "y", "z", "roll", "pitch", "yaw")),
+                   key=lambda kv: kv[1], default=("", 0.0))[0]
+    if g["long"] >= g["lat"]:
+        if osc:
+            return "phugoid"
+        if heli_top in ("w", "z"):
+            return "heave"
+        if heli_top in ("q", "theta", "pitch"):
+            return "pitch subsidence"
+        return "surge"
+    if osc:
+        return "dutch roll"
+    if heli_top in ("p", "phi", "roll") and abs(lam) > 1.0:
+        return "roll subsidence"
+    return "spiral"
+
+
+def _relative_coordinates(model, roles) -> np.ndarray:
+    """A = M A M^-1 with the load's absolute positions and velocities replaced by those relative to the
+    helicopter's CG, so that moving together (a zero mode) is not mistaken for a pendulum."""
+    n = len(roles)
+    M = np.eye(n)
+    nv = n // 2
+    heli = {r: i for i, r in enumerate(roles[:nv]) if r in ("x", "y", "z")}
+    for half in (0, nv):
+        for i in range(nv):
+            r = roles[half + i]
+            if r in ("load_x", "load_y", "load_z") and r[-1] in heli:
+                M[half + i, half + heli[r[-1]]] = -1.0
+    return M
+
+
+def analyse(model) -> list[Mode]:
+    """Every mode of ``model`` (complex pairs once, Im >= 0), sorted by frequency."""
+    A = model.A
+    roles = _roles(model)
+    if model.kind == "full":
+        M = _relative_coordinates(model, roles)
+        A = M @ A @ np.linalg.inv(M)
+    lam, vec = np.linalg.eig(A)
+    try:
+        left = np.linalg.inv(vec)
+    except np.linalg.LinAlgError:
+        left = np.linalg.pinv(vec)
+    # x and dq/v pairs of the full model share a role; participation is summed over both
+    first = []
+    for k in range(len(lam)):
+        part = np.abs(left[k, :] * vec[:, k])
+        part = part / part.sum() if part.sum() > 0 else part
+        g, top = _groups(roles, part)
+        first.append((lam[k], g, top))
+    pend_freq = getattr(model, "pendulum_frequency", None)
+    out = []
+    for l, g, top in first:
+        if l.imag < -1e-9:
+            continue
+        name = _name(l, g, top, pend_freq)
+        mag = abs(l)
+        zeta = -l.real / mag if mag > 0 else 0.0
+        out.append(Mode(name, complex(l), zeta, mag, {k: v for k, v in top.items()}))
+    return sorted(out, key=lambda m: m.frequency)
+
+
+def least_stable(modes: list[Mode], exclude=("heading", "position")) -> Mode:
+    return max((m for m in modes if m.name not in exclude), key=lambda m: m.eigenvalue.real)
