@@ -49,6 +49,19 @@ def _rate(text: str) -> float:
     return value
 
 
+def _quantity(dim: str):
+    def parse(text: str) -> float:
+        try:
+            v = parse_quantity(text, dim)
+        except UnitError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+        if not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f"{text!r}: must be finite")
+        return v
+
+    return parse
+
+
 def _size(text: str):
     from .io.video import VideoError, parse_size
 
@@ -99,6 +112,48 @@ def build_parser() -> argparse.ArgumentParser:
         "Rerun recording first. --save writes the recording instead, for headless use."))
     rp.add_argument("source", type=Path, metavar="RUN_OR_FILE")
     rp.add_argument("--save", type=Path, default=None, metavar="OUT.rrd", help="write the recording here, no viewer")
+    def flight(pp, study=False):
+        pp.add_argument("--airframe", default=None, metavar="NAME_OR_TOML", help="bo105 (default), lynx, puma or a .toml")
+        pp.add_argument("--speed", type=_quantity("speed"), default=0.0, help="airspeed, e.g. 60kt (default 0: hover)")
+        if not study:
+            pp.add_argument("--climb", type=_quantity("speed"), default=0.0, help="climb rate, e.g. 500ft/min (up +)")
+            pp.add_argument("--sideslip", type=_quantity("angle"), default=0.0, help="sideslip, e.g. 5deg")
+            pp.add_argument("--turn-rate", type=_quantity("rate"), default=0.0, help="coordinated turn rate, e.g. 3deg/s")
+        pp.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
+                        help="configuration override (repeatable), e.g. --set load.mass=500kg; "
+                             "the default configuration has no load (load.kind=none)")
+        pp.add_argument("--json", action="store_true", help="print JSON on stdout")
+
+    t = sub.add_parser("trim", help="trim steady flight and print the controls and attitude", description=(
+        "Trim steady straight or turning flight. JSON keys: theta_0, theta_1s, theta_1c, theta_0t, phi, theta "
+        "[rad], power [W], airspeed [m/s], and more."))
+    flight(t)
+    lz = sub.add_parser("linearize", help="continuous-time A, B at a trim point, with modes", description=(
+        "Linearise the full nonlinear model about a trim point. --model helicopter: 9 states [u w q theta v p phi "
+        "r psi]; slung: 13 states with the cable angles and rates (rigid sling, point load); full: the MuJoCo "
+        "state (elastic or chain slings)."))
+    flight(lz)
+    lz.add_argument("--model", choices=("helicopter", "slung", "full"), default=None,
+                    help="state set (default: helicopter without a load, slung for a rigid point load, else full)")
+    lz.add_argument("--freeze-rotor", action="store_true", help="hold the rotor and airframe loads at trim")
+    lz.add_argument("--freeze-load", action="store_true", help="carry the load rigidly (model helicopter)")
+    lz.add_argument("--derivatives", action="store_true", help="print the Padfield-style derivative table")
+    lz.add_argument("--save", type=Path, default=None, metavar="FILE.npz|FILE.json", help="export the model")
+    st = sub.add_parser("stability", help="root loci of a named study or an ad-hoc sweep", description=(
+        "Trim and linearise a series of configurations and write root loci (PNG), pole tables (CSV, JSON) and "
+        "the trend of the least-stable mode. Studies: thanapalan-mass, thanapalan-length, halas-hook, "
+        "halas-length; or --sweep key=start:stop:count."))
+    st.add_argument("study", nargs="?", default=None, help="named study")
+    st.add_argument("--sweep", default=None, metavar="KEY=START:STOP:COUNT", help="ad-hoc sweep, e.g. load.mass=200:1000:9")
+    st.add_argument("--model", choices=("slung", "full"), default="slung", help="state set (default slung)")
+    st.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
+    st.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
+    flight(st, study=True)
+    vb = sub.add_parser("vibration", help="the sling vibration study of the vibration seed", description=(
+        "Reproduce the vibration seed's Table 1 and four responses analytically and in MuJoCo (tendon and chain "
+        "slings), with the equivalent-mass, chain-mode, material and two-DOF extensions."))
+    vb.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
+    vb.add_argument("--json", action="store_true", help="print the results as JSON")
     rd = sub.add_parser("render", help="render a run's log to MP4 without re-simulating", description=(
         "Render the recorded states of a run (folder or .mcap) to an MP4 (H.264, yuv420p, 30 fps)."))
     rd.add_argument("source", type=Path, metavar="RUN_OR_MCAP")
@@ -136,6 +191,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("slung-mj: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. piped into head: not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except Exception as exc:  # a readable reason, not a traceback
         from .io.video import VideoError
 
@@ -193,6 +251,24 @@ def _dispatch(args) -> int:
                       f"(static {s['static_tension_N']:.0f} N)")
             print(f"  written: {s.get('folder')}")
         return {"ok": 0, "interrupted": 130}.get(res.status, 1)
+    if args.command in ("trim", "linearize", "stability"):
+        return _flight_commands(args)
+    if args.command == "vibration":
+        from .analysis.vibration import run_study
+        from .runner import new_run_folder
+
+        folder = new_run_folder(args.out, "vibration")
+        res = run_study(folder)
+        if args.json:
+            print(json.dumps(res, indent=1, default=float))
+        else:
+            print(f"vibration study written to {folder}")
+            for k in ("omega_n", "omega_d", "static_deflection"):
+                if k in res:
+                    print(f"  {k} = {res[k]:.6g}")
+            if "max_errors" in res:
+                print(f"  max errors: {json.dumps(res['max_errors'], default=float)}")
+        return 0
     if args.command == "replay":
         from .io import rerun_log
 
@@ -244,6 +320,114 @@ def _dispatch(args) -> int:
         print(f"rendered {n} frames to {args.output}")
         return 0
     raise AssertionError(args.command)
+
+
+def _flight_config(args):
+    from .config import make_config, override
+
+    cfg = override(make_config("bo105"), ["load.kind=none"])
+    assignments = ([f"airframe={args.airframe}"] if args.airframe else []) + args.assignments
+    return override(cfg, assignments) if assignments else cfg
+
+
+def _flight_commands(args) -> int:
+    import numpy as np
+
+    from .sim import Simulator
+    from .trim import TrimError, trim
+    from .units import kt
+
+    cfg = _flight_config(args)
+    if args.command == "stability":
+        from .analysis import sweeps
+        from .runner import new_run_folder
+
+        if (args.study is None) == (args.sweep is None):
+            raise ConfigError("stability: give a study name or --sweep key=start:stop:count (not both); studies: "
+                              + ", ".join(sweeps.STUDIES))
+        progress = sys.stderr.isatty() if args.progress is None else args.progress
+        if args.study is not None:
+            study = sweeps.run_study(args.study, airspeed=args.speed, model=args.model, progress=progress)
+        else:
+            base = cfg if cfg.load.kind != "none" else _with_default_load(cfg)
+            study = sweeps.run_adhoc(base, args.sweep, airspeed=args.speed, model=args.model, progress=progress)
+        folder = new_run_folder(args.out, study.name)
+        files = sweeps.write(study, folder)
+        if args.json:
+            d = study.to_dict()
+            d["folder"] = str(folder)
+            d["files"] = [str(f) for f in files]
+            print(json.dumps(d, indent=1))
+        else:
+            print(sweeps.table(study))
+            print(f"written: {folder}")
+        return 0
+    sim = Simulator(cfg, altitude=400.0)
+    try:
+        tp = trim(sim, airspeed=args.speed, climb_rate=args.climb, sideslip=args.sideslip, turn_rate=args.turn_rate,
+                  position=(0.0, 0.0, -400.0))
+    except TrimError as exc:
+        print(f"slung-mj: no trim: {exc}", file=sys.stderr)
+        return 1
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+    if args.command == "trim":
+        d = tp.as_dict()
+        if args.json:
+            print(json.dumps(d, indent=1))
+            return 0
+        print(f"trim: {cfg.airframe.name}, {kt(tp.airspeed):.1f} kt, climb {tp.climb_rate:.2f} m/s, "
+              f"sideslip {math.degrees(tp.sideslip):.1f} deg, turn {math.degrees(tp.turn_rate):.2f} deg/s, "
+              f"load {cfg.load.kind}")
+        for k in ("theta_0", "theta_1s", "theta_1c", "theta_0t", "phi", "theta"):
+            print(f"  {k:10s} {math.degrees(d[k]):9.3f} deg   ({d[k]:+.5f} rad)")
+        print(f"  {'power':10s} {d['power'] / 1e3:9.1f} kW (main rotor); tail rotor {d['tail_power'] / 1e3:.1f} kW")
+        print(f"  {'thrust':10s} {d['thrust']:9.0f} N")
+        if cfg.load.kind != "none":
+            print(f"  cable angles {math.degrees(tp.cable_angle_long):.2f} / {math.degrees(tp.cable_angle_lat):.2f} deg,"
+                  f" tension {tp.tension:.0f} N")
+        return 0
+    from .analysis.linearize import linearize
+
+    model = args.model or ("helicopter" if cfg.load.kind == "none" or args.freeze_load else
+                           ("slung" if cfg.sling.kind == "rigid" and cfg.load.kind == "point" else "full"))
+    try:
+        lm = linearize(sim, tp, model=model, freeze_rotor=args.freeze_rotor, freeze_load=args.freeze_load)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+    if args.save is not None:
+        lm.save(args.save)
+    if args.json:
+        print(json.dumps(lm.to_dict()))
+        return 0
+    np.set_printoptions(precision=4, suppress=True, linewidth=160)
+    print(f"linear model '{model}' ({len(lm.states)} states) at {kt(tp.airspeed):.1f} kt, {cfg.airframe.name}")
+    print(f"{'mode':24s} {'eigenvalue':>22s} {'damping':>8s} {'omega [rad/s]':>13s}")
+    zero = 0
+    for m in lm.modes():
+        if m.name in ("heading", "position"):
+            zero += 1
+            continue
+        print(f"{m.name:24s} {m.eigenvalue.real:+10.4f} {m.eigenvalue.imag:+10.4f}j {m.damping:8.3f} {m.frequency:13.4f}")
+    if zero:
+        print(f"(and {zero} zero eigenvalues: heading and position, which nothing restores)")
+    if args.derivatives and model != "full":
+        print("\nderivatives (A: rows d/dt of, columns state; B: controls), SI:")
+        print("      " + "".join(f"{s:>10s}" for s in lm.states))
+        for i, s in enumerate(lm.states):
+            print(f"{s:>6s}" + "".join(f"{v:10.4f}" for v in lm.A[i]))
+        print("      " + "".join(f"{c:>10s}" for c in lm.controls))
+        for i, s in enumerate(lm.states):
+            print(f"{s:>6s}" + "".join(f"{v:10.4f}" for v in lm.B[i]))
+    if args.save is not None:
+        print(f"saved {args.save}")
+    return 0
+
+
+def _with_default_load(cfg):
+    from .config import override
+
+    return override(cfg, ["sling.kind=rigid", "load.kind=point"])
 
 
 if __name__ == "__main__":

@@ -71,8 +71,9 @@ def _groups(roles, part):
 
 
 def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
-    osc = abs(lam.imag) > 1e-6 * max(1.0, abs(lam))
-    if abs(lam) < 1e-5:
+    # a pair with damping ratio above 0.995 is two coupled subsidences, not an oscillation
+    osc = abs(lam.imag) > 1e-6 * max(1.0, abs(lam)) and abs(lam.imag) > 0.1 * abs(lam.real)
+    if abs(lam) < 1e-4:
         return "heading" if top.get("psi", 0) + top.get("yaw", 0) >= max(top.values()) - 1e-9 else "position"
     if g["bounce"] > 0.4:
         return "bounce"

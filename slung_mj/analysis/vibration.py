@@ -33,6 +33,7 @@ import json
 import math
 import sys
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -40,7 +41,7 @@ from typing import Callable
 import mujoco
 import numpy as np
 from scipy.linalg import eig, eigh
-from scipy.optimize import brentq, curve_fit
+from scipy.optimize import OptimizeWarning, brentq, curve_fit
 from scipy.special import jv, yv
 
 from ..config import Load, Physics, Sling, load_airframe, make_config
@@ -369,6 +370,16 @@ def compound_pendulum_omega(length: float, rod_mass: float, tip_mass: float, g: 
     return math.sqrt(g * (tip_mass + rod_mass / 2) / (length * (tip_mass + rod_mass / 3)))
 
 
+def capsule_inertia(mass: float, length: float, radius: float) -> float:
+    """Moment of inertia [kg m^2] of a solid capsule (cylinder of ``length`` plus two hemispherical caps of
+    ``radius``, uniform density) about a transverse axis through its centre: cylinder
+    ``m_c (l^2/12 + r^2/4)`` plus each cap ``(83/320) m_h r^2 + m_h (l/2 + 3r/8)^2``."""
+    vol_c, vol_h = math.pi * radius**2 * length, 4.0 / 3.0 * math.pi * radius**3
+    m_c = mass * vol_c / (vol_c + vol_h)
+    m_h = mass - m_c  # both caps
+    return m_c * (length**2 / 12 + radius**2 / 4) + m_h * (83 / 320 * radius**2 + (length / 2 + 3 * radius / 8) ** 2)
+
+
 def chain_planar_modes(length: float, mu: float, tip_mass: float, segments: int, *, radius: float = 0.0,
                        EA: float | None = None, g: float = G) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Small planar swings of N rigid uniform links (the ``chain`` sling's geometry) with a point tip mass.
@@ -376,9 +387,11 @@ def chain_planar_modes(length: float, mu: float, tip_mass: float, segments: int,
     Coordinates: absolute link angles theta_j.  Link j pivots at the bottom of link j-1; its mass
     m_s = mu L / N sits at c_j = q_j + l/2 below the pivot and the next pivot at l_j = q_j + l, where q_j
     is the static stretch of its spring (``g (M + m_s (N - j)) / k_s`` with ``k_s = N EA / L``; 0 when
-    EA is None).  Link inertia about its centre m_s (l^2/12 + r^2/4) (a solid cylinder of radius r) plus
-    the build's armature, 1e-3 of m_s l^2 / 3.  Returns (omega [rad/s] ascending, mode shapes
-    [theta per column], mass matrix).
+    EA is None).  Link inertia about its centre: a solid capsule of radius r (cylinder of length l with
+    hemispherical caps, mass in proportion to volume), plus the build's armature, 1e-3 of m_s l^2 / 3
+    (on the relative joint angle in MuJoCo; here on the absolute angle: a 1e-3 effect on a small term).
+    The load turns on a frictionless ball joint at its centre, so its own rotational inertia stays out.
+    Returns (omega [rad/s] ascending, mode shapes [theta per column], mass matrix).
     """
     n = segments
     ls = length / n
@@ -389,7 +402,7 @@ def chain_planar_modes(length: float, mu: float, tip_mass: float, segments: int,
         ks = n * EA / length
         q = g * (tip_mass + ms * (n - np.arange(n))) / ks
     lj, cj = ls + q, q + ls / 2
-    inertia = ms * (ls**2 / 12 + radius**2 / 4) + 1e-3 * ms * ls**2 / 3
+    inertia = capsule_inertia(ms, ls, radius) + 1e-3 * ms * ls**2 / 3
     mm = np.diag(np.full(n, inertia))
     for i in range(n):  # link i's centre: x = sum_{j<i} l_j theta_j + c_i theta_i
         jac = np.zeros(n)
@@ -505,9 +518,9 @@ def simulate_load(sim: Simulator, duration: float, force: Callable[[float], floa
     return {"t": t, "x": x, "tension": ten}
 
 
-def _crossing_frequency(t: np.ndarray, y: np.ndarray) -> float:
-    """Frequency [rad/s] from the mean spacing of zero crossings (both directions) of y - mean(y)."""
-    y = y - np.mean(y)
+def _crossing_frequency(t: np.ndarray, y: np.ndarray, subtract_mean: bool = True) -> float:
+    """Frequency [rad/s] from the mean spacing of zero crossings (both directions) of y (minus its mean)."""
+    y = y - np.mean(y) if subtract_mean else y
     idx = np.where(np.sign(y[:-1]) * np.sign(y[1:]) < 0)[0]
     if len(idx) < 2:
         raise ValueError("fewer than two zero crossings: no oscillation to measure")
@@ -522,14 +535,16 @@ def fit_damped_oscillation(t: np.ndarray, y: np.ndarray, *, with_offset: bool = 
     omega_n = sqrt(wd^2 + sigma^2) [rad/s], zeta = sigma / omega_n, and the rms residual relative to
     max |y|.
     """
-    wd0 = _crossing_frequency(t, y)
+    wd0 = _crossing_frequency(t, y, subtract_mean=with_offset)
     scale = float(np.max(np.abs(y))) or 1.0
     yy = y / scale
 
     def model(tt, a, b, sig, wd, c):
         return np.exp(-sig * tt) * (a * np.cos(wd * tt) + b * np.sin(wd * tt)) + (c if with_offset else 0.0)
 
-    p, _ = curve_fit(model, t, yy, p0=(yy[0], 0.0, 0.0, wd0, 0.0), maxfev=20000)
+    with warnings.catch_warnings():  # the parameter covariance is not used
+        warnings.simplefilter("ignore", OptimizeWarning)
+        p, _ = curve_fit(model, t, yy, p0=(yy[0], 0.0, 0.0, wd0, 0.0), maxfev=20000)
     a, b, sig, wd, c = p
     res = float(np.sqrt(np.mean((model(t, *p) - yy) ** 2)))
     wn = math.hypot(wd, sig)
@@ -628,11 +643,19 @@ def slack_check(p: SeedParameters, case: Case, s: SDOF, load_mass: float, g: flo
             "slack_limit_x0": weight / s.stiffness, "scale": scale}
 
 
-def simulate_case(kind: str, case: Case, scale: float, p: SeedParameters = SEED, segments: int = 16) -> dict:
-    """MuJoCo run of ``case`` (x0, x0', F0 times ``scale``) on the ``kind`` sling with the seed's cable."""
+def simulate_case(kind: str, case: Case, scale: float, p: SeedParameters = SEED, segments: int = 32,
+                  timestep: float | None = None) -> dict:
+    """MuJoCo run of ``case`` (x0, x0', F0 times ``scale``) on the ``kind`` sling with the seed's cable.
+
+    Default step: 1e-5 s for the tendon; for the chain 5e-5 s, which build.chain_timestep divides further
+    (2.5e-5 s for N = 32).  MuJoCo's semi-implicit Euler started from x'(0) puts an O(omega dt / 2) phase
+    offset on the response (0.05 % of the amplitude for the tendon, 0.14 % for the chain here).
+    """
     t0 = time.perf_counter()
+    if timestep is None:
+        timestep = 1e-5 if kind == "elastic" else 5e-5
     with make_rig(kind, EA=p.axial_stiffness, length=p.length, mu=p.mass_per_length, load_mass=p.load_mass,
-                  damping_ratio=case.zeta, segments=segments, diameter=p.diameter) as sim:
+                  damping_ratio=case.zeta, segments=segments, diameter=p.diameter, timestep=timestep) as sim:
         z_eq = float(sim.data.xpos[sim.load_bid][2])
         if case.x0 or case.v0:
             displace_load(sim, scale * case.x0, scale * case.v0)
@@ -642,18 +665,22 @@ def simulate_case(kind: str, case: Case, scale: float, p: SeedParameters = SEED,
     return run
 
 
-def analytic_model(kind: str, zeta: float, p: SeedParameters = SEED) -> SDOF:
+def analytic_model(kind: str, zeta: float, p: SeedParameters = SEED, segments: int | None = None) -> SDOF:
     """The single-DOF reference for a sling model.
 
     ``elastic``: massless sling, m_eq = M, zeta = D (HALAS d = 2 D sqrt(c M)).
     ``chain``: distributed mass, m_eq = k / omega_1^2 from beta tan(beta) = m/M; the chain's link dampers
     ``N d`` with ``d = 2 D sqrt(c (M + m))`` are stiffness-proportional (C = (d/c) K), so mode 1 has
-    ``zeta_1 = D sqrt((M + m) / m_eq)``.
+    ``zeta_1 = D sqrt((M + m) / m_eq)``.  With ``segments``, the chain's own N-link first mode
+    (:func:`chain_axial_omega`) instead of the continuum: the discretisation's share of the error.
     """
     k = p.stiffness
     if kind == "elastic":
         return SDOF(p.load_mass, k, zeta)
-    meq = equivalent_mass_continuum(p.cable_mass, p.load_mass)
+    if segments is None:
+        meq = equivalent_mass_continuum(p.cable_mass, p.load_mass)
+    else:
+        meq = k / chain_axial_omega(p.axial_stiffness, p.length, p.cable_mass, p.load_mass, segments)[0] ** 2
     return SDOF(meq, k, zeta * math.sqrt((p.load_mass + p.cable_mass) / meq))
 
 
@@ -666,8 +693,8 @@ def chain_transverse_linearized(n: int, *, EA: float, length: float, mu: float, 
 
     ``mujoco.mjd_transitionFD`` of the undamped rig at its vertical equilibrium gives the one-step
     transition matrix; the sub-block of the links' y-rotations (positions and velocities) is the x-z
-    swing, which decouples exactly from the y-z swing, the axial stretch and the link spin at the vertical
-    equilibrium (the coupling block's size is reported).  Frequencies: |Im log(lambda)| / dt.
+    swing, which decouples from the y-z swing, the axial stretch and the link spin at the vertical
+    equilibrium (the largest coupling entry is reported).  Frequencies: |Im log(lambda)| / dt.
     """
     with make_rig("chain", EA=EA, length=length, mu=mu, load_mass=load_mass, damping_ratio=0.0, segments=n,
                   bend_damping_ratio=0.0, diameter=diameter, timestep=2e-3) as sim:
@@ -676,14 +703,17 @@ def chain_transverse_linearized(n: int, *, EA: float, length: float, mu: float, 
         a = np.zeros((nx, nx))
         mujoco.mjd_transitionFD(m, d, 1e-6, True, a, None, None, None)
         dt = sim.timestep
+        # the links' and the load's rotations about y (the load's ball joint is at its centre: its absolute
+        # rotation is a free, zero-frequency mode, but its relative angle couples to the links' swing)
         idx = [int(m.joint(f"sling_{i}_bend").dofadr[0]) + 1 for i in range(n)]
+        idx.append(int(m.joint("load_swing").dofadr[0]) + 1)
     sel = idx + [m.nv + i for i in idx]
     rest = [i for i in range(nx) if i not in sel]
     sub = a[np.ix_(sel, sel)]
     coupling = float(np.abs(a[np.ix_(sel, rest)]).max() + np.abs(a[np.ix_(rest, sel)]).max())
     lam = eig(sub, right=False)
-    w = np.sort(np.abs(np.log(lam).imag) / dt)
-    w = w[w > 1e-9][::2] if len(w) >= 2 * n_modes else w  # conjugate pairs
+    w = np.sort(np.abs(np.log(lam.astype(complex)).imag) / dt)
+    w = w[w > 1e-2][::2]  # drop the load's free rotation; one of each conjugate pair
     return {"omega": w[:n_modes].tolist(), "timestep": dt, "max_coupling": coupling}
 
 
@@ -788,11 +818,12 @@ def two_dof_heave(m_h: float, m_l: float, k: float) -> np.ndarray:
     held at the total weight: ``M = diag(m_h, m_l)``, ``K = k [[1, -1], [-1, 1]]`` -> 0 (rigid heave)
     and ``sqrt(k (1/m_h + 1/m_l))`` (bounce)."""
     w2 = eigh(k * np.array([[1.0, -1.0], [-1.0, 1.0]]), np.diag([m_h, m_l]), eigvals_only=True)
+    w2[np.abs(w2) < 1e-12 * np.max(np.abs(w2))] = 0.0  # the rigid mode, exactly 0 up to rounding
     return np.sqrt(np.clip(w2, 0.0, None))
 
 
 def simulate_two_dof(airframe: str, *, EA: float, length: float, load_mass: float, damping_ratio: float = 0.0,
-                     periods: float = 6.0, g: float = G) -> dict:
+                     periods: float = 6.0, timestep: float = 1e-5, g: float = G) -> dict:
     """Helicopter on three slides (attitude held), thrust = total weight (``applied_wrench`` Z = -(m_H + m_L) g,
     FRD: negative Z is up), load on the elastic sling displaced a quarter of its slack limit down.
 
@@ -805,7 +836,7 @@ def simulate_two_dof(airframe: str, *, EA: float, length: float, load_mass: floa
     w_an = two_dof_heave(m_h, load_mass, k)
     t0 = time.perf_counter()
     with make_rig("elastic", EA=EA, length=length, mu=0.0, load_mass=load_mass, damping_ratio=damping_ratio,
-                  mount="translating", airframe=airframe) as sim:
+                  mount="translating", airframe=airframe, timestep=timestep) as sim:
         sim.applied_wrench = (0.0, 0.0, -(m_h + load_mass) * g, 0.0, 0.0, 0.0)
         m, d = sim.model, sim.data
         displace_load(sim, 0.25 * load_mass * g / k)
@@ -816,7 +847,7 @@ def simulate_two_dof(airframe: str, *, EA: float, length: float, load_mass: floa
             t[i], rel[i], cg[i] = d.time, zk - zl, (m_h * zh + load_mass * zl) / (m_h + load_mass)
             if i < n:
                 mujoco.mj_step(m, d)
-    fit = fit_damped_oscillation(t - t[0], rel - (length + load_mass * g / k))
+    fit = fit_damped_oscillation(t - t[0], rel - (length + load_mass * g / k), with_offset=False)
     return {"airframe": airframe, "m_h": m_h, "m_l": load_mass, "k": k, "damping_ratio_D": damping_ratio,
             "omega_rigid_analytic": float(w_an[0]), "omega_bounce_analytic": float(w_an[1]),
             "omega_bounce_sim": fit["omega_n"], "rel_error": fit["omega_n"] / w_an[1] - 1.0,
@@ -826,6 +857,17 @@ def simulate_two_dof(airframe: str, *, EA: float, length: float, load_mass: floa
 
 
 # ============================================================================ the study
+
+
+def _summary(out: dict, n: int) -> str:
+    """One line for a terminal."""
+    wn, me, eqm = out["omega_n"], out["max_errors"], out["equivalent_mass"]["rows"][0]
+    return (f"omega_n: Table 1 {wn['table1_seed_m_eq']:.2f} rad/s; tendon {wn['elastic_analytic_sqrt_k_over_M']:.2f} "
+            f"(sim {wn['elastic_sim']:.2f}); chain rod {wn['chain_analytic_continuum']:.2f} (sim N={n} {wn[f'chain_sim_N{n}']:.2f}). "
+            f"max error tendon {100 * max(me['elastic'].values()):.2f} %, chain {100 * max(me['chain'].values()):.2f} %. "
+            f"m_eq: rod {eqm['m_eq_continuum']:.1f} kg, Rayleigh {eqm['m_eq_rayleigh']:.1f}, seed {eqm['m_eq_seed_33_140']:.1f}. "
+            f"Seed x0 = {out['slack']['seed_x0']} m is {out['slack']['seed_x0_over_static_stretch']:.0f}x the static stretch: "
+            "the rope goes slack (simulated in the taut regime).")
 
 
 def _jsonable(obj):
@@ -898,7 +940,7 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
     responses: dict = {"elastic": {}, "chain": {}}
     max_errors: dict = {"elastic": {}, "chain": {}}
     runs: dict = {"elastic": {}, "chain": {}}
-    chain_segments = 16
+    chain_segments = 32
     for kind, refs in (("elastic", elastic_ref), ("chain", chain_ref)):
         for c in cases:
             log(f"response {kind} {c.name}")
@@ -906,12 +948,15 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
             run = simulate_case(kind, c, sc, p, segments=chain_segments)
             xa, _ = case_response(run["t"], refs[c.name], c, sc)
             xs, _ = case_response(run["t"], seed_model if c.zeta else SDOF(p.equivalent_mass_seed, k, 0.0), c, sc)
+            xn = (case_response(run["t"], analytic_model("chain", c.zeta, p, chain_segments), c, sc)[0]
+                  if kind == "chain" else xa)
             amp = float(np.max(np.abs(xa)))
             err = float(np.max(np.abs(run["x"] - xa)))
             entry = {"scale": sc, "x0_sim": sc * c.x0, "F0_sim": sc * c.f0, "duration": c.duration,
                      "timestep": run["timestep"], "analytic_m_eq": refs[c.name].mass, "analytic_zeta": refs[c.name].zeta,
                      "analytic_omega_n": refs[c.name].omega_n, "amplitude_analytic": amp, "max_error_m": err,
                      "max_error": err / amp, "max_error_vs_seed_model": float(np.max(np.abs(run["x"] - xs))) / amp,
+                     "max_error_vs_n_link_model": float(np.max(np.abs(run["x"] - xn))) / amp,
                      "min_tension_sim": float(run["tension"].min()), "wall_s": run["wall_s"]}
             if c.force == "none":
                 fit = fit_damped_oscillation(run["t"], run["x"], with_offset=False)
@@ -1070,7 +1115,9 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
         "them independent of the scale). The forced cases start at rest at equilibrium and need no scaling.",
         "Harmonic force F0 sin(omega t) (the seed writes F0 cos(omega t)); the step response is seed eq. 4 (zero initial conditions).",
         "elastic sling: compared with m_eq = M (massless tendon), zeta = D. chain sling (N = 16): compared with the "
-        "continuum rod with a tip mass, m_eq = k / omega_1^2, zeta_1 = D sqrt((M + m)/m_eq) (stiffness-proportional link dampers).",
+        f"continuum rod with a tip mass, m_eq = k / omega_1^2, zeta_1 = D sqrt((M + m)/m_eq) (stiffness-proportional link dampers); "
+        f"the N = {chain_segments} chain's own first mode is 0.03 % below the continuum's (first order in 1/N), which over 5 undamped "
+        "periods is a 1 % phase drift: responses.chain.*.max_error_vs_n_link_model separates it.",
         "Material data are typical catalogue values (see slung_mj/analysis/vibration.py MATERIALS), not a specific product.",
     ]
 
@@ -1090,17 +1137,20 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
         _write_csv(out_dir / "two_dof.csv", two)
         files += ["table1.csv", "seed_formula_notes.csv", "responses.csv", "equivalent_mass.csv",
                   "chain_axial_convergence.csv", "chain_transverse_modes.csv", "materials.csv", "two_dof.csv"]
-        files += _plots(out_dir, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_rows, two_runs, p)
+        files += _plots(out_dir, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_rows, two_runs, p, chain_segments)
         files.append("vibration.json")
     out["files"] = files
     out["wall_s"] = time.perf_counter() - t_all
-    out = _jsonable(out)
+    first = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors")
+    out["summary"] = _summary(out, chain_segments)
+    out = _jsonable({**{key: out[key] for key in first}, **{key: v for key, v in out.items() if key not in first}})
     if out_dir is not None:
         (out_dir / "vibration.json").write_text(json.dumps(out, indent=1))
     return out
 
 
-def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_rows, two_runs, p) -> list[str]:
+def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_rows, two_runs, p,
+           chain_segments: int) -> list[str]:
     """The study's figures (PNG, Agg backend)."""
     import matplotlib
 
@@ -1111,7 +1161,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     titles = {"undamped_free": "undamped free", "damped_free": "damped free (zeta = 0.5)",
               "damped_harmonic": "damped, F0 sin(70 t)", "damped_step": "damped, step F0"}
     for kind, label in (("elastic", "elastic (tendon) sling vs massless SDOF, m_eq = M"),
-                        ("chain", "chain sling (N = 16) vs distributed-mass SDOF (rod with tip mass)")):
+                        ("chain", f"chain sling (N = {chain_segments}) vs distributed-mass SDOF (rod with tip mass)")):
         fig, axes = plt.subplots(2, 2, figsize=(11, 7))
         for ax, name in zip(axes.flat, CASES):
             run, xa, xs, sc = runs[kind][name]
@@ -1139,7 +1189,6 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     a1.plot(seed_run["t"] * 1e3, seed_lin * 1e3, "k-", label="linear SDOF (rope may push)")
     a1.plot(seed_run["t"] * 1e3, seed_run["x"] * 1e3, "C3-", label="MuJoCo tendon (tension only)")
     a1.set_ylabel("x [mm] (down)")
-    a1.set_ylim(-2000, 400)
     a1.legend(fontsize=8)
     a1.grid(alpha=0.3)
     a1.set_title(f"Seed's x0 = {p.x0} m, undamped, elastic sling: the rope goes slack and the load is thrown up")

@@ -1,0 +1,335 @@
+"""Parameter sweeps, root loci and the named stability studies (Thanapalan-Zhang seed; HALAS).
+
+A sweep trims and linearises one configuration per parameter value and collects its poles, with mode
+names from the eigenvectors.  Outputs (when a folder is given): ``root_locus.png`` (full view and a zoom
+near Re = 0, like the seed's Figs. 4, 5, 7, 8), ``poles.csv`` / ``poles.json``, ``least_stable.png``
+and ``summary.json`` with a plain-words conclusion computed from the poles.
+
+Named studies (``STUDIES``):
+
+* ``thanapalan-mass``: sling 10 ft and 15 ft, load 500-2000 lb, hover, Lynx; and the Bo105 with the
+  loads scaled to the same load/helicopter mass ratios;
+* ``thanapalan-length``: load 500 lbm and 1000 lbm, sling 10-20 ft, same aircraft;
+* ``halas-hook``: hook below the CG (0.5-2.5 m) and ahead of it (0-1 m), Bo105, 15 m, 500 kg;
+* ``halas-length``: cable length 5-50 m, Bo105, 500 kg.
+
+The 13-state model (rigid sling, point load: the seed's) is used unless ``model='full'`` is asked for.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..config import Config, ConfigError, make_config, override
+from ..sim import Simulator
+from ..trim import trim
+from ..units import FOOT, POUND
+from .linearize import linearize
+from .modes import least_stable
+
+
+@dataclass
+class Series:
+    """One curve of a sweep: a label, the swept values, and per value the modes."""
+
+    label: str
+    key: str
+    values: list[float]
+    modes: list[list] = field(default_factory=list)  # per value: list of Mode
+
+    def poles(self) -> list[np.ndarray]:
+        return [np.array([m.eigenvalue for m in ms]) for ms in self.modes]
+
+
+@dataclass
+class Study:
+    name: str
+    description: str
+    series: list[Series]
+    conclusion: str = ""
+
+    def to_dict(self) -> dict:
+        return {"study": self.name, "description": self.description, "conclusion": self.conclusion,
+                "series": [{"label": s.label, "key": s.key, "values": s.values,
+                            "modes": [[m.as_dict() for m in ms] for ms in s.modes]} for s in self.series]}
+
+
+def sweep(base: Config, key: str, values, *, label: str | None = None, airspeed: float = 0.0,
+          model: str = "slung", extra: list[str] | None = None, progress=None) -> Series:
+    """Trim and linearise ``base`` with ``key`` set to each of ``values`` (SI), return the modes."""
+    s = Series(label or key, key, [float(v) for v in values])
+    for v in s.values:
+        cfg = override(base, [f"{key}={v!r}"] + list(extra or []))
+        sim = Simulator(cfg, altitude=400.0)
+        try:
+            tp = trim(sim, airspeed=airspeed, position=(0.0, 0.0, -400.0))
+            lm = linearize(sim, tp, model=model)
+            s.modes.append(lm.modes())
+        finally:
+            sim.close()
+        if progress is not None:
+            progress.update(1)
+    return s
+
+
+def _pendulum_and_heli(ms):
+    pend = [m for m in ms if "pendulum" in m.name]
+    heli = [m for m in ms if "pendulum" not in m.name and m.name not in ("heading", "position", "bounce",
+                                                                           "sling mode", "load yaw")]
+    return pend, heli
+
+
+def conclude(study: Study) -> str:
+    """Say from the poles whether they move towards the right half-plane as the parameter grows, and which."""
+    lines = []
+    for s in study.series:
+        ls = [least_stable(ms) for ms in s.modes]
+        re = [m.eigenvalue.real for m in ls]
+        pend_re = [max(m.eigenvalue.real for m in _pendulum_and_heli(ms)[0]) if _pendulum_and_heli(ms)[0] else math.nan
+                   for ms in s.modes]
+        pend_zeta = [min(m.damping for m in _pendulum_and_heli(ms)[0]) if _pendulum_and_heli(ms)[0] else math.nan
+                     for ms in s.modes]
+        direction = "towards the right half-plane" if re[-1] > re[0] + 1e-4 else (
+            "away from the right half-plane" if re[-1] < re[0] - 1e-4 else "hardly at all")
+        lines.append(
+            f"{s.label}: as {s.key} grows from {s.values[0]:.4g} to {s.values[-1]:.4g}, the least-stable pole "
+            f"({ls[0].name} -> {ls[-1].name}) moves {direction}: Re {re[0]:+.4f} -> {re[-1]:+.4f} 1/s. "
+            f"The least-stable pendulum pole: Re {pend_re[0]:+.4f} -> {pend_re[-1]:+.4f} 1/s, damping ratio "
+            f"{pend_zeta[0]:.3f} -> {pend_zeta[-1]:.3f}.")
+    return "\n".join(lines)
+
+
+def plot(study: Study, folder: Path) -> list[Path]:
+    """Root locus (full and zoomed near Re = 0) and the least-stable trend, as PNGs."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    files = []
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
+    markers = "os^vD<>p"
+    for k, s in enumerate(study.series):
+        for ax, zoom in zip(axes, (False, True)):
+            poles = s.poles()
+            cmap = plt.get_cmap("viridis")
+            for i, p in enumerate(poles):
+                p = p[np.abs(p) > 1e-5]
+                p = np.concatenate([p, np.conj(p[np.abs(p.imag) > 1e-9])])
+                ax.scatter(p.real, p.imag, s=18, marker=markers[k % len(markers)],
+                           color=cmap(i / max(1, len(poles) - 1)), label=s.label if i == 0 else None, zorder=3)
+    for ax, zoom in zip(axes, (False, True)):
+        ax.axvline(0.0, color="k", lw=0.8)
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_xlabel("Re [1/s]")
+        ax.set_ylabel("Im [rad/s]")
+        ax.grid(True, alpha=0.3)
+        if zoom:
+            ax.set_xlim(-0.6, 0.4)
+            ax.set_ylim(-0.1, 1.6)
+            ax.set_title("zoom near Re = 0 (colour: parameter, dark = first)")
+        else:
+            ax.set_title(f"{study.name}: root locus")
+            ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = folder / "root_locus.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    files.append(path)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for s in study.series:
+        ax.plot(s.values, [least_stable(ms).eigenvalue.real for ms in s.modes], "o-", label=f"{s.label}: least stable")
+        ax.plot(s.values, [max((m.eigenvalue.real for m in _pendulum_and_heli(ms)[0]), default=np.nan) for ms in s.modes],
+                "s--", label=f"{s.label}: pendulum")
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xlabel(f"{study.series[0].key} [SI]")
+    ax.set_ylabel("max Re [1/s]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = folder / "least_stable.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    files.append(path)
+    return files
+
+
+def write(study: Study, folder: Path) -> list[Path]:
+    """poles.csv, poles.json, summary.json and the plots into ``folder``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    files = plot(study, folder)
+    path = folder / "poles.csv"
+    with open(path, "x", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["series", "key", "value", "mode", "re [1/s]", "im [rad/s]", "damping", "frequency [rad/s]"])
+        for s in study.series:
+            for v, ms in zip(s.values, s.modes):
+                for m in ms:
+                    w.writerow([s.label, s.key, repr(v), m.name, repr(m.eigenvalue.real), repr(m.eigenvalue.imag),
+                                repr(m.damping), repr(m.frequency)])
+    files.append(path)
+    data = study.to_dict()
+    (folder / "poles.json").write_text(json.dumps(data, indent=1))
+    (folder / "summary.json").write_text(json.dumps({"study": study.name, "conclusion": study.conclusion,
+                                                     "files": [str(f) for f in files]}, indent=1))
+    return files + [folder / "poles.json", folder / "summary.json"]
+
+
+def table(study: Study) -> str:
+    """A printed table: per series and value, the least-stable mode and the pendulum poles."""
+    out = [f"{study.name}: {study.description}"]
+    for s in study.series:
+        out.append(f"  {s.label}")
+        for v, ms in zip(s.values, s.modes):
+            pend, _ = _pendulum_and_heli(ms)
+            ls = least_stable(ms)
+            ptxt = ", ".join(f"{m.name.split()[0][:4]} {m.eigenvalue.real:+.3f}{m.eigenvalue.imag:+.3f}j" for m in pend)
+            out.append(f"    {s.key} = {v:10.4g}: least stable {ls.name} {ls.eigenvalue.real:+.4f}"
+                       f"{ls.eigenvalue.imag:+.4f}j | {ptxt}")
+    out.append(study.conclusion)
+    return "\n".join(out)
+
+
+# ----------------------------------------------------------------------------- named studies
+
+
+def _lynx_bo105(base_sets):
+    lynx = override(make_config("lynx"), base_sets)
+    bo = override(make_config("bo105"), base_sets)
+    return lynx, bo, bo.airframe.mass / lynx.airframe.mass
+
+
+def _thanapalan_mass(n=7):
+    loads = np.linspace(500, 2000, n) * POUND
+    sets = ["sling.kind=rigid", "load.kind=point"]
+    lynx, bo, ratio = _lynx_bo105(sets)
+    series = []
+    for ft in (10.0, 15.0):
+        series.append(("lynx", lynx, "load.mass", loads, [f"sling.length={ft * FOOT}"], f"Lynx, sling {ft:g} ft"))
+        series.append(("bo105", bo, "load.mass", loads * ratio, [f"sling.length={ft * FOOT}"],
+                       f"Bo105 (loads x {ratio:.3f}), sling {ft:g} ft"))
+    return series
+
+
+def _thanapalan_length(n=6):
+    lengths = np.linspace(10, 20, n) * FOOT
+    sets = ["sling.kind=rigid", "load.kind=point"]
+    lynx, bo, ratio = _lynx_bo105(sets)
+    series = []
+    for lb in (500.0, 1000.0):
+        series.append(("lynx", lynx, "sling.length", lengths, [f"load.mass={lb * POUND}"], f"Lynx, load {lb:g} lb"))
+        series.append(("bo105", bo, "sling.length", lengths, [f"load.mass={lb * POUND * ratio}"],
+                       f"Bo105, load {lb * ratio:.0f} lb (same mass ratio)"))
+    return series
+
+
+def _halas_hook(n=5):
+    bo = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point", "load.mass=500", "sling.length=15"])
+    below = np.linspace(0.5, 2.5, n)
+    ahead = np.linspace(0.0, 1.0, n)
+    return [("bo105", bo, "hook.position[2]", below, [], "Bo105, hook below the CG"),
+            ("bo105", bo, "hook.position[0]", ahead, [], "Bo105, hook ahead of the CG (1 m below)")]
+
+
+def _halas_length(n=10):
+    bo = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point", "load.mass=500"])
+    return [("bo105", bo, "sling.length", np.linspace(5.0, 50.0, n), [], "Bo105, 500 kg")]
+
+
+STUDIES = {
+    "thanapalan-mass": ("Thanapalan-Zhang series 1: sling 10 and 15 ft, load 500-2000 lb, hover", _thanapalan_mass),
+    "thanapalan-length": ("Thanapalan-Zhang series 2: load 500 and 1000 lbm, sling 10-20 ft, hover", _thanapalan_length),
+    "halas-hook": ("HALAS: hook position below and ahead of the CG, hover", _halas_hook),
+    "halas-length": ("HALAS: cable length 5-50 m, hover", _halas_length),
+}
+
+
+def _hook_key(base: Config, key: str, value: float) -> list[str]:
+    """hook.position[i]=v is not a --set name: expand it to the whole vector."""
+    i = int(key[-2])
+    pos = list(base.hook_position)
+    if i == 0:
+        pos[2] = 1.0
+    pos[i] = value
+    return [f"hook.position={pos[0]!r},{pos[1]!r},{pos[2]!r}"]
+
+
+def run_study(name: str, *, airspeed: float = 0.0, model: str = "slung", progress: bool = False) -> Study:
+    """Run a named study (see :data:`STUDIES`)."""
+    if name not in STUDIES:
+        raise ConfigError(f"study = {name!r}: unknown; available: {', '.join(STUDIES)}")
+    desc, make = STUDIES[name]
+    specs = make()
+    bar = _bar(progress, sum(len(vals) for _, _, _, vals, _, _ in specs))
+    series = []
+    for _, base, key, values, extra, label in specs:
+        if key.startswith("hook.position["):
+            s = Series(label, key, [float(v) for v in values])
+            for v in s.values:
+                one = sweep(override(base, extra + _hook_key(base, key, v)), "seed", [0], airspeed=airspeed,
+                            model=model, progress=bar)
+                s.modes += one.modes
+        else:
+            s = sweep(base, key, values, label=label, airspeed=airspeed, model=model, extra=extra, progress=bar)
+        series.append(s)
+    if bar is not None:
+        bar.close()
+    st = Study(name, desc, series)
+    st.conclusion = conclude(st)
+    return st
+
+
+def run_adhoc(base: Config, spec: str, *, airspeed: float = 0.0, model: str = "slung", progress: bool = False) -> Study:
+    """``--sweep key=start:stop:count`` (SI numbers or unit suffixes)."""
+    from ..units import parse_quantity
+
+    try:
+        key, _, rng = spec.partition("=")
+        start, stop, count = rng.split(":")
+        count = int(count)
+    except ValueError:
+        raise ConfigError(f"--sweep {spec!r}: expected key=start:stop:count, e.g. load.mass=200:1000:9") from None
+    if count < 2 or count > 200:
+        raise ConfigError(f"--sweep {spec!r}: count = {count}, allowed 2..200")
+
+    def num(t):
+        try:
+            return float(t)
+        except ValueError:
+            pass
+        for dim in ("mass", "length", "speed", "force", "angle"):
+            try:
+                return parse_quantity(t, dim)
+            except Exception:
+                continue
+        raise ConfigError(f"--sweep {spec!r}: {t!r} is not a number with a unit")
+
+    values = np.linspace(num(start), num(stop), count)
+    if key.strip() == "airspeed":
+        s = Series("airspeed", "airspeed", [float(v) for v in values])
+        bar = _bar(progress, count)
+        for v in s.values:
+            s.modes += sweep(base, "seed", [0], airspeed=v, model=model, progress=bar).modes
+    else:
+        bar = _bar(progress, count)
+        s = sweep(base, key.strip(), values, airspeed=airspeed, model=model, progress=bar)
+    if bar is not None:
+        bar.close()
+    st = Study(f"sweep-{key.strip()}", f"ad-hoc sweep of {key.strip()}", [s])
+    st.conclusion = conclude(st)
+    return st
+
+
+def _bar(progress: bool, total: int):
+    if not progress:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, unit="config", leave=False)
