@@ -149,6 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
     st.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
     flight(st, study=True)
+    va = sub.add_parser("validate", help="hover derivatives and modes against Padfield's Bo105, Lynx, Puma",
+                        description="Compare the hover linearisation with Padfield's Helisim models (derivatives, modes).")
+    va.add_argument("--json", action="store_true", help="print JSON on stdout")
     vb = sub.add_parser("vibration", help="the sling vibration study of the vibration seed", description=(
         "Reproduce the vibration seed's Table 1 and four responses analytically and in MuJoCo (tendon and chain "
         "slings), with the equivalent-mass, chain-mode, material and two-DOF extensions."))
@@ -253,6 +256,21 @@ def _dispatch(args) -> int:
         return {"ok": 0, "interrupted": 130}.get(res.status, 1)
     if args.command in ("trim", "linearize", "stability"):
         return _flight_commands(args)
+    if args.command == "validate":
+        from .analysis import validation
+
+        if args.json:
+            out = []
+            for af in ("bo105", "lynx", "puma"):
+                c = validation.compare(af)
+                out.append({"airframe": af,
+                            "derivatives": [{"name": n, "model": a, "padfield": b, "ratio": r} for n, a, b, r in c["derivatives"]],
+                            "modes": [{"name": n, "model": None if a is None else [a.real, a.imag],
+                                       "padfield": None if b is None else [b.real, b.imag]} for n, a, b in c["modes"]]})
+            print(json.dumps(out, indent=1))
+        else:
+            print(validation.report())
+        return 0
     if args.command == "vibration":
         from .analysis.vibration import run_study
         from .runner import new_run_folder

@@ -9,8 +9,10 @@ lateral (v p phi r psi), cable angles (longitudinal, lateral), sling stretch.  R
 * cable angles (or the load's swing, or the chain's bending near the pendulum frequency) dominant:
   ``longitudinal pendulum`` / ``lateral pendulum``; the box's yaw on its swivel: ``load yaw``;
 * otherwise the helicopter's modes: longitudinal oscillatory ``phugoid``, lateral oscillatory
-  ``dutch roll``; real: ``heave`` (w), ``pitch subsidence`` (q, theta), ``roll subsidence`` (p, phi,
-  fast), ``spiral`` (other real lateral), ``surge`` (u); zero eigenvalues: ``heading`` / ``position``.
+  ``dutch roll``, a fast oscillation of roll and pitch together ``pitch-roll oscillation`` (the Puma's
+  coupled subsidences); real: ``heave`` (w), ``pitch subsidence`` (q, theta), ``roll subsidence``
+  (p, phi, fast), ``spiral`` (other real lateral), ``surge`` (u); zero eigenvalues: ``heading`` /
+  ``position``.  A pair with damping ratio above 0.995 counts as real (two coupled subsidences).
 """
 from __future__ import annotations
 
@@ -89,7 +91,15 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
             else "lateral pendulum"
     heli_top = max(((k, v) for k, v in top.items() if k in LONG + LAT + ("x", "y", "z", "roll", "pitch", "yaw")),
                    key=lambda kv: kv[1], default=("", 0.0))[0]
+    attitude = sum(top.get(k, 0.0) for k in ("p", "q", "phi", "theta", "roll", "pitch"))
+    if osc and abs(lam) > 1.0 and attitude > 0.6 and min(top.get("p", 0) + top.get("phi", 0) + top.get("roll", 0),
+                                                         top.get("q", 0) + top.get("theta", 0) + top.get("pitch", 0)) > 0.15:
+        # articulated rotors (the Puma) couple their pitch and roll subsidences into one oscillation
+        return "pitch-roll oscillation"
+    long_top = max(((k, top.get(k, 0.0)) for k in LONG + ("x", "z", "pitch")), key=lambda kv: kv[1])[0]
+    lat_top = max(((k, top.get(k, 0.0)) for k in LAT + ("y", "roll", "yaw")), key=lambda kv: kv[1])[0]
     if g["long"] >= g["lat"]:
+        heli_top = long_top
         if osc:
             return "phugoid"
         if heli_top in ("w", "z"):
@@ -97,6 +107,7 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
         if heli_top in ("q", "theta", "pitch"):
             return "pitch subsidence"
         return "surge"
+    heli_top = lat_top
     if osc:
         return "dutch roll"
     if heli_top in ("p", "phi", "roll") and abs(lam) > 1.0:

@@ -63,6 +63,7 @@ def sweep(base: Config, key: str, values, *, label: str | None = None, airspeed:
           model: str = "slung", extra: list[str] | None = None, progress=None) -> Series:
     """Trim and linearise ``base`` with ``key`` set to each of ``values`` (SI), return the modes."""
     s = Series(label or key, key, [float(v) for v in values])
+    s.base, s.airspeed, s.extra = base, airspeed, list(extra or [])
     for v in s.values:
         cfg = override(base, [f"{key}={v!r}"] + list(extra or []))
         sim = Simulator(cfg, altitude=400.0)
@@ -84,8 +85,26 @@ def _pendulum_and_heli(ms):
     return pend, heli
 
 
+def _frozen_pendulum_damping(base: Config, key: str, value: float, airspeed: float, extra) -> float:
+    """The pendulum's least damping ratio with the rotor and airframe loads frozen (no aerodynamic damping)."""
+    if key.startswith("hook.position[") or key == "airspeed":
+        return math.nan
+    cfg = override(base, [f"{key}={value!r}"] + list(extra or []))
+    sim = Simulator(cfg, altitude=400.0)
+    try:
+        lm = linearize(sim, trim(sim, airspeed=airspeed, position=(0.0, 0.0, -400.0)), model="slung", freeze_rotor=True)
+    except ValueError:
+        return math.nan
+    finally:
+        sim.close()
+    pend = [m for m in lm.modes() if "pendulum" in m.name]
+    return min(m.damping for m in pend) if pend else math.nan
+
+
 def conclude(study: Study) -> str:
-    """Say from the poles whether they move towards the right half-plane as the parameter grows, and which."""
+    """Say from the poles whether they move towards the right half-plane as the parameter grows, which mode,
+    and why: the same configurations with the rotor loads frozen show how much of the pendulum's damping
+    is aerodynamic (rotor and airframe) rather than the load's own drag."""
     lines = []
     for s in study.series:
         ls = [least_stable(ms) for ms in s.modes]
@@ -101,6 +120,20 @@ def conclude(study: Study) -> str:
             f"({ls[0].name} -> {ls[-1].name}) moves {direction}: Re {re[0]:+.4f} -> {re[-1]:+.4f} 1/s. "
             f"The least-stable pendulum pole: Re {pend_re[0]:+.4f} -> {pend_re[-1]:+.4f} 1/s, damping ratio "
             f"{pend_zeta[0]:.3f} -> {pend_zeta[-1]:.3f}.")
+        base = getattr(s, "base", None)
+        if base is not None:
+            z0 = _frozen_pendulum_damping(base, s.key, s.values[0], s.airspeed, s.extra)
+            z1 = _frozen_pendulum_damping(base, s.key, s.values[-1], s.airspeed, s.extra)
+            if math.isfinite(z0) and math.isfinite(z1):
+                source = ("so the pendulum is damped by the helicopter's rotor and airframe aerodynamics acting through "
+                          "the hook" if max(abs(z0), abs(z1)) < 0.5 * max(abs(pend_zeta[0]), abs(pend_zeta[-1]))
+                          else "so most of the pendulum's damping is the load's own drag")
+                why = {"load.mass": "; a heavier load (larger load/helicopter mass ratio) moves the helicopter more, "
+                                    "so more of the swing's energy goes into that damping",
+                       "sling.length": "; a longer sling lowers the pendulum frequency (about sqrt(g/L)) towards the "
+                                       "helicopter's own slow modes"}.get(s.key, "")
+                lines.append(f"  why: with the rotor and airframe loads frozen the pendulum damping ratio is "
+                             f"{z0:.3f} -> {z1:.3f} (against {pend_zeta[0]:.3f} -> {pend_zeta[-1]:.3f}), {source}{why}.")
     return "\n".join(lines)
 
 
@@ -130,8 +163,9 @@ def plot(study: Study, folder: Path) -> list[Path]:
         ax.set_ylabel("Im [rad/s]")
         ax.grid(True, alpha=0.3)
         if zoom:
+            near = [p.imag for s_ in study.series for ps in s_.poles() for p in ps if abs(p.real) < 0.6]
             ax.set_xlim(-0.6, 0.4)
-            ax.set_ylim(-0.1, 1.6)
+            ax.set_ylim(-0.05, max(1.0, 1.1 * max(near, default=1.0)))
             ax.set_title("zoom near Re = 0 (colour: parameter, dark = first)")
         else:
             ax.set_title(f"{study.name}: root locus")

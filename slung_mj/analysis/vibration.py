@@ -1156,6 +1156,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     files = []
     titles = {"undamped_free": "undamped free", "damped_free": "damped free (zeta = 0.5)",
@@ -1203,7 +1204,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
 
     fig, ax = plt.subplots(figsize=(8, 5))
     mus = np.geomspace(0.01, 1.5, 80)
-    ax.semilogx(mus, [1 / rod_tip_mass_roots(u)[0] ** 2 / u - 1 / u for u in mus], "k-",
+    ax.semilogx(mus, [1 / rod_tip_mass_roots(u)[0] ** 2 - 1 / u for u in mus], "k-",
                 label="continuum rod: (m/beta^2 - M)/m")
     ax.axhline(1 / 3, color="C0", ls="--", label="Rayleigh 1/3")
     ax.axhline(33 / 140, color="C3", ls=":", label="seed 33/140")
@@ -1226,6 +1227,10 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
         ns = [r["N"] for r in rows]
         a1.loglog(ns, [abs(r["sim_vs_continuum"]) for r in rows], f"C{i}o-", label=f"MuJoCo, m/M = {ratio:.2f}")
         a1.loglog(ns, [abs(r["n_link_vs_continuum"]) for r in rows], f"C{i}x:", label=f"N-link model, m/M = {ratio:.2f}")
+    for ax in (a1, a2):
+        ax.set_xticks([2, 4, 8, 16, 32])
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     a1.set_xlabel("links N")
     a1.set_ylabel("|omega_1 / omega_rod - 1|")
     a1.set_title("Axial bounce: chain -> continuum rod (1/N)")

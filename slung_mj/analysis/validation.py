@@ -1,0 +1,72 @@
+"""Hover linearisation against Padfield's Helisim models (``shared/reference/padfield_hover.toml``, copied
+into ``slung_mj/data/padfield_hover.toml``): derivatives and modes, for the Bo105, Lynx and Puma."""
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from ..config import make_config, override
+from ..sim import Simulator
+from ..trim import trim
+from .linearize import LinearModel, linearize
+
+REFERENCE = Path(__file__).resolve().parent.parent / "data" / "padfield_hover.toml"
+ORDER = ("u", "w", "q", "theta", "v", "p", "phi", "r")
+DERIVATIVES = {"Xu": ("u", "u"), "Zw": ("w", "w"), "Mq": ("q", "q"), "Lp": ("p", "p"), "Nr": ("r", "r"),
+               "Mu": ("q", "u"), "Lv": ("p", "v"), "Lu": ("p", "u"), "Mv": ("q", "v"), "Nv": ("r", "v"),
+               "Lr": ("p", "r"), "Np": ("r", "p")}
+CONTROL_DERIVATIVES = {"Z_theta0": ("w", 0), "M_theta1s": ("q", 1), "L_theta1c": ("p", 2), "N_theta0T": ("r", 3)}
+MODES = ("roll subsidence", "pitch subsidence", "pitch-roll oscillation", "heave", "spiral", "phugoid", "dutch roll")
+
+
+def reference(airframe: str) -> LinearModel:
+    data = tomllib.loads(REFERENCE.read_text())[airframe]
+    return LinearModel(np.array(data["A"]), np.array(data["B"]), ORDER)
+
+
+def model(airframe: str) -> LinearModel:
+    sim = Simulator(override(make_config(airframe), ["load.kind=none"]), altitude=400.0)
+    return linearize(sim, trim(sim, position=(0.0, 0.0, -400.0))).sub(ORDER)
+
+
+def compare(airframe: str) -> dict:
+    """{'derivatives': [(name, model, padfield, ratio)], 'modes': [(name, model eig, padfield eig)]}."""
+    ours, ref = model(airframe), reference(airframe)
+    rows = []
+    for name, (i, j) in DERIVATIVES.items():
+        a, b = ours.A[ORDER.index(i), ORDER.index(j)], ref.A[ORDER.index(i), ORDER.index(j)]
+        rows.append((name, float(a), float(b), float(a / b) if b else float("nan")))
+    for name, (i, j) in CONTROL_DERIVATIVES.items():
+        a, b = ours.B[ORDER.index(i), j], ref.B[ORDER.index(i), j]
+        rows.append((name, float(a), float(b), float(a / b) if b else float("nan")))
+    def by_name(ms):
+        out = {}
+        for m in ms:
+            out.setdefault(m.name, []).append(m.eigenvalue)
+        return out
+
+    mo, mr = by_name(ours.modes()), by_name(ref.modes())
+    modes = []
+    for n in MODES:
+        a, b = mo.get(n, []), mr.get(n, [])
+        for k in range(max(len(a), len(b))):
+            modes.append((n, a[k] if k < len(a) else None, b[k] if k < len(b) else None))
+    return {"airframe": airframe, "derivatives": rows, "modes": modes}
+
+
+def report(airframes=("bo105", "lynx", "puma")) -> str:
+    out = []
+    for af in airframes:
+        c = compare(af)
+        out.append(f"{af}: hover derivatives, model vs Padfield (Helisim)")
+        out.append(f"  {'name':10s} {'model':>10s} {'Padfield':>10s} {'ratio':>7s}")
+        for name, a, b, r in c["derivatives"]:
+            out.append(f"  {name:10s} {a:10.4f} {b:10.4f} {r:7.2f}")
+        out.append("  modes (eigenvalue, 1/s):")
+        for name, a, b in c["modes"]:
+            fa = f"{a.real:+.3f}{a.imag:+.3f}j" if a is not None else "-"
+            fb = f"{b.real:+.3f}{b.imag:+.3f}j" if b is not None else "-"
+            out.append(f"  {name:18s} model {fa:>18s}   Padfield {fb:>18s}")
+    return "\n".join(out)
