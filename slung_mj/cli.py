@@ -157,6 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
         "slings), with the equivalent-mass, chain-mode, material and two-DOF extensions."))
     vb.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
     vb.add_argument("--json", action="store_true", help="print the results as JSON")
+    vb.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
     rd = sub.add_parser("render", help="render a run's log to MP4 without re-simulating", description=(
         "Render the recorded states of a run (folder or .mcap) to an MP4 (H.264, yuv420p, 30 fps)."))
     rd.add_argument("source", type=Path, metavar="RUN_OR_MCAP")
@@ -276,16 +277,14 @@ def _dispatch(args) -> int:
         from .runner import new_run_folder
 
         folder = new_run_folder(args.out, "vibration")
-        res = run_study(folder)
+        progress = sys.stderr.isatty() if args.progress is None else args.progress
+        r = run_study(folder, progress=progress)
         if args.json:
-            print(json.dumps(res, indent=1, default=float))
+            keys = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors", "files")
+            print(json.dumps({k: r[k] for k in keys if k in r} | {"out_dir": str(folder)}, indent=1, default=float))
         else:
-            print(f"vibration study written to {folder}")
-            for k in ("omega_n", "omega_d", "static_deflection"):
-                if k in res:
-                    print(f"  {k} = {res[k]:.6g}")
-            if "max_errors" in res:
-                print(f"  max errors: {json.dumps(res['max_errors'], default=float)}")
+            print(r.get("summary", "vibration study done"))
+            print(f"written: {folder}")
         return 0
     if args.command == "replay":
         from .io import rerun_log

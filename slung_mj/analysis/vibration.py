@@ -232,49 +232,51 @@ def seed_step_response(t, s: SDOF, f0: float):
 def seed_formula_notes(p: SeedParameters = SEED) -> list[dict]:
     """The seed's printed amplitude/phase formulas checked against the textbook ones, at Table 1 values.
 
-    Each entry: equation, printed form, correct form, the value each gives, and a comment.
+    Each entry: equation, printed form, correct form, the value each gives (SI), and a comment.
     """
     s = SDOF(p.equivalent_mass_seed, p.stiffness, p.damping_ratio)
     wn, wd, z, x0, v0 = s.omega_n, s.omega_d, s.zeta, p.x0, p.xdot0
+    sig = z * wn
     r = p.excitation / wn
     amp, phi = harmonic_amplitude_phase(s, p.force, p.excitation)
-    return [
-        {"eq": "1.1", "printed": "X0 = [x0 + (x0/wn)^2]^(1/2)", "correct": "X0 = sqrt(x0^2 + (xdot0/wn)^2)",
-         "seed_value": math.sqrt(x0 + (x0 / wn) ** 2), "correct_value": math.hypot(x0, v0 / wn), "unit": "m",
-         "comment": "printed form adds m and m^2 (lost square and dot): gives 0.5 m for x0 = 0.25 m"},
-        {"eq": "1.2", "printed": "phi = atan(x0 wn / x0)", "correct": "tan(phi) = -xdot0 / (wn x0) for x = X0 cos(wn t + phi)",
-         "seed_value": math.atan(wn), "correct_value": math.atan2(-v0, wn * x0), "unit": "rad",
-         "comment": "printed form is atan(wn), not dimensionless; the phase is 0 for a release from rest"},
-        {"eq": "2.1", "printed": "X0 = [x0^2 wn^2 + xdot0^2 + 2 zeta x0 xdot0]^(1/2) / wd",
-         "correct": "X0 = sqrt(x0^2 wn^2 + xdot0^2 + 2 zeta wn x0 xdot0) / wd = sqrt(x0^2 + ((xdot0 + zeta wn x0)/wd)^2)",
-         "seed_value": math.sqrt(x0**2 * wn**2 + v0**2 + 2 * z * x0 * v0) / wd,
-         "correct_value": math.hypot(x0, (v0 + z * wn * x0) / wd), "unit": "m",
-         "comment": "the cross term lacks omega_n (no effect for xdot0 = 0)"},
-        {"eq": "2.2", "printed": "phi = atan(x0 wd / (x0 + zeta wn x0))",
-         "correct": "tan(phi) = x0 wd / (xdot0 + zeta wn x0) for x = X0 exp(-zeta wn t) sin(wd t + phi)",
-         "seed_value": math.atan(x0 * wd / (x0 + z * wn * x0)), "correct_value": math.atan2(x0 * wd, v0 + z * wn * x0),
-         "unit": "rad", "comment": "first denominator term should be xdot0 (lost dot); printed form is not dimensionless"},
-        {"eq": "3.1-3.2", "printed": "transient X0, phi0 from x0, xdot0 alone; tan(phi0) = x0 wn / (xdot0 + zeta wn x0)",
-         "correct": "transient from x0' = x0 - x_p(0), xdot0' = xdot0 - xdot_p(0): tan(phi0) = (xdot0' + zeta wn x0') / (wd x0')",
-         "seed_value": math.atan2(x0 * wn, v0 + z * wn * x0),
-         # the seed's forcing F0 cos(omega t): x_p = X cos(omega t - phi), x_p(0) = X cos phi, x_p'(0) = X omega sin phi
-         "correct_value": math.atan2(v0 - amp * p.excitation * math.sin(phi) + z * wn * (x0 - amp * math.cos(phi)),
-                                     wd * (x0 - amp * math.cos(phi))),
-         "unit": "rad", "comment": "printed phase is inverted and uses wn for wd; the particular solution's initial values are left out"},
-        {"eq": "3.3", "printed": "X = d_st / sqrt((1 - r^2)^2 + (2 zeta r)^2)", "correct": "same",
-         "seed_value": p.force / p.stiffness / math.sqrt((1 - r * r) ** 2 + (2 * z * r) ** 2), "correct_value": amp,
-         "unit": "m", "comment": "correct"},
-        {"eq": "3.4", "printed": "phi = 2 zeta r / (1 - r^2)", "correct": "phi = atan2(2 zeta r, 1 - r^2)",
-         "seed_value": 2 * z * r / (1 - r * r), "correct_value": phi, "unit": "rad",
-         "comment": "the printed value is tan(phi), not phi"},
-        {"eq": "4, 4.1", "printed": "x = d_st [1 - exp(-zeta wn t) cos(wd t - phi0) / sqrt(1 - zeta^2)], tan(phi0) = zeta / sqrt(1 - zeta^2)",
-         "correct": "same, for x0 = xdot0 = 0 (add the free response for other initial conditions)",
-         "seed_value": math.atan(z / math.sqrt(1 - z * z)), "correct_value": math.atan(z / math.sqrt(1 - z * z)),
-         "unit": "rad", "comment": "correct for zero initial conditions; the text says E1-E2 (x0 = 0.25 m) still apply, which eq. 4 ignores"},
-        {"eq": "Table 1, m_eq", "printed": "m_eq = M + (33/140) m", "correct": "axial rod: M + m/3 (Rayleigh); exactly k / omega_1^2 from beta tan(beta) = m / M",
-         "seed_value": p.equivalent_mass_seed, "correct_value": equivalent_mass_continuum(p.cable_mass, p.load_mass), "unit": "kg",
-         "comment": "33/140 is the coefficient of a cantilever beam in bending, not of a cable in tension"},
-    ]
+    # the seed's eq. 3 forcing is F0 cos(omega t): x_p = X cos(omega t - phi), x_p(0) = X cos phi,
+    # x_p'(0) = X omega sin phi; the transient starts from what is left of x0, xdot0
+    xh0, vh0 = x0 - amp * math.cos(phi), v0 - amp * p.excitation * math.sin(phi)
+    phi0 = math.atan(z / math.sqrt(1 - z * z))
+    notes = (
+        ("1.1", "X0 = [x0 + (x0/wn)^2]^(1/2)", "X0 = sqrt(x0^2 + (xdot0/wn)^2)",
+         math.sqrt(x0 + (x0 / wn) ** 2), math.hypot(x0, v0 / wn), "m",
+         "printed form adds m and m^2 (lost square and dot): 0.5 m for x0 = 0.25 m"),
+        ("1.2", "phi = atan(x0 wn / x0)", "tan(phi) = -xdot0 / (wn x0) for x = X0 cos(wn t + phi)",
+         math.atan(wn), math.atan2(-v0, wn * x0) + 0.0, "rad",
+         "printed form is atan(wn), not dimensionless; the phase is 0 for a release from rest"),
+        ("2.1", "X0 = [x0^2 wn^2 + xdot0^2 + 2 zeta x0 xdot0]^(1/2) / wd",
+         "X0 = sqrt(x0^2 wn^2 + xdot0^2 + 2 zeta wn x0 xdot0) / wd = sqrt(x0^2 + ((xdot0 + zeta wn x0) / wd)^2)",
+         math.sqrt(x0**2 * wn**2 + v0**2 + 2 * z * x0 * v0) / wd, math.hypot(x0, (v0 + sig * x0) / wd), "m",
+         "the cross term lacks omega_n (no effect for xdot0 = 0)"),
+        ("2.2", "phi = atan(x0 wd / (x0 + zeta wn x0))",
+         "tan(phi) = x0 wd / (xdot0 + zeta wn x0) for x = X0 exp(-zeta wn t) sin(wd t + phi)",
+         math.atan(x0 * wd / (x0 + sig * x0)), math.atan2(x0 * wd, v0 + sig * x0), "rad",
+         "the first denominator term should be xdot0 (lost dot); the printed form is not dimensionless"),
+        ("3.1-3.2", "transient X0, phi0 from x0, xdot0; tan(phi0) = x0 wn / (xdot0 + zeta wn x0)",
+         "transient from x0' = x0 - x_p(0), xdot0' = xdot0 - xdot_p(0); tan(phi0) = (xdot0' + zeta wn x0') / (wd x0')",
+         math.atan2(x0 * wn, v0 + sig * x0), math.atan2(vh0 + sig * xh0, wd * xh0), "rad",
+         "printed phase is inverted and uses wn for wd; the particular solution's initial values are left out"),
+        ("3.3", "X = d_st / sqrt((1 - r^2)^2 + (2 zeta r)^2)", "same",
+         p.force / p.stiffness / math.sqrt((1 - r * r) ** 2 + (2 * z * r) ** 2), amp, "m", "correct"),
+        ("3.4", "phi = 2 zeta r / (1 - r^2)", "phi = atan2(2 zeta r, 1 - r^2)",
+         2 * z * r / (1 - r * r), phi, "rad", "the printed value is tan(phi), not phi"),
+        ("4, 4.1",
+         "x = d_st [1 - exp(-zeta wn t) cos(wd t - phi0) / sqrt(1 - zeta^2)], tan(phi0) = zeta / sqrt(1 - zeta^2)",
+         "same, for x0 = xdot0 = 0 (add the free response for other initial conditions)", phi0, phi0, "rad",
+         "correct for zero initial conditions; the text says E1-E2 (x0 = 0.25 m) still apply, which eq. 4 ignores"),
+        ("Table 1, m_eq", "m_eq = M + (33/140) m",
+         "axial rod: M + m/3 (Rayleigh); exactly k / omega_1^2 with beta tan(beta) = m / M",
+         p.equivalent_mass_seed, equivalent_mass_continuum(p.cable_mass, p.load_mass), "kg",
+         "33/140 is the coefficient of a cantilever beam in bending, not of a cable in tension"),
+    )
+    keys = ("eq", "printed", "correct", "seed_value", "correct_value", "unit", "comment")
+    return [dict(zip(keys, n)) for n in notes]
 
 
 # ============================================================================ continuum and discrete sling models
@@ -572,7 +574,8 @@ def measure_bounce_omega(kind: str, *, EA: float, length: float, mu: float, load
         run = simulate_load(sim, periods * 2 * math.pi / guess, z_eq=z_eq)
         dt = sim.timestep
     fit = fit_damped_oscillation(run["t"], run["x"])
-    return {"omega": fit["omega_n"], "fit_rms_residual": fit["rms_residual"], "min_tension": float(run["tension"].min()),
+    return {"omega": fit["omega_n"], "fit_rms_residual": fit["rms_residual"],
+            "min_tension": float(run["tension"].min()),
             "timestep": dt, "wall_s": time.perf_counter() - t0}
 
 
@@ -863,10 +866,11 @@ def _summary(out: dict, n: int) -> str:
     """One line for a terminal."""
     wn, me, eqm = out["omega_n"], out["max_errors"], out["equivalent_mass"]["rows"][0]
     return (f"omega_n: Table 1 {wn['table1_seed_m_eq']:.2f} rad/s; tendon {wn['elastic_analytic_sqrt_k_over_M']:.2f} "
-            f"(sim {wn['elastic_sim']:.2f}); chain rod {wn['chain_analytic_continuum']:.2f} (sim N={n} {wn[f'chain_sim_N{n}']:.2f}). "
-            f"max error tendon {100 * max(me['elastic'].values()):.2f} %, chain {100 * max(me['chain'].values()):.2f} %. "
-            f"m_eq: rod {eqm['m_eq_continuum']:.1f} kg, Rayleigh {eqm['m_eq_rayleigh']:.1f}, seed {eqm['m_eq_seed_33_140']:.1f}. "
-            f"Seed x0 = {out['slack']['seed_x0']} m is {out['slack']['seed_x0_over_static_stretch']:.0f}x the static stretch: "
+            f"(sim {wn['elastic_sim']:.2f}); chain rod {wn['chain_analytic_continuum']:.2f} "
+            f"(sim N={n} {wn[f'chain_sim_N{n}']:.2f}). max error tendon {100 * max(me['elastic'].values()):.2f} %, "
+            f"chain {100 * max(me['chain'].values()):.2f} %. m_eq: rod {eqm['m_eq_continuum']:.1f} kg, "
+            f"Rayleigh {eqm['m_eq_rayleigh']:.1f}, seed {eqm['m_eq_seed_33_140']:.1f}. Seed x0 = "
+            f"{out['slack']['seed_x0']} m is {out['slack']['seed_x0_over_static_stretch']:.0f}x the static stretch: "
             "the rope goes slack (simulated in the taut regime).")
 
 
@@ -898,120 +902,96 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
             w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in keys})
 
 
-def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
-    """The whole vibration study (about a minute on two cores).
-
-    Args:
-        out_dir: folder for the tables (``*.csv``, ``vibration.json``) and plots (``*.png``); created if
-            needed; nothing is written when None.
-        progress: one line per stage on stderr.
-
-    Returns a JSON-serialisable dict (SI).  Top-level keys:
-    ``omega_n``, ``omega_d`` [rad/s] and ``static_deflection`` [m] (seed Table 1 and each sling model,
-    analytic and simulated), ``max_errors`` (per sling model and case: max |x_sim - x_analytic| /
-    max |x_analytic| over the run, taut regime), ``table1``, ``seed_formula_notes``, ``slack``,
-    ``responses``, ``equivalent_mass``, ``chain_axial_convergence``, ``chain_transverse``,
-    ``materials``, ``two_dof``, ``notes``, ``files``, ``wall_s``.
-    """
-    t_all = time.perf_counter()
-    p = SEED
-    log = (lambda msg: print(f"[vibration] {msg}", file=sys.stderr, flush=True)) if progress else (lambda msg: None)
-    k, M, m = p.stiffness, p.load_mass, p.cable_mass
+def _study_responses(p: SeedParameters, n: int, log) -> tuple[dict, dict]:
+    """Stage 2: the slack check and the four responses on both slings; returns (sections, plot data)."""
+    k, M = p.stiffness, p.load_mass
     seed_model = SDOF(p.equivalent_mass_seed, k, p.damping_ratio)
-    out: dict = {}
-
-    # ---- 1. Table 1
-    log("Table 1")
-    out["table1"] = table1(p)
-    out["seed_formula_notes"] = seed_formula_notes(p)
-
-    # ---- 2. the four responses
     cases = seed_cases(p)
-    elastic_ref = {c.name: analytic_model("elastic", c.zeta, p) for c in cases}
-    chain_ref = {c.name: analytic_model("chain", c.zeta, p) for c in cases}
-    slack = {c.name: slack_check(p, c, elastic_ref[c.name], M) for c in cases}
+    refs = {kind: {c.name: analytic_model(kind, c.zeta, p) for c in cases} for kind in ("elastic", "chain")}
+    slack = {c.name: slack_check(p, c, refs["elastic"][c.name], M) for c in cases}
     # the harmonic case with the seed's E1 initial displacement as well (eq. 3 with x0 = 0.25 m)
     harm_e1 = Case("damped_harmonic_x0", p.damping_ratio, p.x0, p.xdot0, "harmonic", p.force, p.excitation, 0.45)
-    slack["damped_harmonic_with_seed_x0"] = slack_check(p, harm_e1, elastic_ref["damped_harmonic"], M)
-    out["slack"] = {"static_stretch_weight": M * G / k, "seed_x0": p.x0,
-                    "seed_x0_over_static_stretch": p.x0 / (M * G / k),
-                    "stress_at_seed_x0": k * p.x0 / p.area, "strain_at_seed_x0": p.x0 / p.length,
-                    "cases": slack}
+    slack["damped_harmonic_with_seed_x0"] = slack_check(p, harm_e1, refs["elastic"]["damped_harmonic"], M)
     responses: dict = {"elastic": {}, "chain": {}}
-    max_errors: dict = {"elastic": {}, "chain": {}}
     runs: dict = {"elastic": {}, "chain": {}}
-    chain_segments = 32
-    for kind, refs in (("elastic", elastic_ref), ("chain", chain_ref)):
+    for kind in ("elastic", "chain"):
         for c in cases:
             log(f"response {kind} {c.name}")
-            sc = slack[c.name]["scale"]
-            run = simulate_case(kind, c, sc, p, segments=chain_segments)
-            xa, _ = case_response(run["t"], refs[c.name], c, sc)
+            ref, sc = refs[kind][c.name], slack[c.name]["scale"]
+            run = simulate_case(kind, c, sc, p, segments=n)
+            xa, _ = case_response(run["t"], ref, c, sc)
             xs, _ = case_response(run["t"], seed_model if c.zeta else SDOF(p.equivalent_mass_seed, k, 0.0), c, sc)
-            xn = (case_response(run["t"], analytic_model("chain", c.zeta, p, chain_segments), c, sc)[0]
-                  if kind == "chain" else xa)
+            xn = case_response(run["t"], analytic_model("chain", c.zeta, p, n), c, sc)[0] if kind == "chain" else xa
             amp = float(np.max(np.abs(xa)))
             err = float(np.max(np.abs(run["x"] - xa)))
             entry = {"scale": sc, "x0_sim": sc * c.x0, "F0_sim": sc * c.f0, "duration": c.duration,
-                     "timestep": run["timestep"], "analytic_m_eq": refs[c.name].mass, "analytic_zeta": refs[c.name].zeta,
-                     "analytic_omega_n": refs[c.name].omega_n, "amplitude_analytic": amp, "max_error_m": err,
-                     "max_error": err / amp, "max_error_vs_seed_model": float(np.max(np.abs(run["x"] - xs))) / amp,
+                     "timestep": run["timestep"], "segments": n if kind == "chain" else None,
+                     "analytic_m_eq": ref.mass, "analytic_zeta": ref.zeta, "analytic_omega_n": ref.omega_n,
+                     "amplitude_analytic": amp, "max_error_m": err, "max_error": err / amp,
+                     "max_error_vs_seed_model": float(np.max(np.abs(run["x"] - xs))) / amp,
                      "max_error_vs_n_link_model": float(np.max(np.abs(run["x"] - xn))) / amp,
                      "min_tension_sim": float(run["tension"].min()), "wall_s": run["wall_s"]}
             if c.force == "none":
                 fit = fit_damped_oscillation(run["t"], run["x"], with_offset=False)
                 entry.update({"omega_n_sim": fit["omega_n"], "omega_d_sim": fit["omega_d"], "zeta_sim": fit["zeta"]})
-            if c.force == "harmonic":
-                amp_ss, phi = harmonic_amplitude_phase(refs[c.name], sc * c.f0, c.omega)
-                tail = run["t"] > c.duration - 2 * 2 * math.pi / c.omega
+            elif c.force == "harmonic":
+                amp_ss, phi = harmonic_amplitude_phase(ref, sc * c.f0, c.omega)
+                tail = run["t"] > c.duration - 2 * 2 * math.pi / c.omega  # the last two forcing periods
                 entry.update({"steady_amplitude_analytic": amp_ss, "steady_phase_analytic": phi,
                               "steady_amplitude_sim": 0.5 * float(np.ptp(run["x"][tail]))})
-            if c.force == "step":
-                entry.update({"static_deflection_analytic": sc * c.f0 / k, "final_sim": float(run["x"][-1]),
-                              "overshoot_analytic": float(xa.max()) / (sc * c.f0 / k) - 1,
-                              "overshoot_sim": float(run["x"].max()) / (sc * c.f0 / k) - 1})
+            else:
+                dst = sc * c.f0 / k
+                entry.update({"static_deflection_analytic": dst, "final_sim": float(run["x"][-1]),
+                              "overshoot_analytic": float(xa.max()) / dst - 1,
+                              "overshoot_sim": float(run["x"].max()) / dst - 1})
             responses[kind][c.name] = entry
-            max_errors[kind][c.name] = entry["max_error"]
             runs[kind][c.name] = (run, xa, xs, sc)
     # the seed's own x0 = 0.25 m on the tendon: the linear solution against the tension-only rope
     log("seed x0 on the tendon (slack)")
-    c0 = cases[0]
     seed_run = simulate_case("elastic", Case("seed_x0", 0.0, p.x0, 0.0, "none", 0.0, 0.0, 0.1), 1.0, p)
-    seed_lin, _ = free_response(seed_run["t"], elastic_ref[c0.name], p.x0)
+    seed_lin, _ = free_response(seed_run["t"], refs["elastic"]["undamped_free"], p.x0)
     slack_idx = np.where(seed_run["tension"] <= 0.0)[0]
-    out["slack"]["seed_x0_simulation"] = {
-        "duration": 0.1, "first_slack_time": float(seed_run["t"][slack_idx[0]]) if len(slack_idx) else None,
-        "slack_fraction": float(len(slack_idx) / len(seed_run["t"])),
-        "max_tension": float(seed_run["tension"].max()), "highest_rise_above_equilibrium": float(-seed_run["x"].min()),
-        "max_deviation_from_linear": float(np.max(np.abs(seed_run["x"] - seed_lin)))}
-    out["responses"] = responses
-    out["max_errors"] = max_errors
-
-    # ---- omega_n / omega_d / static deflection summary
-    el_wn = responses["elastic"]["undamped_free"]["omega_n_sim"]
-    ch_wn = responses["chain"]["undamped_free"]["omega_n_sim"]
-    wn_cont = rod_tip_mass_omega(p.axial_stiffness, p.length, m, M)[0]
-    zc = chain_ref["damped_free"].zeta
-    out["omega_n"] = {
+    weight_stretch = M * G / k
+    sections = {
+        "slack": {"static_stretch_weight": weight_stretch, "seed_x0": p.x0,
+                  "seed_x0_over_static_stretch": p.x0 / weight_stretch,
+                  "stress_at_seed_x0": k * p.x0 / p.area, "strain_at_seed_x0": p.x0 / p.length, "cases": slack,
+                  "seed_x0_simulation": {
+                      "duration": 0.1,
+                      "first_slack_time": float(seed_run["t"][slack_idx[0]]) if len(slack_idx) else None,
+                      "slack_fraction": float(len(slack_idx) / len(seed_run["t"])),
+                      "max_tension": float(seed_run["tension"].max()),
+                      "highest_rise_above_equilibrium": float(-seed_run["x"].min()),
+                      "max_deviation_from_linear": float(np.max(np.abs(seed_run["x"] - seed_lin)))}},
+        "responses": responses,
+        "max_errors": {kind: {name: e["max_error"] for name, e in responses[kind].items()} for kind in responses},
+    }
+    wn_n = float(chain_axial_omega(p.axial_stiffness, p.length, p.cable_mass, M, n)[0])
+    sections["omega_n"] = {
         "table1_seed_m_eq": seed_model.omega_n, "elastic_analytic_sqrt_k_over_M": math.sqrt(k / M),
-        "elastic_sim": el_wn, "chain_analytic_continuum": wn_cont,
-        "chain_analytic_rayleigh": math.sqrt(k / equivalent_mass_rayleigh(m, M)),
-        f"chain_analytic_N{chain_segments}": float(chain_axial_omega(p.axial_stiffness, p.length, m, M, chain_segments)[0]),
-        f"chain_sim_N{chain_segments}": ch_wn}
-    out["omega_d"] = {
-        "table1_seed_m_eq": seed_model.omega_d, "elastic_analytic": elastic_ref["damped_free"].omega_d,
+        "elastic_sim": responses["elastic"]["undamped_free"]["omega_n_sim"],
+        "chain_analytic_continuum": refs["chain"]["undamped_free"].omega_n,
+        "chain_analytic_rayleigh": math.sqrt(k / equivalent_mass_rayleigh(p.cable_mass, M)),
+        f"chain_analytic_N{n}": wn_n, f"chain_sim_N{n}": responses["chain"]["undamped_free"]["omega_n_sim"]}
+    sections["omega_d"] = {
+        "table1_seed_m_eq": seed_model.omega_d, "elastic_analytic": refs["elastic"]["damped_free"].omega_d,
         "elastic_sim": responses["elastic"]["damped_free"]["omega_d_sim"],
-        "chain_analytic_continuum": chain_ref["damped_free"].omega_d, "chain_zeta_1": zc,
-        f"chain_sim_N{chain_segments}": responses["chain"]["damped_free"]["omega_d_sim"]}
-    out["static_deflection"] = {
-        "F0_over_k": p.force / k, "weight_over_k": M * G / k,
+        "chain_analytic_continuum": refs["chain"]["damped_free"].omega_d,
+        "chain_zeta_1": refs["chain"]["damped_free"].zeta,
+        f"chain_sim_N{n}": responses["chain"]["damped_free"]["omega_d_sim"]}
+    sections["static_deflection"] = {
+        "F0_over_k": p.force / k, "weight_over_k": weight_stretch,
         "elastic_sim_step_final": responses["elastic"]["damped_step"]["final_sim"],
-        f"chain_sim_N{chain_segments}_step_final": responses["chain"]["damped_step"]["final_sim"]}
+        f"chain_sim_N{n}_step_final": responses["chain"]["damped_step"]["final_sim"]}
+    return sections, {"runs": runs, "seed_run": seed_run, "seed_lin": seed_lin}
 
-    # ---- 3. equivalent mass
+
+def _study_equivalent_mass(p: SeedParameters, log) -> tuple[dict, list[dict]]:
+    """Stage 3: m_eq from the rod, Rayleigh, the seed and the chain as N grows, for m/M = 0.04, 0.25, 1."""
     log("equivalent mass and axial convergence")
+    k, m = p.stiffness, p.cable_mass
     eq_rows, conv_rows = [], []
-    for load in (2000.0, 320.0, 80.0):  # m/M = 0.04 (the seed), 0.25, 1
+    for load in (p.load_mass, 4 * m, m):  # m/M = 0.04 (the seed), 0.25, 1
         ratio = m / load
         wc = rod_tip_mass_omega(p.axial_stiffness, p.length, m, load)[0]
         row = {"load_mass": load, "cable_mass": m, "mass_ratio": ratio, "beta_1": rod_tip_mass_roots(ratio)[0],
@@ -1030,49 +1010,49 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
                               "sim_vs_continuum": res["omega"] / wc - 1, "n_link_vs_continuum": w_disc / wc - 1,
                               "N_times_error": n * (res["omega"] / wc - 1), "timestep": res["timestep"],
                               "min_tension": res["min_tension"], "wall_s": res["wall_s"]})
-        # Richardson: the chain's error is first order in 1/N
-        w_rich = 2 * sims[32] - sims[16]
+        w_rich = 2 * sims[32] - sims[16]  # Richardson: the chain's error is first order in 1/N
         row.update({"omega_chain_sim_N32": sims[32], "omega_chain_richardson": w_rich,
                     "m_eq_chain_richardson": k / w_rich**2})
         for key in ("continuum", "rayleigh", "seed_33_140", "massless"):
             row[f"err_{key}_vs_chain_richardson"] = row[f"omega_{key}"] / w_rich - 1
         eq_rows.append(row)
-    out["equivalent_mass"] = {
-        "rows": eq_rows,
-        "verdict": ("The chain sling converges (first order in 1/N; Richardson-extrapolated) to the continuum "
-                    "rod with a tip mass, beta tan(beta) = m/M, m_eq = m/beta^2. Rayleigh's M + m/3 is within "
-                    "0.05 % of it up to m/M = 0.25 (1.3 % in omega at m/M = 1); the seed's M + (33/140) m, the "
-                    "transverse cantilever-beam coefficient, is wrong for a cable in tension (omega too high by "
-                    "0.19 % at the seed's m/M = 0.04, 1.2 % at 0.25, 4.6 % at 1).")}
-    out["chain_axial_convergence"] = conv_rows
+    pct = lambda key: ", ".join(f"{100 * r[key]:+.2f} % at m/M = {r['mass_ratio']:.2f}" for r in eq_rows)  # noqa: E731
+    verdict = ("The continuum rod with a tip mass (beta tan(beta) = m/M, m_eq = m / beta^2) is right: the chain "
+               "sling converges to it at first order in 1/N, and its Richardson extrapolation (N = 16, 32) agrees "
+               f"with it to {max(abs(r['err_continuum_vs_chain_richardson']) for r in eq_rows):.1e}. Rayleigh's "
+               f"M + m/3 is the light-cable limit (omega {pct('err_rayleigh_vs_chain_richardson')}). The seed's "
+               "M + (33/140) m is the coefficient of a cantilever beam in bending, not of a cable in tension "
+               f"(omega {pct('err_seed_33_140_vs_chain_richardson')}).")
+    return {"rows": eq_rows, "verdict": verdict}, conv_rows
 
-    # ---- 4. chain transverse modes
+
+def _study_transverse(p: SeedParameters, log) -> dict:
+    """Stage 4: the chain's pendulum and string modes against the analytic ones as N grows."""
     log("chain transverse modes")
-    mu, L = p.mass_per_length, p.length
-    L_s = L + G * (M + m / 2) / k  # the static stretch lengthens the swing (4e-5 here)
+    k, M, m, mu, L = p.stiffness, p.load_mass, p.cable_mass, p.mass_per_length, p.length
+    L_s = L + G * (M + m / 2) / k  # the static stretch lengthens the swing (by 4e-5 here)
     bessel = hanging_chain_omega(L_s, mu * L / L_s, M, G, n=3)
     string = taut_string_omega(L_s, mu * L / L_s, M, G, n=3)
-    trans_rows = []
+    modes = ("pendulum", "string_1", "string_2")
+    rows = []
     for n in (4, 8, 16, 32):
         lin = chain_transverse_linearized(n, EA=p.axial_stiffness, length=L, mu=mu, load_mass=M, diameter=p.diameter)
         w_nl = chain_planar_modes(L, mu, M, n, radius=p.diameter / 2, EA=p.axial_stiffness)[0]
-        for j in range(3):
-            trans_rows.append({"N": n, "mode": ["pendulum", "string_1", "string_2"][j],
-                               "omega_mujoco_linearized": lin["omega"][j], "omega_n_link_analytic": float(w_nl[j]),
-                               "omega_hanging_chain_bessel": float(bessel[j]), "omega_taut_string": float(string[j]),
-                               "mujoco_vs_n_link": lin["omega"][j] / w_nl[j] - 1,
-                               "mujoco_vs_bessel": lin["omega"][j] / bessel[j] - 1,
-                               "max_coupling": lin["max_coupling"]})
+        for j, mode in enumerate(modes):
+            rows.append({"N": n, "mode": mode, "omega_mujoco_linearized": lin["omega"][j],
+                         "omega_n_link_analytic": float(w_nl[j]), "omega_hanging_chain_bessel": float(bessel[j]),
+                         "omega_taut_string": float(string[j]), "mujoco_vs_n_link": lin["omega"][j] / w_nl[j] - 1,
+                         "mujoco_vs_bessel": lin["omega"][j] / bessel[j] - 1, "max_coupling": lin["max_coupling"]})
     log("chain transverse modes, time domain (N = 8)")
     measured = {}
-    for j, per in ((0, 1.5), (1, 5.0)):
+    for j, periods in ((0, 1.5), (1, 5.0)):
         res = chain_transverse_measured(8, j, EA=p.axial_stiffness, length=L, mu=mu, load_mass=M,
-                                        diameter=p.diameter, periods=per)
-        measured[["pendulum", "string_1"][j]] = {**res, "omega_bessel": float(bessel[j]),
-                                                 "vs_n_link": res["omega"] / res["analytic_n_link"] - 1,
-                                                 "vs_bessel": res["omega"] / bessel[j] - 1}
-    out["chain_transverse"] = {
-        "rows": trans_rows, "time_domain_N8": measured,
+                                        diameter=p.diameter, periods=periods)
+        measured[modes[j]] = {**res, "omega_bessel": float(bessel[j]),
+                              "vs_n_link": res["omega"] / res["analytic_n_link"] - 1,
+                              "vs_bessel": res["omega"] / bessel[j] - 1}
+    return {
+        "rows": rows, "time_domain_N8": measured,
         "simple_pendulum_sqrt_g_over_L": math.sqrt(G / L_s),
         "compound_pendulum_rigid_rod": compound_pendulum_omega(L_s, m, M),
         "what_is_compared": ("MuJoCo: eigenvalues of mjd_transitionFD of the undamped chain rig (x-z swing block) "
@@ -1081,68 +1061,107 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
                              "with a tip mass (Bessel J0/Y0, exact continuum), the taut string with a tip mass "
                              "under the mean tension (beta tan beta = m/M), and the rigid compound pendulum.")}
 
-    # ---- 5. materials
+
+def _study_materials(log) -> list[dict]:
+    """Stage 5: the materials table, with the tendon bounce simulated for each rope."""
     log("materials")
-    mats = materials_table()
-    for row in mats:
+    rows = materials_table()
+    for row in rows:
         if row["material"].startswith("seed"):
             continue
         res = measure_bounce_omega("elastic", EA=row["EA"], length=row["length"], mu=0.0, load_mass=row["load_mass"])
         row["omega_n_sim_tendon"] = res["omega"]
         row["sim_vs_massless"] = res["omega"] / row["omega_n_massless"] - 1
         row["seed_x0_goes_slack"] = SEED.x0 > row["static_stretch"]
-    out["materials"] = mats
+    return rows
 
-    # ---- 6. two degrees of freedom
+
+def _study_two_dof(p: SeedParameters, log) -> tuple[list[dict], dict]:
+    """Stage 6: heave-bounce of the three airframes with the seed's cable and load, D = 0 and the seed's zeta."""
     log("two degrees of freedom")
-    two = []
-    two_runs = {}
+    rows, runs = [], {}
     for af in ("bo105", "lynx", "puma"):
         for D in (0.0, p.damping_ratio):
-            r = simulate_two_dof(af, EA=p.axial_stiffness, length=p.length, load_mass=M, damping_ratio=D)
-            two_runs[(af, D)] = r
-            two.append({key: v for key, v in r.items() if key not in ("t", "stretch")})
-    out["two_dof"] = two
+            r = simulate_two_dof(af, EA=p.axial_stiffness, length=p.length, load_mass=p.load_mass, damping_ratio=D)
+            runs[(af, D)] = r
+            rows.append({key: v for key, v in r.items() if key not in ("t", "stretch")})
+    return rows, runs
 
+
+def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
+    """The whole vibration study (about 25 s on two cores).
+
+    Args:
+        out_dir: folder for the tables (``*.csv``, ``vibration.json``) and plots (``*.png``); created if
+            needed; nothing is written when None.
+        progress: one line per stage on stderr.
+
+    Returns a JSON-serialisable dict (SI).  Top-level keys, in this order: ``summary`` (one line),
+    ``omega_n``, ``omega_d`` [rad/s] and ``static_deflection`` [m] (seed Table 1 and each sling model,
+    analytic and simulated), ``max_errors`` (per sling model and case: max |x_sim - x_analytic| /
+    max |x_analytic| over the run, in the taut regime), then ``table1``, ``seed_formula_notes``,
+    ``slack``, ``responses``, ``equivalent_mass``, ``chain_axial_convergence``, ``chain_transverse``,
+    ``materials``, ``two_dof``, ``notes``, ``files`` (written, relative to out_dir), ``wall_s``.
+    """
+    t_all = time.perf_counter()
+    p = SEED
+    log = (lambda msg: print(f"[vibration] {msg}", file=sys.stderr, flush=True)) if progress else (lambda msg: None)
+    n = 32  # chain links for the response comparison
+    log("Table 1")
+    out: dict = {"table1": table1(p), "seed_formula_notes": seed_formula_notes(p)}
+    sections, resp_plot = _study_responses(p, n, log)
+    out.update(sections)
+    out["equivalent_mass"], conv_rows = _study_equivalent_mass(p, log)
+    out["chain_axial_convergence"] = conv_rows
+    out["chain_transverse"] = _study_transverse(p, log)
+    out["materials"] = _study_materials(log)
+    out["two_dof"], two_runs = _study_two_dof(p, log)
+    k, M = p.stiffness, p.load_mass
+    chain_lag = 1 - out["omega_n"][f"chain_analytic_N{n}"] / out["omega_n"]["chain_analytic_continuum"]
     out["notes"] = [
         "x is the load's displacement down from static equilibrium (extra stretch); forces down are positive.",
-        f"The seed's x0 = {p.x0} m is {p.x0 / (M * G / k):.0f} times the static stretch M g / k = {M * G / k * 1e3:.3f} mm: "
-        "the linear solution needs a compressive rope force, so a real (tension-only) rope goes slack; the seed's "
-        f"x0 would also strain the cable {p.x0 / p.length * 100:.1f} % ({k * p.x0 / p.area / 1e9:.1f} GPa), far past yield.",
+        f"The seed's x0 = {p.x0} m is {p.x0 / (M * G / k):.0f} times the static stretch M g / k = "
+        f"{M * G / k * 1e3:.3f} mm: the linear solution needs a compressive rope force, so a real (tension-only) "
+        f"rope goes slack; that x0 would also strain the cable {p.x0 / p.length * 100:.1f} % "
+        f"({k * p.x0 / p.area / 1e9:.1f} GPa), far past yield.",
         "Simulated comparisons therefore run in the taut regime: x0, x0' and F0 of each case are scaled by one factor "
-        "(responses.*.scale) so that the linear load tension M g + k x + c x' stays above M g / 2, and responses are "
-        "compared after dividing by that factor (max_errors are relative to the analytic amplitude, which makes "
-        "them independent of the scale). The forced cases start at rest at equilibrium and need no scaling.",
-        "Harmonic force F0 sin(omega t) (the seed writes F0 cos(omega t)); the step response is seed eq. 4 (zero initial conditions).",
-        "elastic sling: compared with m_eq = M (massless tendon), zeta = D. chain sling (N = 16): compared with the "
-        f"continuum rod with a tip mass, m_eq = k / omega_1^2, zeta_1 = D sqrt((M + m)/m_eq) (stiffness-proportional link dampers); "
-        f"the N = {chain_segments} chain's own first mode is 0.03 % below the continuum's (first order in 1/N), which over 5 undamped "
-        "periods is a 1 % phase drift: responses.chain.*.max_error_vs_n_link_model separates it.",
-        "Material data are typical catalogue values (see slung_mj/analysis/vibration.py MATERIALS), not a specific product.",
+        "(responses.*.*.scale) so that the linear load tension M g + k x + c x' stays above M g / 2, and responses are "
+        "compared after dividing by that factor (max_errors are relative to the analytic amplitude, so they do not "
+        "depend on the scale). The forced cases start at rest at equilibrium and need no scaling.",
+        "Harmonic force F0 sin(omega t) (the seed writes F0 cos(omega t)); the step response is seed eq. 4 "
+        "(zero initial conditions).",
+        "elastic sling: compared with m_eq = M (massless tendon), zeta = D. chain sling: compared with the continuum "
+        "rod with a tip mass, m_eq = k / omega_1^2, zeta_1 = D sqrt((M + m)/m_eq) (the link dampers are "
+        f"stiffness-proportional). The N = {n} chain's own first mode is {100 * chain_lag:.3f} % below the "
+        "continuum's (first order in 1/N), which accumulates over the undamped run: "
+        "responses.chain.*.max_error_vs_n_link_model separates it.",
+        "Material data are typical catalogue values (slung_mj/analysis/vibration.py MATERIALS), not one product.",
     ]
-
     files: list[str] = []
     if out_dir is not None:
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         log(f"writing {out_dir}")
-        _write_csv(out_dir / "table1.csv", out["table1"])
-        _write_csv(out_dir / "seed_formula_notes.csv", out["seed_formula_notes"])
-        _write_csv(out_dir / "responses.csv", [{"sling": kd, "case": cn, **e} for kd in responses
-                                               for cn, e in responses[kd].items()])
-        _write_csv(out_dir / "equivalent_mass.csv", eq_rows)
-        _write_csv(out_dir / "chain_axial_convergence.csv", conv_rows)
-        _write_csv(out_dir / "chain_transverse_modes.csv", trans_rows)
-        _write_csv(out_dir / "materials.csv", mats)
-        _write_csv(out_dir / "two_dof.csv", two)
-        files += ["table1.csv", "seed_formula_notes.csv", "responses.csv", "equivalent_mass.csv",
-                  "chain_axial_convergence.csv", "chain_transverse_modes.csv", "materials.csv", "two_dof.csv"]
-        files += _plots(out_dir, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_rows, two_runs, p, chain_segments)
+        tables = {
+            "table1.csv": out["table1"], "seed_formula_notes.csv": out["seed_formula_notes"],
+            "responses.csv": [{"sling": kd, "case": cn, **e} for kd, es in out["responses"].items()
+                              for cn, e in es.items()],
+            "equivalent_mass.csv": out["equivalent_mass"]["rows"], "chain_axial_convergence.csv": conv_rows,
+            "chain_transverse_modes.csv": out["chain_transverse"]["rows"], "materials.csv": out["materials"],
+            "two_dof.csv": out["two_dof"]}
+        for name, rows in tables.items():
+            _write_csv(out_dir / name, rows)
+        files += list(tables)
+        import matplotlib
+
+        matplotlib.use("Agg")  # before pyplot (imported in _plots): files only, no display
+        files += _plots(out_dir, resp_plot["runs"], resp_plot["seed_run"], resp_plot["seed_lin"],
+                        out["equivalent_mass"]["rows"], conv_rows, out["chain_transverse"]["rows"], two_runs, p, n)
         files.append("vibration.json")
     out["files"] = files
     out["wall_s"] = time.perf_counter() - t_all
+    out["summary"] = _summary(out, n)
     first = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors")
-    out["summary"] = _summary(out, chain_segments)
     out = _jsonable({**{key: out[key] for key in first}, **{key: v for key, v in out.items() if key not in first}})
     if out_dir is not None:
         (out_dir / "vibration.json").write_text(json.dumps(out, indent=1))
@@ -1151,10 +1170,7 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
 
 def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_rows, two_runs, p,
            chain_segments: int) -> list[str]:
-    """The study's figures (PNG, Agg backend)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
+    """The study's figures (PNG; run_study has chosen the Agg backend)."""
     import matplotlib.pyplot as plt
     import matplotlib.ticker
 
@@ -1209,7 +1225,8 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     ax.axhline(1 / 3, color="C0", ls="--", label="Rayleigh 1/3")
     ax.axhline(33 / 140, color="C3", ls=":", label="seed 33/140")
     ax.plot([r["mass_ratio"] for r in eq_rows], [(r["m_eq_chain_richardson"] - r["load_mass"]) / r["cable_mass"]
-                                                 for r in eq_rows], "C1o", ms=8, label="MuJoCo chain, N -> inf (Richardson 16, 32)")
+                                                 for r in eq_rows], "C1o", ms=8,
+            label="MuJoCo chain, N -> inf (Richardson 16, 32)")
     ax.set_xlabel("cable mass / load mass  m/M")
     ax.set_ylabel("equivalent-mass coefficient (m_eq - M) / m")
     ax.set_ylim(0.2, 0.4)
@@ -1226,11 +1243,8 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
         rows = [r for r in conv_rows if r["mass_ratio"] == ratio]
         ns = [r["N"] for r in rows]
         a1.loglog(ns, [abs(r["sim_vs_continuum"]) for r in rows], f"C{i}o-", label=f"MuJoCo, m/M = {ratio:.2f}")
-        a1.loglog(ns, [abs(r["n_link_vs_continuum"]) for r in rows], f"C{i}x:", label=f"N-link model, m/M = {ratio:.2f}")
-    for ax in (a1, a2):
-        ax.set_xticks([2, 4, 8, 16, 32])
-        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        a1.loglog(ns, [abs(r["n_link_vs_continuum"]) for r in rows], f"C{i}x:",
+                  label=f"N-link model, m/M = {ratio:.2f}")
     a1.set_xlabel("links N")
     a1.set_ylabel("|omega_1 / omega_rod - 1|")
     a1.set_title("Axial bounce: chain -> continuum rod (1/N)")
@@ -1238,7 +1252,8 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     a1.legend(fontsize=7)
     for j, mode in enumerate(("pendulum", "string_1", "string_2")):
         rows = [r for r in trans_rows if r["mode"] == mode]
-        a2.loglog([r["N"] for r in rows], [abs(r["mujoco_vs_bessel"]) for r in rows], f"C{j}o-", label=f"{mode}: MuJoCo vs Bessel")
+        a2.loglog([r["N"] for r in rows], [abs(r["mujoco_vs_bessel"]) for r in rows], f"C{j}o-",
+                  label=f"{mode}: MuJoCo vs Bessel")
         a2.loglog([r["N"] for r in rows], [abs(r["omega_n_link_analytic"] / r["omega_hanging_chain_bessel"] - 1)
                                            for r in rows], f"C{j}x:", label=f"{mode}: N-link vs Bessel")
     a2.set_xlabel("links N")
@@ -1247,6 +1262,10 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     a2.grid(alpha=0.3, which="both")
     a2.legend(fontsize=7)
     fig.tight_layout()
+    for ax in (a1, a2):
+        ax.set_xticks([2, 4, 8, 16, 32] if ax is a1 else [4, 8, 16, 32])
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     fig.savefig(out_dir / "chain_convergence.png", dpi=110)
     plt.close(fig)
     files.append("chain_convergence.png")
