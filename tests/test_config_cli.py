@@ -84,6 +84,8 @@ def test_cli_run_json_writes_a_new_run_folder(tmp_path):
     assert s["status"] == "ok" and abs(s["sim_time"] - 3.0) < 1e-6
     for f in s["files"]:
         assert Path(f).exists()
+    names = {Path(f).name for f in s["files"]}
+    assert {"trajectory.mcap", "trajectory.rrd", "summary.json"} <= names  # the main job's logs, by default
     summary = json.loads(Path(s["folder"], "summary.json").read_text())
     assert summary["sling"] == "chain"
     # a second run never touches the first

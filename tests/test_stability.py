@@ -200,3 +200,19 @@ def test_cli_trim_linearize_stability(tmp_path):
     assert res.returncode == 2 and "Traceback" not in res.stderr
     res = _cli("stability", "nosuchstudy", "--out", str(tmp_path))
     assert res.returncode == 2 and "thanapalan-mass" in res.stderr
+
+
+def test_export_npz_json_and_statespace(tmp_path):
+    sim = _bo105()
+    lm = linearize(sim, trim(sim, position=(0, 0, -400.0)))
+    lm.save(tmp_path / "m.npz")
+    lm.save(tmp_path / "m.json")
+    z = np.load(tmp_path / "m.npz")
+    assert np.array_equal(z["A"], lm.A) and list(z["states"]) == list(lm.states)
+    d = json.loads((tmp_path / "m.json").read_text())
+    assert np.allclose(d["A"], lm.A) and d["states"] == list(lm.states)
+    with pytest.raises(FileExistsError):
+        lm.save(tmp_path / "m.npz")
+    control = pytest.importorskip("control")  # the optional 'control' extra
+    ss = lm.to_statespace()
+    assert isinstance(ss, control.StateSpace) and np.allclose(ss.A, lm.A)
