@@ -553,10 +553,8 @@ class Simulator:
         g = self.config.environment.gravity
         sl, ld = self.config.sling, self.config.load
         hook_w = d.site_xpos[self.hook_sid].copy()
-        r_hook_e = r_fe @ np.asarray(self.config.hook_position, float)
         v_hook_e = v_cg_e + r_fe @ np.cross(rates_frd, self.config.hook_position)
         v_hook_w = frames.ned_to_world(v_hook_e)
-        del r_hook_e
         if self.sling_kind in ("rigid", "elastic"):
             stretch = ld.mass * g / self._c if self.sling_kind == "elastic" else 0.0
             below = (ld.size[2] / 2) if ld.kind == "box" else 0.0
@@ -588,6 +586,5 @@ class Simulator:
         jb = m.joint("load_swing")
         d.qpos[jb.qposadr[0]:jb.qposadr[0] + 4] = (1.0, 0.0, 0.0, 0.0)
         # the chain's joint velocities stay zero: it moves with the helicopter (steady, no rotation)
-        del v_hook_w
         if np.linalg.norm(rates_frd) > 0:
             raise ConfigError("set_state: the chain sling is hung only for a non-rotating helicopter (rates = 0)")

@@ -219,7 +219,7 @@ class _SlingTrim:
     def residual(self, v_e_cg, turn_rate) -> np.ndarray:
         if self.size == 0:
             return np.zeros(0)
-        sim, d = self.sim, self.sim.data
+        d = self.sim.data
         if self.kind in ("rigid", "elastic"):
             omega_e = np.array([0.0, 0.0, turn_rate])
             v_l = frames.world_to_ned(d.qvel[self.vadr:self.vadr + 3])

@@ -7,7 +7,6 @@ airborne and hangs on the sling; no MuJoCo warning at any time.
 """
 from __future__ import annotations
 
-import math
 
 import mujoco
 import numpy as np
