@@ -23,7 +23,7 @@ from .control import HoverStabiliser, Reference, control_sensitivity
 from .record import CsvSink, Record, sample, save_npz, write_atomic
 from .scenario import Scenario
 from .sim import PilotControls, Simulator
-from .trim import hover_trim
+from .trim import trim as trim_flight
 
 
 @dataclass
@@ -121,9 +121,11 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
         progress = sys.stderr.isatty()
     sim = Simulator(cfg, altitude=scenario.altitude)
     position = (0.0, 0.0, -scenario.altitude)
-    trim = hover_trim(sim, position=position, psi=scenario.heading)
+    trim = trim_flight(sim, airspeed=scenario.airspeed, position=position, psi=scenario.heading)
     stab = HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
-    ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta)
+    v_ground = sim.flight_state().velocity_earth
+    ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta,
+                    velocity=tuple(v_ground))
     dt = sim.timestep
     n_steps = int(round(duration / dt))
     n_ctrl = max(1, int(round(1.0 / (control_rate * dt))))

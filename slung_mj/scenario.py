@@ -31,6 +31,7 @@ class Scenario:
         overrides: ``--set``-style assignments applied before the user's.
         altitude: start height of the CG above the ground [m].
         heading: start heading psi [rad].
+        airspeed: trimmed airspeed [m/s] (0: hover); the stabiliser then holds a point moving with it.
         pilot: ``t -> (d_theta_0, d_theta_1s, d_theta_1c, d_theta_0t)`` [rad], added to the stabiliser's output.
     """
 
@@ -40,6 +41,7 @@ class Scenario:
     overrides: tuple[str, ...] = ()
     altitude: float = 50.0
     heading: float = 0.0
+    airspeed: float = 0.0
     pilot: Callable[[float], tuple[float, float, float, float]] = field(default=_no_input)
 
 

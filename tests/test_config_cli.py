@@ -108,3 +108,11 @@ def test_cli_bad_input_exits_2_without_traceback(args, tmp_path):
     assert res.returncode == 2, (res.returncode, res.stderr)
     assert "Traceback" not in res.stderr and res.stderr.strip()
     assert not any(tmp_path.iterdir())  # nothing written for a rejected run
+
+
+@pytest.mark.parametrize("name", sorted(__import__("slung_mj.scenario", fromlist=["available"]).available()))
+def test_every_scenario_runs_briefly(name, tmp_path):
+    res = _cli("run", name, "--duration", "2", "--json", "--out", str(tmp_path), "--no-rrd")
+    assert res.returncode == 0, res.stderr
+    s = json.loads(res.stdout)
+    assert s["status"] == "ok" and s["scenario"] == name

@@ -9,13 +9,20 @@ from ..sim import FlightState, PilotControls
 
 @dataclass(frozen=True)
 class Reference:
-    """What the controller should hold: earth-axes position (NED) [m], heading [rad], trim controls and attitude."""
+    """What the controller should hold: a point moving at ``velocity`` (earth NED, m/s) from ``position``
+    (NED, m) at t = 0, the heading [rad], and the trim (controls and attitude) of that flight condition."""
 
     position: tuple[float, float, float]
     psi: float
     trim: PilotControls
     phi: float
     theta: float
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def at(self, t: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """(position, velocity) of the reference at time t [s]."""
+        p, v = self.position, self.velocity
+        return (p[0] + v[0] * t, p[1] + v[1] * t, p[2] + v[2] * t), v
 
 
 @runtime_checkable

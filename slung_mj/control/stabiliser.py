@@ -1,4 +1,5 @@
-"""A minimal hands-off hover hold: attitude, vertical and horizontal position/velocity.
+"""A minimal hands-off hold: attitude, vertical and horizontal position and velocity, about a reference
+point that is fixed (hover) or moves at the trimmed flight velocity (cruise).
 
 Design: dynamic inversion of the model's own control sensitivity at trim.
 ``control_sensitivity`` differentiates the full nonlinear model (MuJoCo + rotor
@@ -70,19 +71,20 @@ class HoverStabiliser:
         n, e, dn = state.position
         vn, ve, vd = state.velocity_earth
         z = self.zeta
+        (rn, re_, rd), (rvn, rve, rvd) = ref.at(t)
         # horizontal hold in the heading frame: forward error -> pitch up, starboard error -> roll left
         cp, sp = math.cos(ref.psi), math.sin(ref.psi)
-        dx = cp * (n - ref.position[0]) + sp * (e - ref.position[1])
-        dy = -sp * (n - ref.position[0]) + cp * (e - ref.position[1])
-        vx = cp * vn + sp * ve
-        vy = -sp * vn + cp * ve
+        dx = cp * (n - rn) + sp * (e - re_)
+        dy = -sp * (n - rn) + cp * (e - re_)
+        vx = cp * (vn - rvn) + sp * (ve - rve)
+        vy = -sp * (vn - rvn) + cp * (ve - rve)
         wo = self.omega_position
         theta_cmd = ref.theta + max(-self.max_attitude, min(self.max_attitude, (2 * z * wo * vx + wo * wo * dx) / self.gravity))
         phi_cmd = ref.phi - max(-self.max_attitude, min(self.max_attitude, (2 * z * wo * vy + wo * wo * dy) / self.gravity))
         wh, wr, wp, wy = self.omega_height, self.omega_roll, self.omega_pitch, self.omega_yaw
         dpsi = (psi - ref.psi + math.pi) % (2 * math.pi) - math.pi
         want = np.array([
-            -wh * wh * (dn - ref.position[2]) - 2 * z * wh * vd,
+            -wh * wh * (dn - rd) - 2 * z * wh * (vd - rvd),
             wr * wr * (phi_cmd - phi) - 2 * z * wr * p,
             wp * wp * (theta_cmd - theta) - 2 * z * wp * q,
             -wy * wy * dpsi - 2 * z * wy * r,
