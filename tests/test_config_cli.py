@@ -68,7 +68,7 @@ def test_user_airframe_toml_is_data_not_code(tmp_path):
 
 def test_cli_list_and_help():
     res = _cli("list")
-    assert res.returncode == 0 and res.stdout.startswith("hover")
+    assert res.returncode == 0 and any(line.startswith("hover ") for line in res.stdout.splitlines())
     for args in (["--help"], ["run", "--help"], ["list", "--help"]):
         res = _cli(*args)
         assert res.returncode == 0 and "usage" in res.stdout
