@@ -58,6 +58,16 @@ def scenario_config(scenario: Scenario, assignments=()) -> Config:
     return override(cfg, list(assignments)) if assignments else cfg
 
 
+def start_altitude_for_clearance(cfg: Config, clearance: float) -> float:
+    """CG height [m] that puts the hanging load's lowest point ``clearance`` above the ground (hover, no wind)."""
+    ld, sl = cfg.load, cfg.sling
+    if ld.kind == "none":
+        return max(clearance, cfg.airframe.geometry.skid_height + 1.0)
+    stretch = ld.mass * cfg.environment.gravity / sl.stiffness if sl.kind != "rigid" else 0.0
+    low = ld.size[2] if ld.kind == "box" else ld.size[0] / 4
+    return clearance + low + sl.length + stretch + cfg.hook_position[2]
+
+
 def new_run_folder(out: Path, name: str) -> Path:
     """A fresh folder ``out/<name>-<UTC time>[-k]``; never reuses one that exists."""
     out = Path(out)
@@ -119,13 +129,16 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
             raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
     if progress is None:
         progress = sys.stderr.isatty()
-    sim = Simulator(cfg, altitude=scenario.altitude)
-    position = (0.0, 0.0, -scenario.altitude)
+    altitude = scenario.altitude
+    if scenario.load_clearance is not None:
+        altitude = start_altitude_for_clearance(cfg, scenario.load_clearance)
+    sim = Simulator(cfg, altitude=altitude)
+    position = (0.0, 0.0, -altitude)
     trim = trim_flight(sim, airspeed=scenario.airspeed, position=position, psi=scenario.heading)
     stab = HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
     v_ground = sim.flight_state().velocity_earth
     ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta,
-                    velocity=tuple(v_ground))
+                    velocity=tuple(v_ground), path=scenario.path)
     dt = sim.timestep
     n_steps = int(round(duration / dt))
     n_ctrl = max(1, int(round(1.0 / (control_rate * dt))))
@@ -144,7 +157,7 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
     meta = {"scenario": scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
             "physics_timestep": dt, "control_rate": 1.0 / (n_ctrl * dt), "log_rate": 1.0 / (n_log * dt),
             "trim": trim.as_dict(), "time_epoch": "sim time t = 0 at the trimmed start", "mount": "free",
-            "altitude": scenario.altitude}
+            "altitude": altitude}
     if folder is not None:
         write_atomic(folder / "config.json", json.dumps(meta, indent=2).encode())
         files.append("config.json")

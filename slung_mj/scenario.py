@@ -33,6 +33,9 @@ class Scenario:
         heading: start heading psi [rad].
         airspeed: trimmed airspeed [m/s] (0: hover); the stabiliser then holds a point moving with it.
         pilot: ``t -> (d_theta_0, d_theta_1s, d_theta_1c, d_theta_0t)`` [rad], added to the stabiliser's output.
+        path: optional ``t -> (offset, rate)`` of the held point, earth NED [m, m/s] (e.g. a climb).
+        load_clearance: if set, start this high [m] above the ground with the load's lowest point instead of
+            at ``altitude`` (for set-downs and pick-ups).
     """
 
     name: str
@@ -43,6 +46,8 @@ class Scenario:
     heading: float = 0.0
     airspeed: float = 0.0
     pilot: Callable[[float], tuple[float, float, float, float]] = field(default=_no_input)
+    path: Callable | None = None
+    load_clearance: float | None = None
 
 
 def doublet(control: str, start: float, width: float, amplitude: float):
@@ -59,6 +64,28 @@ def doublet(control: str, start: float, width: float, amplitude: float):
 
     pilot.__doc__ = f"{control} doublet, {math.degrees(amplitude):.2f} deg, {width} s each way from {start} s"
     return pilot
+
+
+def vertical_profile(*segments: tuple[float, float, float]):
+    """A height-change path from ``(start [s], end [s], climb [m])`` segments (up positive), smooth in speed.
+
+    Each segment ramps its climb with a cosine velocity profile; returns ``t -> (offset NED, rate NED)``.
+    """
+
+    def path(t: float):
+        dz = vz = 0.0
+        for t0, t1, h in segments:
+            if t <= t0:
+                continue
+            if t >= t1:
+                dz -= h
+                continue
+            s = (t - t0) / (t1 - t0)
+            dz -= h * (s - math.sin(2 * math.pi * s) / (2 * math.pi))
+            vz -= h / (t1 - t0) * (1 - math.cos(2 * math.pi * s))
+        return (0.0, 0.0, dz), (0.0, 0.0, vz)
+
+    return path
 
 
 def available() -> dict[str, Scenario]:

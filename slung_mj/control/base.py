@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import Callable, Protocol, runtime_checkable
 
 from ..sim import FlightState, PilotControls
 
@@ -18,11 +18,19 @@ class Reference:
     phi: float
     theta: float
     velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: optional manoeuvre on top: t -> (offset NED [m], its rate [m/s])
+    path: Callable[[float], tuple[tuple[float, float, float], tuple[float, float, float]]] | None = None
 
     def at(self, t: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        """(position, velocity) of the reference at time t [s]."""
+        """(position, velocity) of the reference at time t [s], earth NED."""
         p, v = self.position, self.velocity
-        return (p[0] + v[0] * t, p[1] + v[1] * t, p[2] + v[2] * t), v
+        pos = [p[0] + v[0] * t, p[1] + v[1] * t, p[2] + v[2] * t]
+        vel = list(v)
+        if self.path is not None:
+            dp, dv = self.path(t)
+            pos = [a + b for a, b in zip(pos, dp)]
+            vel = [a + b for a, b in zip(vel, dv)]
+        return tuple(pos), tuple(vel)
 
 
 @runtime_checkable

@@ -61,9 +61,18 @@ class HoverStabiliser:
     omega_position: float = 0.25
     zeta: float = 0.9
     max_attitude: float = math.radians(15.0)
+    #: integral of the height error, as a fraction of omega_height^3 (0.5: inside the Routh limit 2 zeta = 1.8)
+    height_integral: float = 0.5
+    max_integral_accel: float = 3.0  # anti-windup limit of the integral's acceleration [m/s^2]
 
     def __post_init__(self):
         self._inv = np.linalg.inv(self.sensitivity)
+        self._int_h = 0.0
+        self._last_t = None
+
+    def reset(self) -> None:
+        self._int_h = 0.0
+        self._last_t = None
 
     def update(self, t: float, state: FlightState, ref: Reference) -> PilotControls:
         phi, theta, psi = state.euler
@@ -83,8 +92,15 @@ class HoverStabiliser:
         phi_cmd = ref.phi - max(-self.max_attitude, min(self.max_attitude, (2 * z * wo * vy + wo * wo * dy) / self.gravity))
         wh, wr, wp, wy = self.omega_height, self.omega_roll, self.omega_pitch, self.omega_yaw
         dpsi = (psi - ref.psi + math.pi) % (2 * math.pi) - math.pi
+        # integral action on height, so that a change of weight (a load set down or picked up) leaves no offset
+        dt = 0.0 if self._last_t is None else max(0.0, t - self._last_t)
+        self._last_t = t
+        ki = self.height_integral * wh**3
+        if ki > 0:
+            lim = self.max_integral_accel / ki
+            self._int_h = max(-lim, min(lim, self._int_h + (dn - rd) * dt))
         want = np.array([
-            -wh * wh * (dn - rd) - 2 * z * wh * (vd - rvd),
+            -wh * wh * (dn - rd) - 2 * z * wh * (vd - rvd) - ki * self._int_h,
             wr * wr * (phi_cmd - phi) - 2 * z * wr * p,
             wp * wp * (theta_cmd - theta) - 2 * z * wp * q,
             -wy * wy * dpsi - 2 * z * wy * r,
