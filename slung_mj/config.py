@@ -240,12 +240,23 @@ class Load:
     mass: float = _f("mass", gt=0, le=50000, default=500.0, doc="load mass m_L")
     size: tuple[float, float, float] = _f("length", length=3, default=CONTAINER_SIZE,
                                           doc="box length, width, height (point: sphere diameter = size[0] / 2)")
-    drag_area: float = _f("area", ge=0, default=1.0, doc="reference area S_L")
+    drag_area: float | None = _f("area", ge=0, default=None,
+                                 doc="reference area S_L; None = the load's frontal area (box: width x height; "
+                                     "point: the sphere's cross-section)")
     cd0: float = _f(ge=0, le=5, default=1.0, doc="C_D0")
     cd_alpha: float = _f(ge=-5, le=5, default=0.0, doc="C_Dalpha [1/rad^2]")
     swivel: bool = _f(default=True, doc="box: hangs from a swivel (yaw spring-damper of Heli-Dyn+ eq. 14)")
     yaw_stiffness: float = _f("moment_stiffness", ge=0, default=100.0, doc="K in Heli-Dyn+ eq. 14")
     yaw_damping: float = _f("moment_damping", ge=0, default=200.0, doc="C in Heli-Dyn+ eq. 14")
+
+    @property
+    def reference_area(self) -> float:
+        """S_L [m^2]: ``drag_area`` if given, else the frontal area of the box or of the sphere."""
+        if self.drag_area is not None:
+            return self.drag_area
+        if self.kind == "box":
+            return self.size[1] * self.size[2]
+        return math.pi * (self.size[0] / 4) ** 2
 
 
 @dataclass(frozen=True)

@@ -198,7 +198,7 @@ class Simulator:
         self._c = sl.stiffness
         self._d = 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * max(config.load_mass, 1e-9))
         ld = config.load
-        self._drag = 0.5 * env.air_density * ld.drag_area
+        self._drag = 0.5 * env.air_density * ld.reference_area
         self._cd0, self._cda = ld.cd0, ld.cd_alpha
         self._swivel = ld.kind == "box" and ld.swivel
         self._kyaw, self._cyaw = ld.yaw_stiffness, ld.yaw_damping

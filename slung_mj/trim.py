@@ -144,7 +144,7 @@ class _SlingTrim:
         g = cfg.environment.gravity
         rho = cfg.environment.air_density
         v_air = v_e - np.asarray(cfg.wind.velocity)
-        drag = -0.5 * rho * ld.drag_area * ld.cd0 * np.linalg.norm(v_air) * v_air
+        drag = -0.5 * rho * ld.reference_area * ld.cd0 * np.linalg.norm(v_air) * v_air
         cent = -ld.mass * np.cross([0.0, 0.0, turn_rate], v_e)  # -m a, a = Omega x v (NED, z down)
         f = np.array([0.0, 0.0, ld.mass * g]) + drag + cent  # what the cable must hold, NED
         tension = float(np.linalg.norm(f))
