@@ -45,6 +45,15 @@ def interp(table, x: float) -> float:
     return ys[i - 1] + (ys[i] - ys[i - 1]) * (x - x0) / (x1 - x0)
 
 
+def _radians(table):
+    xs, ys = table
+    return tuple(x / _RAD2DEG for x in xs), ys
+
+
+# the same tables against angles in radians, for the hot path
+_CX_R, _CZ_R, _CM_R, _CY_R, _CN_R = (_radians(t) for t in (_CX, _CZ, _CM, _CY, _CN))
+
+
 class AirframeAero:
     """Fuselage + surfaces; :meth:`compute` returns the force and moment about the CG, body FRD."""
 
@@ -53,15 +62,17 @@ class AirframeAero:
         f = airframe.fuselage
         self.sp, self.ss, self.lf = f.plan_area, f.side_area, f.reference_length
         self.fpos = f.position
+        # per surface: position, 1/2 rho S, lift slope, incidence, cl_max, lift normal (0, ny, nz)
         self.surfaces = []
         for s in airframe.surfaces:
             cg, sg = math.cos(s.roll_angle), math.sin(s.roll_angle)
-            # surface axes in body FRD: x along body x; "up" (lift) normal n = R_x(roll) (0,0,-1); "down" z_s = -n
-            self.surfaces.append((s.position, s.area, s.lift_slope, s.incidence, s.cl_max, (0.0, sg, -cg)))
+            self.surfaces.append((s.position[0], s.position[1], s.position[2], 0.5 * air_density * s.area,
+                                  s.lift_slope, s.incidence, s.cl_max, sg, -cg))
+        self._q_sp = 0.5 * air_density * self.sp
+        self._q_ss = 0.5 * air_density * self.ss
 
     def compute(self, u: float, v: float, w: float, p: float, q: float, r: float):
         """Airspeed (u, v, w) of the CG [m/s] and rates (p, q, r) [rad/s], body FRD -> (X, Y, Z, L, M, N) about the CG."""
-        rho = self.rho
         X = Y = Z = L = M = N = 0.0
         # fuselage
         x0, y0, z0 = self.fpos
@@ -70,45 +81,43 @@ class AirframeAero:
         wf = w + p * y0 - q * x0
         v2 = uf * uf + vf * vf + wf * wf
         if v2 > 1e-6:
-            vt = math.sqrt(v2)
-            qd = 0.5 * rho * v2
-            alpha = math.atan2(wf, uf) * _RAD2DEG
-            beta = math.asin(max(-1.0, min(1.0, vf / vt))) * _RAD2DEG
-            cb = math.cos(beta / _RAD2DEG)
-            fx = qd * self.sp * interp(_CX, alpha) * cb
-            fz = qd * self.sp * interp(_CZ, alpha) * cb
-            fm = qd * self.sp * self.lf * interp(_CM, alpha) * cb
-            fy = qd * self.ss * interp(_CY, beta)
-            fn = qd * self.ss * self.lf * interp(_CN, beta)
-            X += fx
-            Y += fy
-            Z += fz
+            alpha = math.atan2(wf, uf)
+            sb = vf / math.sqrt(v2)
+            sb = 1.0 if sb > 1.0 else (-1.0 if sb < -1.0 else sb)
+            beta = math.asin(sb)
+            cb = math.sqrt(1.0 - sb * sb)
+            qp = self._q_sp * v2 * cb
+            qs = self._q_ss * v2
+            fx = qp * interp(_CX_R, alpha)
+            fz = qp * interp(_CZ_R, alpha)
+            fm = qp * self.lf * interp(_CM_R, alpha)
+            fy = qs * interp(_CY_R, beta)
+            fn = qs * self.lf * interp(_CN_R, beta)
+            X, Y, Z = fx, fy, fz
             # moments about the CG: tabulated moments plus the force offset of the reference point
-            L += y0 * fz - z0 * fy
-            M += fm + z0 * fx - x0 * fz
-            N += fn + x0 * fy - y0 * fx
+            L = y0 * fz - z0 * fy
+            M = fm + z0 * fx - x0 * fz
+            N = fn + x0 * fy - y0 * fx
         # surfaces
-        for (sx, sy, sz), area, a, inc, clmax, (nx, ny, nz) in self.surfaces:
+        for sx, sy, sz, half_rho_s, a, inc, clmax, ny, nz in self.surfaces:
             us = u + q * sz - r * sy
             vs = v + r * sx - p * sz
             ws = w + p * sy - q * sx
-            # the flow angle in the surface plane: component along "down" of the surface (-n) vs forward
-            vn = -(us * 0.0 + vs * ny + ws * nz)  # velocity along -n (the surface's "down")
+            vn = -(vs * ny + ws * nz)  # velocity along the surface's "down" (-n)
             v2 = us * us + vn * vn
             if v2 < 1e-6:
                 continue
-            vp = math.sqrt(v2)
             cl = a * (math.atan2(vn, us) + inc)
             if cl > clmax:
                 cl = clmax
             elif cl < -clmax:
                 cl = -clmax
-            lift = 0.5 * rho * v2 * area * cl
-            # lift normal to the local flow in the plane (x, n): direction (vn * x_hat + us * n_hat) / vp
-            cx_, cn_ = vn / vp, us / vp
-            fx = lift * cx_
-            fy = lift * cn_ * ny
-            fz = lift * cn_ * nz
+            # lift normal to the local flow in the plane (x, n): direction (vn x_hat + us n_hat) / |V|
+            k = half_rho_s * cl * math.sqrt(v2)
+            fx = k * vn
+            fn_ = k * us
+            fy = fn_ * ny
+            fz = fn_ * nz
             X += fx
             Y += fy
             Z += fz
