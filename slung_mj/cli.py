@@ -62,6 +62,22 @@ def _quantity(dim: str):
     return parse
 
 
+def _new_file(*suffixes: str):
+    """An output path that does not exist yet, in a folder that does, with one of ``suffixes``."""
+
+    def parse(text: str) -> Path:
+        path = Path(text)
+        if path.suffix not in suffixes:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a {' or '.join(suffixes)} file name")
+        if path.exists():
+            raise argparse.ArgumentTypeError(f"{text!r} exists: slung-mj never overwrites a file")
+        if not path.parent.is_dir():
+            raise argparse.ArgumentTypeError(f"{text!r}: the folder {str(path.parent)!r} does not exist")
+        return path
+
+    return parse
+
+
 def _size(text: str):
     from .io.video import VideoError, parse_size
 
@@ -111,7 +127,8 @@ def build_parser() -> argparse.ArgumentParser:
         "Open a run (folder, .rrd or .mcap written by slung-mj) in the Rerun viewer; an MCAP is converted to a "
         "Rerun recording first. --save writes the recording instead, for headless use."))
     rp.add_argument("source", type=Path, metavar="RUN_OR_FILE")
-    rp.add_argument("--save", type=Path, default=None, metavar="OUT.rrd", help="write the recording here, no viewer")
+    rp.add_argument("--save", type=_new_file(".rrd"), default=None, metavar="OUT.rrd",
+                    help="write the recording here, no viewer")
     def flight(pp, study=False):
         pp.add_argument("--airframe", default=None, metavar="NAME_OR_TOML", help="bo105 (default), lynx, puma or a .toml")
         pp.add_argument("--speed", type=_quantity("speed"), default=0.0, help="airspeed, e.g. 60kt (default 0: hover)")
@@ -138,7 +155,8 @@ def build_parser() -> argparse.ArgumentParser:
     lz.add_argument("--freeze-rotor", action="store_true", help="hold the rotor and airframe loads at trim")
     lz.add_argument("--freeze-load", action="store_true", help="carry the load rigidly (model helicopter)")
     lz.add_argument("--derivatives", action="store_true", help="print the Padfield-style derivative table")
-    lz.add_argument("--save", type=Path, default=None, metavar="FILE.npz|FILE.json", help="export the model")
+    lz.add_argument("--save", type=_new_file(".npz", ".json"), default=None, metavar="FILE.npz|FILE.json",
+                    help="export the model")
     st = sub.add_parser("stability", help="root loci of a named study or an ad-hoc sweep", description=(
         "Trim and linearise a series of configurations and write root loci (PNG), pole tables (CSV, JSON) and "
         "the trend of the least-stable mode. Studies: thanapalan-mass, thanapalan-length, halas-hook, "
@@ -152,6 +170,11 @@ def build_parser() -> argparse.ArgumentParser:
     va = sub.add_parser("validate", help="hover derivatives and modes against Padfield's Bo105, Lynx, Puma",
                         description="Compare the hover linearisation with Padfield's Helisim models (derivatives, modes).")
     va.add_argument("--json", action="store_true", help="print JSON on stdout")
+    va.add_argument("--airframe", choices=("bo105", "lynx", "puma"), action="append", default=None,
+                    help="check only this aircraft (repeatable; default all three)")
+    va.add_argument("--strict", action="store_true",
+                    help="exit 1 if any check misses its tolerance (the stability issue's: subsidences 15 %%, "
+                         "heave 20 %%, oscillations sign and 25 %%, Xu Zw Mq Lp Nr Z_theta0 25 %%, signs of Mu Lv)")
     vb = sub.add_parser("vibration", help="the sling vibration study of the vibration seed", description=(
         "Reproduce the vibration seed's Table 1 and four responses analytically and in MuJoCo (tendon and chain "
         "slings), with the equivalent-mass, chain-mode, material and two-DOF extensions."))
@@ -161,7 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
     rd = sub.add_parser("render", help="render a run's log to MP4 without re-simulating", description=(
         "Render the recorded states of a run (folder or .mcap) to an MP4 (H.264, yuv420p, 30 fps)."))
     rd.add_argument("source", type=Path, metavar="RUN_OR_MCAP")
-    rd.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.mp4")
+    rd.add_argument("-o", "--output", type=_new_file(".mp4"), required=True, metavar="OUT.mp4")
     rd.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
     _video_args(rd)
     return p
@@ -260,18 +283,27 @@ def _dispatch(args) -> int:
     if args.command == "validate":
         from .analysis import validation
 
+        airframes = tuple(args.airframe or ("bo105", "lynx", "puma"))
+        misses = []
+        out = []
+        for af in airframes:
+            c = validation.compare(af)
+            checks = validation.checks(c)
+            misses += [f"{af}: {name}: {why}" for name, ok, why in checks if not ok]
+            out.append({"airframe": af,
+                        "derivatives": [{"name": n, "model": a, "padfield": b, "ratio": r} for n, a, b, r in c["derivatives"]],
+                        "modes": [{"name": n, "model": None if a is None else [a.real, a.imag],
+                                   "padfield": None if b is None else [b.real, b.imag]} for n, a, b in c["modes"]],
+                        "checks": [{"check": n, "pass": ok, "detail": why} for n, ok, why in checks]})
         if args.json:
-            out = []
-            for af in ("bo105", "lynx", "puma"):
-                c = validation.compare(af)
-                out.append({"airframe": af,
-                            "derivatives": [{"name": n, "model": a, "padfield": b, "ratio": r} for n, a, b, r in c["derivatives"]],
-                            "modes": [{"name": n, "model": None if a is None else [a.real, a.imag],
-                                       "padfield": None if b is None else [b.real, b.imag]} for n, a, b in c["modes"]]})
             print(json.dumps(out, indent=1))
         else:
-            print(validation.report())
-        return 0
+            print(validation.report(airframes))
+            print("\nchecks (the stability issue's tolerances):")
+            for entry in out:
+                for chk in entry["checks"]:
+                    print(f"  {entry['airframe']:6s} {'pass' if chk['pass'] else 'MISS'}  {chk['check']:28s} {chk['detail']}")
+        return 1 if (args.strict and misses) else 0
     if args.command == "vibration":
         from .analysis.vibration import run_study
         from .runner import new_run_folder
@@ -393,7 +425,7 @@ def _flight_commands(args) -> int:
         if args.json:
             print(json.dumps(d, indent=1))
             return 0
-        print(f"trim: {cfg.airframe.name}, {kt(tp.airspeed):.1f} kt, climb {tp.climb_rate:.2f} m/s, "
+        print(f"trim: {cfg.airframe.name}, true airspeed {kt(tp.airspeed):.1f} kt, climb {tp.climb_rate:.2f} m/s, "
               f"sideslip {math.degrees(tp.sideslip):.1f} deg, turn {math.degrees(tp.turn_rate):.2f} deg/s, "
               f"load {cfg.load.kind}")
         for k in ("theta_0", "theta_1s", "theta_1c", "theta_0t", "phi", "theta"):
@@ -428,6 +460,8 @@ def _flight_commands(args) -> int:
         print(f"{m.name:24s} {m.eigenvalue.real:+10.4f} {m.eigenvalue.imag:+10.4f}j {m.damping:8.3f} {m.frequency:13.4f}")
     if zero:
         print(f"(and {zero} zero eigenvalues: heading and position, which nothing restores)")
+    if args.derivatives and model == "full":
+        print("(--derivatives prints Padfield-style tables for the helicopter and slung models only)")
     if args.derivatives and model != "full":
         print("\nderivatives (A: rows d/dt of, columns state; B: controls), SI:")
         print("      " + "".join(f"{s:>10s}" for s in lm.states))

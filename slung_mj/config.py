@@ -245,7 +245,8 @@ class Load:
                                      "point: the sphere's cross-section)")
     cd0: float = _f(ge=0, le=5, default=1.0, doc="C_D0")
     cd_alpha: float = _f(ge=-5, le=5, default=0.0, doc="C_Dalpha [1/rad^2]")
-    swivel: bool = _f(default=True, doc="box: hangs from a swivel (yaw spring-damper of Heli-Dyn+ eq. 14)")
+    swivel: bool = _f(default=True, doc="box: its yaw is tied to the helicopter's by the yaw spring-damper of "
+                                        "Heli-Dyn+ eq. 14 (the swivel hook's residual coupling); false: free in yaw")
     yaw_stiffness: float = _f("moment_stiffness", ge=0, default=100.0, doc="K in Heli-Dyn+ eq. 14")
     yaw_damping: float = _f("moment_damping", ge=0, default=200.0, doc="C in Heli-Dyn+ eq. 14")
 
@@ -512,7 +513,9 @@ def override(cfg: Config, assignments: list[str] | dict[str, str]) -> Config:
     ``airframe=NAME_OR_PATH`` replaces the airframe; ``airframe.main_rotor.omega=42``
     changes one field.  Values take unit suffixes (``60kt``, ``1100lb``, ``50ft``).
     """
-    items = assignments.items() if isinstance(assignments, dict) else [_split(a) for a in assignments]
+    items = list(assignments.items()) if isinstance(assignments, dict) else [_split(a) for a in assignments]
+    # a new airframe first, so that airframe.<field> overrides given with it apply to it, in any order
+    items = [kv for kv in items if kv[0].strip() == "airframe"] + [kv for kv in items if kv[0].strip() != "airframe"]
     for key, text in items:
         key = key.strip()
         if key == "airframe":

@@ -134,7 +134,11 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
         altitude = start_altitude_for_clearance(cfg, scenario.load_clearance)
     sim = Simulator(cfg, altitude=altitude)
     position = (0.0, 0.0, -altitude)
-    trim = trim_flight(sim, airspeed=scenario.airspeed, position=position, psi=scenario.heading)
+    if scenario.airspeed == 0.0 and any(w != 0.0 for w in cfg.wind.velocity):
+        # hover over the ground in wind: the helicopter holds its position and the air blows past it
+        trim = trim_flight(sim, ground_velocity=(0.0, 0.0, 0.0), position=position, psi=scenario.heading)
+    else:
+        trim = trim_flight(sim, airspeed=scenario.airspeed, position=position, psi=scenario.heading)
     stab = HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
     v_ground = sim.flight_state().velocity_earth
     ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta,

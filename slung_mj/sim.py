@@ -344,7 +344,8 @@ class Simulator:
                     lm = d.xmat[lb].tolist()
                     bx = lm[0] * r0 + lm[3] * r1 + lm[6] * r2
                     bz = lm[2] * r0 + lm[5] * r1 + lm[8] * r2
-                    alpha = math.atan2(-bz, bx) if abs(bx) > 1e-9 else 0.0
+                    # angle of attack of the box's airflow folded into [-pi/2, pi/2]: the box is symmetric fore-aft
+                    alpha = math.atan2(-bz, abs(bx))
                     cd += self._cda * alpha * alpha
                 k = -self._drag * cd * sp
                 d.xfrc_applied[lb, 0:3] = (k * r0, k * r1, k * r2)

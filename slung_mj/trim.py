@@ -286,7 +286,8 @@ def set_steady_state(sim: Simulator, controls, phi, theta, *, psi, airspeed, cli
 
 
 def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
-         turn_rate: float = 0.0, psi: float = 0.0, position=(0.0, 0.0, -300.0), tol: float = 1e-10) -> TrimPoint:
+         turn_rate: float = 0.0, psi: float = 0.0, position=(0.0, 0.0, -300.0), tol: float = 1e-10,
+         ground_velocity=None) -> TrimPoint:
     """Trim ``sim`` (free mount) in a steady flight condition and leave it there.
 
     Args:
@@ -296,19 +297,30 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
         turn_rate: psi-dot [rad/s], coordinated turn (positive = to the right).
         psi: heading [rad].
         position: CG in earth axes NED [m]; high enough that the load clears the ground.
+        ground_velocity: instead of airspeed, climb rate and sideslip: the velocity over the ground, earth
+            NED [m/s]; with a steady wind the air-relative condition follows (e.g. (0, 0, 0): hover over a
+            point in wind, flying sideways or backwards through the air as the wind requires).
     Raises:
         TrimError: naming the limit hit: a control at its travel, the installed power
         (``airframe.installed_power``), or no convergence.
     """
     if sim.mount != "free":
         raise ValueError("trim needs a free-flying helicopter (mount='free')")
+    free_track = False
+    if ground_velocity is not None:
+        v_air = np.asarray(ground_velocity, float) - np.asarray(sim.config.wind.velocity, float)
+        airspeed = float(np.linalg.norm(v_air))
+        climb_rate = float(-v_air[2])
+        vh = math.hypot(v_air[0], v_air[1])
+        sideslip = (math.atan2(v_air[1], v_air[0]) - psi + math.pi) % (2 * math.pi) - math.pi if vh > 1e-9 else 0.0
+        free_track = True
     for name, v in (("airspeed", airspeed), ("climb_rate", climb_rate), ("sideslip", sideslip),
                     ("turn_rate", turn_rate), ("psi", psi)):
         if not math.isfinite(v):
             raise ValueError(f"{name} = {v}: must be finite")
     if airspeed < 0 or airspeed > G_MAX_SPEED:
         raise ValueError(f"airspeed = {airspeed:g} m/s: allowed 0 to {G_MAX_SPEED:.1f} m/s (140 kt, the data's range)")
-    if abs(sideslip) > math.radians(45):
+    if abs(sideslip) > math.radians(45) and not free_track:
         raise ValueError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
     speed = max(airspeed, abs(climb_rate))
     sling = sim._trim_sling = _SlingTrim(sim)

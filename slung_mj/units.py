@@ -44,6 +44,7 @@ SUFFIXES: dict[str, tuple[str, float]] = {
     "deg/s": ("rate", DEG),
     "N": ("force", 1.0),
     "kN": ("force", 1e3),
+    "MN": ("force", 1e6),
     "lbf": ("force", POUND * G0),
     "N/m": ("stiffness", 1.0),
     "kN/m": ("stiffness", 1e3),

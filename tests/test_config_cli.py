@@ -116,3 +116,8 @@ def test_every_scenario_runs_briefly(name, tmp_path):
     assert res.returncode == 0, res.stderr
     s = json.loads(res.stdout)
     assert s["status"] == "ok" and s["scenario"] == name
+
+
+def test_airframe_assignment_applies_first():
+    cfg = override(make_config(), ["airframe.main_rotor.omega=40", "airframe=lynx"])
+    assert cfg.airframe.name == "lynx" and cfg.airframe.main_rotor.omega == 40.0

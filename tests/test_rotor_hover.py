@@ -100,3 +100,51 @@ def test_bo105_hover_derivative_signs(bo105_linear, padfield_reference):
     for row, col in (("q", "u"), ("p", "v")):  # Mu > 0 (speed stability), Lv < 0 (dihedral effect)
         i, j = o.index(row), o.index(col)
         assert np.sign(bo105_linear.A[i, j]) == np.sign(ref[i, j]) != 0
+
+
+def test_bo105_hover_derivatives_reproduce_helisim_closely(bo105_linear, padfield_reference):
+    """Regression guard: the model reproduces Padfield's Helisim far inside the issue's 25 %: 5 %."""
+    ref = np.array(padfield_reference["bo105"]["A"])
+    o = PADFIELD_ORDER
+    for row, col in (("u", "u"), ("w", "w"), ("q", "q"), ("p", "p"), ("r", "r"), ("q", "u"), ("p", "v"), ("p", "u")):
+        i, j = o.index(row), o.index(col)
+        assert abs(bo105_linear.A[i, j] / ref[i, j] - 1) < 0.05, (row, col, bo105_linear.A[i, j], ref[i, j])
+
+
+@pytest.mark.parametrize("airframe", ["bo105", "lynx", "puma"])
+def test_control_and_coupling_derivative_signs_all_airframes(airframe, padfield_reference):
+    """Padfield's sign conventions (theta_1s aft, theta_1c, flapping, rotation sense, tail-rotor thrust) pin
+    these: M_theta1s, L_theta1c, Z_theta0, Lu, Mu, Lv, Mv within 10 % (sign included); N_theta0T by sign
+    (the Lynx tail rotor lacks its delta_3).  The Puma's L_theta1c > 0 checks the clockwise mirror image."""
+    sim = Simulator(override(make_config(airframe), ["load.kind=none"]))
+    hover_trim(sim)
+    lm = helicopter_linear_model(sim).sub(PADFIELD_ORDER)
+    A, B = np.array(padfield_reference[airframe]["A"]), np.array(padfield_reference[airframe]["B"])
+    o = PADFIELD_ORDER
+    for (row, col) in (("q", 1), ("p", 2), ("w", 0)):
+        i = o.index(row)
+        assert abs(lm.B[i, col] / B[i, col] - 1) < 0.10, (row, col, lm.B[i, col], B[i, col])
+    for row, col in (("p", "u"), ("q", "u"), ("p", "v"), ("q", "v")):
+        i, j = o.index(row), o.index(col)
+        assert abs(lm.A[i, j] / A[i, j] - 1) < 0.10, (row, col, lm.A[i, j], A[i, j])
+    i = o.index("r")
+    assert np.sign(lm.B[i, 3]) == np.sign(B[i, 3]) == -1
+
+
+def test_profile_power_is_the_blade_element_profile_torque():
+    """Shaft power's dependence on delta_0 is rho A (Omega R)^3 sigma (1 + mu^2) / 8 (blade element), at any mu."""
+    from slung_mj.aero.rotor import MainRotorModel
+    from dataclasses import replace
+
+    mr = make_config("bo105").airframe.main_rotor
+    mr = replace(mr, delta2=0.0)
+    for u in (0.0, 30.0, 60.0):
+        p = []
+        for d0 in (mr.delta0, 2 * mr.delta0):
+            rotor = MainRotorModel(replace(mr, delta0=d0), 1.225)
+            for _ in range(5):  # converge the inflow's warm start
+                rotor.compute(u, 0.0, -0.02 * u, 0.0, 0.0, 0.22, -0.02, 0.01)
+            p.append(rotor.power)
+        mu = u / (mr.omega * mr.radius)
+        expect = 1.225 * mr.disc_area * (mr.omega * mr.radius) ** 3 * mr.solidity * mr.delta0 * (1 + mu * mu) / 8
+        assert abs((p[1] - p[0]) / expect - 1) < 1e-3, (u, p[1] - p[0], expect)

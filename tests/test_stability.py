@@ -216,3 +216,40 @@ def test_export_npz_json_and_statespace(tmp_path):
     control = pytest.importorskip("control")  # the optional 'control' extra
     ss = lm.to_statespace()
     assert isinstance(ss, control.StateSpace) and np.allclose(ss.A, lm.A)
+
+
+def test_box_drag_is_symmetric_fore_and_aft():
+    """C_D = C_D0 + C_Dalpha alpha^2 with alpha from the box's own airflow: the same drag flying forwards
+    or backwards along the box's axis (a box is symmetric)."""
+    cfg = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=box", "load.cd_alpha=1.0"])
+    sim = Simulator(cfg, mount="fixed", aero=False, altitude=40.0)
+    sim.set_state(position=(0, 0, -40.0))
+    adr = sim.model.body_dofadr[sim.load_bid]
+    forces = []
+    for vx in (10.0, -10.0):
+        sim.data.qvel[adr:adr + 3] = (vx, 0.0, 0.0)
+        sim.forward()
+        forces.append(float(sim.data.xfrc_applied[sim.load_bid, 0]))
+    assert forces[0] == pytest.approx(-forces[1], rel=1e-9) and forces[0] < 0
+
+
+def test_hover_in_wind_holds_position_with_the_load_blown_downwind():
+    """Ground-fixed hover in a 20 kt wind: the trim flies through the air at 20 kt and the load trails
+    downwind at tan(theta_C) = D / (m g) (HALAS eq. 10, 1 %)."""
+    cfg = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point", "load.mass=300",
+                                          "load.drag_area=2.0", "wind.velocity=20kt,0,0"])
+    sim = Simulator(cfg, altitude=400.0)
+    tp = trim(sim, ground_velocity=(0.0, 0.0, 0.0), position=(0, 0, -400.0))
+    assert tp.airspeed == pytest.approx(20 * KNOT)
+    assert np.allclose(sim.flight_state().velocity_earth, 0.0, atol=1e-9)
+    drag = 0.5 * 1.225 * 2.0 * (20 * KNOT) ** 2
+    assert abs(math.tan(tp.cable_angle_long) / (drag / (300 * G)) - 1) < 0.01  # downwind = forward here
+
+
+def test_scenario_hover_in_wind_holds_its_ground_position(tmp_path):
+    from slung_mj.runner import run_scenario
+    from slung_mj.scenario import get
+
+    res = run_scenario(get("hover"), duration=4.0, out=None, progress=False, assignments=["wind.velocity=10kt,0,0"])
+    a = res.arrays
+    assert np.max(np.abs(a["x"])) < 0.05 and np.min(a["airspeed"]) > 5.0

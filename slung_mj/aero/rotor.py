@@ -25,9 +25,11 @@ Main rotor (Padfield 2007, ch. 3.2):
 * thrust normal to the tip-path plane, plus the profile H-force
   ``C_H = s delta mu / 4``; hub moments from the centre spring,
   ``(N_b/2) K_beta beta_1``;
-* shaft power from energy: induced ``kappa T v_i`` + profile
-  ``rho A (Omega R)^3 s delta (1 + mu^2) / 8`` + the work rate of the rotor
-  force on the aircraft ``F . V``, with ``delta = delta_0 + delta_2 C_T^2``.
+* shaft power from energy: induced ``kappa T v_i`` + the profile dissipation
+  ``rho A (Omega R)^3 s delta (1 + 3 mu^2) / 8`` + the work rate of the rotor
+  force on the aircraft ``F . V`` (which includes the profile H-force, so the
+  profile share of the shaft power is the blade-element ``s delta (1 + mu^2) / 8``),
+  with ``delta = delta_0 + delta_2 C_T^2``.
   The torque reaction on the airframe is ``P / Omega``.
 
 Conventions: shaft axes are body FRD tilted forward by the shaft tilt.
@@ -217,7 +219,10 @@ class MainRotorModel:
         # power from energy: induced + profile + work rate of the rotor force on the aircraft
         vi = lam * tip
         p_ind = self.kappa * thrust * vi
-        p_pro = self.power_scale * self.sigma * delta * (1.0 + mu2) / 8.0
+        # profile power dissipated: torque sigma delta (1 + mu^2)/8 plus the H-force's mu sigma delta mu / 4; the
+        # H-force's work is also in F . V (with the opposite sign), so the shaft power is the blade-element
+        # profile torque sigma delta (1 + mu^2) / 8 plus the induced power and the thrust's work
+        p_pro = self.power_scale * self.sigma * delta * (1.0 + 3.0 * mu2) / 8.0
         power = p_ind + p_pro + fx * u + fy * v + fz * w
         torque = power / self.omega
         # store diagnostics (physical frame)

@@ -150,11 +150,22 @@ def analyse(model) -> list[Mode]:
         g, top = _groups(roles, part)
         first.append((lam[k], g, top))
     pend_freq = getattr(model, "pendulum_frequency", None)
+    kept = [(l, g, top) for l, g, top in first if l.imag >= -1e-9]
+    names = [_name(l, g, top, pend_freq) for l, g, top in kept]
+    # two modes claiming the same pendulum: the one with less cable-angle participation is the helicopter's
+    # own mode it has coupled with (e.g. the hover dutch roll near a 15 m sling's lateral pendulum)
+    for pname in ("longitudinal pendulum", "lateral pendulum"):
+        idx = [i for i, n in enumerate(names) if n == pname]
+        if len(idx) > 1:
+            share = [kept[i][1]["load_long"] + kept[i][1]["load_lat"] + kept[i][1]["bend"] for i in idx]
+            best = idx[int(np.argmax(share))]
+            for i in idx:
+                if i != best:
+                    l, g, top = kept[i]
+                    g2 = dict(g, load_long=0.0, load_lat=0.0, bend=0.0)
+                    names[i] = _name(l, g2, top, pend_freq)
     out = []
-    for l, g, top in first:
-        if l.imag < -1e-9:
-            continue
-        name = _name(l, g, top, pend_freq)
+    for (l, g, top), name in zip(kept, names):
         mag = abs(l)
         zeta = -l.real / mag if mag > 0 else 0.0
         out.append(Mode(name, complex(l), zeta, mag, {k: v for k, v in top.items()}))

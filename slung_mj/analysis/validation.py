@@ -70,3 +70,30 @@ def report(airframes=("bo105", "lynx", "puma")) -> str:
             fb = f"{b.real:+.3f}{b.imag:+.3f}j" if b is not None else "-"
             out.append(f"  {name:18s} model {fa:>18s}   Padfield {fb:>18s}")
     return "\n".join(out)
+
+
+def checks(c: dict) -> list[tuple[str, bool, str]]:
+    """The stability issue's tolerances on one comparison: (name, passed, detail)."""
+    out = []
+    d = {n: (a, b) for n, a, b, _ in c["derivatives"]}
+    for name in ("Xu", "Zw", "Mq", "Lp", "Nr", "Z_theta0"):
+        a, b = d[name]
+        out.append((f"{name} within 25 %", abs(a / b - 1) < 0.25, f"{a:.4f} vs {b:.4f}"))
+    for name in ("Mu", "Lv"):
+        a, b = d[name]
+        out.append((f"{name} sign", a * b > 0, f"{a:.4f} vs {b:.4f}"))
+    modes = {}
+    for n, a, b in c["modes"]:
+        modes.setdefault(n, (a, b))
+    for name, tol in (("roll subsidence", 0.15), ("pitch subsidence", 0.15), ("heave", 0.20)):
+        a, b = modes.get(name, (None, None))
+        if a is None or b is None:
+            continue
+        out.append((f"{name} within {tol * 100:.0f} %", abs(a.real / b.real - 1) < tol, f"{a.real:.4f} vs {b.real:.4f}"))
+    for name in ("phugoid", "dutch roll"):
+        a, b = modes.get(name, (None, None))
+        if a is None or b is None:
+            continue
+        ok = (a.real > 0) == (b.real > 0) and abs(abs(a) / abs(b) - 1) < 0.25
+        out.append((f"{name} stability, frequency 25 %", ok, f"{a.real:+.3f}{a.imag:+.3f}j vs {b.real:+.3f}{b.imag:+.3f}j"))
+    return out

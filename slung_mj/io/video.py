@@ -135,8 +135,9 @@ class VideoWriter:
         self.model = model
         self.data = mujoco.MjData(model)
         self.path = Path(path)
-        if self.path.exists():
-            raise FileExistsError(f"{self.path} exists: rendering never overwrites a file")
+        # claim the name first (exclusive create): ffmpeg then writes into our own new file
+        with open(self.path, "xb"):
+            pass
         self.renderer = mujoco.Renderer(model, height=h, width=w)
         self.camera = camera
         self.fps = fps
