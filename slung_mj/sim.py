@@ -189,6 +189,8 @@ class Simulator:
         self._hub = tuple(mr.hub_position)
         self._tail = tuple(af.tail_rotor.hub_position)
         self._cs = (math.cos(mr.shaft_tilt), math.sin(mr.shaft_tilt))
+        # shaft-axes roll rate seen by the rotor: cos(gamma_s) p + sin(gamma_s) r, or p as in Helisim
+        self._rate_c = math.cos(mr.shaft_tilt) if mr.shaft_rate_coupling else 1.0
         self._rate_tilt = math.sin(mr.shaft_tilt) if mr.shaft_rate_coupling else 0.0
         w = config.wind.velocity
         self._wind_world = (w[0], -w[1], -w[2])  # NED -> MuJoCo world (NWU)
@@ -312,7 +314,8 @@ class Simulator:
             vh = v + r * hx - p * hz
             wh = w + p * hy - q * hx
             c, s = self._cs
-            f = self.rotor.compute(c * uh + s * wh, vh, -s * uh + c * wh, p + self._rate_tilt * r, q, th0, th1s, th1c)
+            f = self.rotor.compute(c * uh + s * wh, vh, -s * uh + c * wh, self._rate_c * p + self._rate_tilt * r, q,
+                                   th0, th1s, th1c)
             # tail rotor
             tx, ty, tz = self._tail
             tt, tq = self.tail.compute(u + q * tz - r * ty, v + r * tx - p * tz, w + p * ty - q * tx, th0t)
