@@ -185,3 +185,20 @@ def test_run_mp4_renders_while_running(tmp_path):
                        outputs=Outputs(mp4=True, mp4_size=(160, 120)))
     meta, frames = _decode(res.folder / "video.mp4")
     assert len(frames) == 31 and meta["size"] == (160, 120)
+
+
+def test_run_streams_to_a_running_rerun_server(tmp_path):
+    """--connect: stream a run to a Rerun gRPC server (one started here, on loopback)."""
+    import socket
+
+    import rerun as rr
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = rr.RecordingStream("slung_mj_test_server")
+    url = server.serve_grpc(grpc_port=port)
+    assert url.startswith("rerun+http://127.0.0.1")
+    res = run_scenario(get("hover"), duration=1.0, out=tmp_path, progress=False,
+                       outputs=Outputs(mcap=False, rrd=False, rerun_connect=url))
+    assert res.status == "ok"
