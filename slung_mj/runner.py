@@ -166,10 +166,11 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
         write_atomic(folder / "config.json", json.dumps(meta, indent=2).encode())
         files.append("config.json")
         try:
-            sinks += _open_sinks(folder, outputs, meta, cfg, sim, duration, progress, files)
-        except BaseException:
+            _open_sinks(sinks, folder, outputs, meta, cfg, sim, duration, progress, files)
+        except BaseException:  # close the sinks already opened, so their files end properly
             for s_ in sinks:
                 s_.close()
+            sim.close()
             raise
     record = Record(sinks)
     skid = cfg.airframe.geometry.skid_height
@@ -245,11 +246,11 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
     return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
 
 
-def _open_sinks(folder: Path, outputs: Outputs, meta: dict, cfg: Config, sim: Simulator, duration: float,
-                progress: bool, files: list[str]) -> list:
+def _open_sinks(sinks: list, folder: Path, outputs: Outputs, meta: dict, cfg: Config, sim: Simulator, duration: float,
+                progress: bool, files: list[str]) -> None:
+    """Open the sinks ``outputs`` asks for, appending each to ``sinks`` as soon as it is open."""
     from .record import scene_info
 
-    sinks = []
     scene = scene_info(cfg)
     if outputs.csv:
         sinks.append(CsvSink(folder / "trajectory.csv"))
@@ -272,7 +273,6 @@ def _open_sinks(folder: Path, outputs: Outputs, meta: dict, cfg: Config, sim: Si
         sinks.append(VideoWriter(sim.model, folder / "video.mp4", size=outputs.mp4_size, camera=outputs.mp4_camera,
                                  progress=progress, total_time=duration))
         files.append("video.mp4")
-    return sinks
 
 
 def _max_deg(arrays, names) -> float | None:
