@@ -500,7 +500,7 @@ class Simulator:
     # ------------------------------------------------------------------ setting the state
 
     def set_state(self, *, position=(0.0, 0.0, -30.0), euler=(0.0, 0.0, 0.0), velocity_body=(0.0, 0.0, 0.0),
-                  rates=(0.0, 0.0, 0.0), hang_load: bool = True) -> None:
+                  rates=(0.0, 0.0, 0.0), hang_load: bool = True, forward: bool = True) -> None:
         """Place the helicopter and (optionally) hang the load in static equilibrium under the hook.
 
         Args:
@@ -510,6 +510,8 @@ class Simulator:
             rates: (p, q, r) [rad/s], body FRD.
             hang_load: put the load straight below the hook, the sling stretched by
                 the load's weight, moving with the hook.
+            forward: finish with ``mj_forward``; ``False`` leaves only the kinematics done, for callers
+                (trim, linearisation) that change more of the state and run ``mj_forward`` themselves.
         """
         m, d = self.model, self.data
         pos_w = frames.ned_to_world(position)
@@ -531,7 +533,8 @@ class Simulator:
         mujoco.mj_kinematics(m, d)
         if self.has_load and hang_load:
             self._hang_load(v_e, np.asarray(rates, float), r_fe)
-        mujoco.mj_forward(m, d)
+        if forward:
+            mujoco.mj_forward(m, d)
 
     def _settle_rigid(self, qadr: int, vadr: int) -> None:
         """Lower the load into the soft length limit until its vertical acceleration vanishes (secant)."""

@@ -266,23 +266,24 @@ def _quat_from_to(a, b):
 
 def set_steady_state(sim: Simulator, controls, phi, theta, *, psi, airspeed, climb_rate, sideslip, turn_rate,
                      position, sling_x) -> tuple[np.ndarray, np.ndarray]:
-    """Put ``sim`` in the steady condition (helicopter, then sling/load) and run mj_forward; returns (v_b, rates)."""
-    v_b, rates, v_e = steady_kinematics(phi, theta, psi, airspeed, climb_rate, sideslip, turn_rate)
+    """Put ``sim`` in the steady condition (helicopter, then sling/load) and run mj_forward.
+
+    Returns the body-axes ground velocity and the rates, (v_b, rates).
+    """
+    _, rates, v_e = steady_kinematics(phi, theta, psi, airspeed, climb_rate, sideslip, turn_rate)
     sim.set_controls(controls, check=False)
-    sim.set_state(position=position, euler=(phi, theta, psi), velocity_body=tuple(v_b + 0.0),
-                  rates=tuple(rates), hang_load=False)
-    sling = getattr(sim, "_trim_sling", None)
-    if sling is None:
-        sling = sim._trim_sling = _SlingTrim(sim)
     r_fe = frames.euler_to_dcm(phi, theta, psi)
     # the world wind is steady: the ground velocity of the CG is the air velocity plus the wind
     v_e_ground = v_e + np.asarray(sim.config.wind.velocity)
-    if np.any(np.asarray(sim.config.wind.velocity) != 0.0):
-        sim.set_state(position=position, euler=(phi, theta, psi), velocity_body=tuple(r_fe.T @ v_e_ground),
-                      rates=tuple(rates), hang_load=False)
+    v_b = r_fe.T @ v_e_ground
+    sim.set_state(position=position, euler=(phi, theta, psi), velocity_body=tuple(v_b), rates=tuple(rates),
+                  hang_load=False, forward=False)
+    sling = getattr(sim, "_trim_sling", None)
+    if sling is None:
+        sling = sim._trim_sling = _SlingTrim(sim)
     sling.apply(np.asarray(sling_x, float), v_e_ground, turn_rate, r_fe)
     mujoco.mj_forward(sim.model, sim.data)
-    return r_fe.T @ v_e_ground, rates
+    return v_b, rates
 
 
 def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,

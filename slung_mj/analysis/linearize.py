@@ -147,7 +147,7 @@ class _Maps:
     def _put_heli(self, x9):
         u, w, q, theta, v, p, phi, r, psi = x9
         self.sim.set_state(position=self.tp.position, euler=(phi, theta, psi), velocity_body=(u, v, w),
-                           rates=(p, q, r), hang_load=False)
+                           rates=(p, q, r), hang_load=False, forward=False)
 
     def _get_heli(self, qpos, qvel):
         r_fe = frames.mj_quat_to_dcm(qpos[3:7])
@@ -181,7 +181,6 @@ class _Maps:
             return
         # slung: the point load on the cable at angles (theta_c, phi_c) and their rates
         th_c, ph_c, thd, phd = x[9:13]
-        mujoco.mj_kinematics(m, d)
         hook_w = d.site_xpos[self.sim.hook_sid].copy()
         psi = x[8]
         rel = self._rel(th_c, ph_c, psi)
