@@ -123,7 +123,7 @@ def scene_info(cfg) -> dict:
     hub, tail = af.main_rotor.hub_position, af.tail_rotor.hub_position
     return {
         "fuselage": (g.fuselage_length, g.fuselage_width, g.fuselage_height),
-        "hub": (hub[0], -hub[1], -hub[2]), "hub_flu": (hub[0], -hub[1], -hub[2]),
+        "hub_flu": (hub[0], -hub[1], -hub[2]),
         "tail_flu": (tail[0], -tail[1], -tail[2]),
         "rotor_radius": af.main_rotor.radius, "tail_radius": af.tail_rotor.radius,
         "load_kind": cfg.load.kind, "load_size": tuple(cfg.load.size),

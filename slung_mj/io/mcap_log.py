@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
-from mcap.reader import StreamReader, make_reader
+from mcap.reader import StreamReader
 from mcap.writer import CompressionType, Writer
 from mcap_protobuf.schema import build_file_descriptor_set
 
@@ -139,7 +139,7 @@ class McapSink:
         cab.color.r, cab.color.g, cab.color.b, cab.color.a = 0.85, 0.25, 0.15, 1.0
         cab.pose.orientation.w = 1.0
         disc = heli.cylinders.add()
-        hub = sc.get("hub", (0.0, 0.0, 1.5))
+        hub = sc.get("hub_flu", (0.0, 0.0, 1.5))
         disc.pose.position.x, disc.pose.position.y, disc.pose.position.z = hub
         disc.pose.orientation.w = 1.0
         r = sc.get("rotor_radius", 5.0)
@@ -176,50 +176,38 @@ class McapSink:
 # ----------------------------------------------------------------------------- reading back
 
 
-def _iter_messages(path: Path):
-    """(schema, channel, message) for every message; a file cut short (no footer) is read up to its last chunk."""
+def _records(path: Path):
+    """Every record of the file in order, read as a stream: a finished file and one cut short by a crash
+    (no summary or footer) read the same way, the latter up to its last complete chunk."""
     with open(path, "rb") as fh:
         try:
-            reader = make_reader(fh)
-            yield from reader.iter_messages(log_time_order=False)
-            return
-        except Exception:  # no summary / footer: fall back to reading the stream record by record
-            fh.seek(0)
-    from mcap.records import Channel, Message, Schema
-
-    with open(path, "rb") as fh:
-        schemas, channels = {}, {}
-        try:
-            for rec in StreamReader(fh, skip_magic=False, emit_chunks=False).records:
-                if isinstance(rec, Schema):
-                    schemas[rec.id] = rec
-                elif isinstance(rec, Channel):
-                    channels[rec.id] = rec
-                elif isinstance(rec, Message):
-                    ch = channels[rec.channel_id]
-                    yield schemas.get(ch.schema_id), ch, rec
+            yield from StreamReader(fh, skip_magic=False, emit_chunks=False).records
         except Exception:
             return  # the incomplete tail of a crashed run
 
 
+def _iter_messages(path: Path):
+    """(schema, channel, message) for every message, in file order."""
+    from mcap.records import Channel, Message, Schema
+
+    schemas, channels = {}, {}
+    for rec in _records(path):
+        if isinstance(rec, Schema):
+            schemas[rec.id] = rec
+        elif isinstance(rec, Channel):
+            channels[rec.id] = rec
+        elif isinstance(rec, Message):
+            ch = channels[rec.channel_id]
+            yield schemas.get(ch.schema_id), ch, rec
+
+
 def read_metadata(path: Path) -> dict:
     """The ``slung_mj`` metadata record, JSON values decoded."""
-    with open(path, "rb") as fh:
-        try:
-            for md in make_reader(fh).iter_metadata():
-                if md.name == "slung_mj":
-                    return {k: _maybe_json(v) for k, v in md.metadata.items()}
-        except Exception:
-            pass
     from mcap.records import Metadata
 
-    with open(path, "rb") as fh:
-        try:
-            for rec in StreamReader(fh, skip_magic=False, emit_chunks=False).records:
-                if isinstance(rec, Metadata) and rec.name == "slung_mj":
-                    return {k: _maybe_json(v) for k, v in rec.metadata.items()}
-        except Exception:
-            pass
+    for rec in _records(Path(path)):
+        if isinstance(rec, Metadata) and rec.name == "slung_mj":
+            return {k: _maybe_json(v) for k, v in rec.metadata.items()}
     return {}
 
 
