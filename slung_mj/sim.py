@@ -180,6 +180,7 @@ class Simulator:
         if self.has_load and self.sling_kind == "chain":
             self._stretch_dofs = [m.joint(f"sling_{i}_stretch").dofadr[0] for i in range(config.sling.segments)]
             self._stretch_qpos = [m.joint(f"sling_{i}_stretch").qposadr[0] for i in range(config.sling.segments)]
+            self._segment_bids = [m.body(NAMES.segment.format(i=i)).id for i in range(config.sling.segments)]
             self._k_seg = float(m.tendon_stiffness[m.tendon(NAMES.segment.format(i=0) + "_axial").id])
             self._d_seg = float(m.dof_damping[self._stretch_dofs[0]])
         if self.has_load and self.sling_kind == "rigid":
@@ -194,7 +195,6 @@ class Simulator:
         self._rate_tilt = math.sin(mr.shaft_tilt) if mr.shaft_rate_coupling else 0.0
         w = config.wind.velocity
         self._wind_world = (w[0], -w[1], -w[2])  # NED -> MuJoCo world (NWU)
-        self._rho = env.air_density
         sl = config.sling
         self._L0 = sl.length
         self._c = sl.stiffness
@@ -205,7 +205,6 @@ class Simulator:
         self._swivel = ld.kind == "box" and ld.swivel
         self._kyaw, self._cyaw = ld.yaw_stiffness, ld.yaw_damping
         self.tension = 0.0
-        self._n_heli_act = 14
         self._frozen_aero = None
         _REGISTRY[id(self.data)] = self
         _install_dispatcher()
@@ -468,7 +467,7 @@ class Simulator:
         r_fe = frames.mj_xmat_to_dcm(d.xmat[self.hid])
         if self.sling_kind == "chain":
             mujoco.mj_rnePostConstraint(m, d)
-            f_world = -d.cfrc_int[m.body(NAMES.segment.format(i=0)).id, 3:6]
+            f_world = -d.cfrc_int[self._segment_bids[0], 3:6]
         else:
             vec = d.site_xpos[self.attach_sid] - d.site_xpos[self.hook_sid]
             n = np.linalg.norm(vec)
@@ -484,10 +483,8 @@ class Simulator:
             return np.zeros((0, 3))
         pts = [d.site_xpos[self.hook_sid]]
         if self.sling_kind == "chain":
-            m = self.model
-            for i in range(self.config.sling.segments):
-                pts.append(d.xpos[m.body(NAMES.segment.format(i=i)).id])
-            pts = pts[:1] + pts[2:]  # link i's origin is the bottom of link i-1; link 0's is the hook
+            # link i's origin is the bottom of link i-1; link 0's is the hook itself
+            pts += [d.xpos[b] for b in self._segment_bids[1:]]
         pts.append(d.site_xpos[self.attach_sid])
         return frames.world_to_ned(np.array(pts))
 
