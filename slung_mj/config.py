@@ -545,8 +545,18 @@ def _set_path(obj: Any, parts: list[str], text: str, full: str, prefix: str) -> 
     f = names[name]
     current = getattr(obj, name)
     if index is not None:
+        if current is None and f.metadata.get("length"):
+            raise ConfigError(f"--set {full}: {name} is not set yet; set the whole vector first, e.g. "
+                              f"{prefix}{name}=0,0,1")
         if not isinstance(current, tuple) or not (0 <= index < len(current)):
             raise ConfigError(f"--set {full}: {name} has no element [{index}]")
+        if len(parts) == 1 and f.metadata.get("length"):  # one element of a vector, e.g. hook.position[2]=1.5m
+            unit = f.metadata.get("unit", "dimensionless")
+            try:
+                value = _quantity(text, None if unit in ("dimensionless", "1/rad") else unit)
+            except UnitError as exc:
+                raise ConfigError(f"{full}: {exc}") from None
+            return dataclasses.replace(obj, **{name: current[:index] + (value,) + current[index + 1:]})
         item = _set_path(current[index], parts[1:], text, full, f"{prefix}{name}[{index}].") if len(parts) > 1 else None
         if item is None:
             raise ConfigError(f"--set {full}: name a field of {name}[{index}]")

@@ -121,3 +121,12 @@ def test_every_scenario_runs_briefly(name, tmp_path):
 def test_airframe_assignment_applies_first():
     cfg = override(make_config(), ["airframe.main_rotor.omega=40", "airframe=lynx"])
     assert cfg.airframe.name == "lynx" and cfg.airframe.main_rotor.omega == 40.0
+
+
+def test_one_element_of_a_vector_field_can_be_set():
+    cfg = override(make_config(), ["hook.position=0,0,1", "hook.position[2]=5ft"])
+    assert cfg.hook_position == (0.0, 0.0, 5 * 0.3048)
+    with pytest.raises(ConfigError, match="set the whole vector first"):
+        override(make_config(), ["hook.position[2]=1"])
+    with pytest.raises(ConfigError, match="length"):
+        override(make_config(), ["hook.position=0,0,1", "hook.position[2]=3kg"])

@@ -87,7 +87,9 @@ def _pendulum_and_heli(ms):
 
 def _frozen_pendulum_damping(base: Config, key: str, value: float, airspeed: float, extra) -> float:
     """The pendulum's least damping ratio with the rotor and airframe loads frozen (no aerodynamic damping)."""
-    if key.startswith("hook.position[") or key == "airspeed":
+    # with the hook moved off its default and the rotor loads frozen, nothing restores the helicopter's attitude
+    # and the frozen model's "pendulum" is a divergence: no meaningful comparison for hook sweeps
+    if key.startswith("hook.position") or key == "airspeed":
         return math.nan
     cfg = override(base, [f"{key}={value!r}"] + list(extra or []))
     sim = Simulator(cfg, altitude=400.0)
@@ -263,7 +265,8 @@ def _thanapalan_length(n=6):
 
 
 def _halas_hook(n=5):
-    bo = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point", "load.mass=500", "sling.length=15"])
+    bo = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point", "load.mass=500", "sling.length=15",
+                                         "hook.position=0,0,1"])
     below = np.linspace(0.5, 2.5, n)
     ahead = np.linspace(0.0, 1.0, n)
     return [("bo105", bo, "hook.position[2]", below, [], "Bo105, hook below the CG"),
@@ -283,16 +286,6 @@ STUDIES = {
 }
 
 
-def _hook_key(base: Config, key: str, value: float) -> list[str]:
-    """hook.position[i]=v is not a --set name: expand it to the whole vector."""
-    i = int(key[-2])
-    pos = list(base.hook_position)
-    if i == 0:
-        pos[2] = 1.0
-    pos[i] = value
-    return [f"hook.position={pos[0]!r},{pos[1]!r},{pos[2]!r}"]
-
-
 def run_study(name: str, *, airspeed: float = 0.0, model: str = "slung", progress: bool = False) -> Study:
     """Run a named study (see :data:`STUDIES`)."""
     if name not in STUDIES:
@@ -302,15 +295,7 @@ def run_study(name: str, *, airspeed: float = 0.0, model: str = "slung", progres
     bar = _bar(progress, sum(len(vals) for _, _, _, vals, _, _ in specs))
     series = []
     for _, base, key, values, extra, label in specs:
-        if key.startswith("hook.position["):
-            s = Series(label, key, [float(v) for v in values])
-            for v in s.values:
-                one = sweep(override(base, extra + _hook_key(base, key, v)), "seed", [0], airspeed=airspeed,
-                            model=model, progress=bar)
-                s.modes += one.modes
-        else:
-            s = sweep(base, key, values, label=label, airspeed=airspeed, model=model, extra=extra, progress=bar)
-        series.append(s)
+        series.append(sweep(base, key, values, label=label, airspeed=airspeed, model=model, extra=extra, progress=bar))
     if bar is not None:
         bar.close()
     st = Study(name, desc, series)
