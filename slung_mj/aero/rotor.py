@@ -54,12 +54,21 @@ from ..config import MainRotor, TailRotor
 _VRS_K = (1.0, -1.125, -1.372, -1.718, -0.655)
 
 
-def _glauert(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float) -> float:
+def _glauert(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float, restart: float) -> float:
     """Solve lambda_0 = C_T(lambda_0) / (2 sqrt(mu^2 + (lambda_0 - mu_z)^2)) by Newton iteration.
 
     ``ct_of_lam`` is C_T at lambda_0 = 0 and ``k_lam`` = -dC_T/dlambda_0, so
-    ``C_T = ct_of_lam - k_lam lambda_0`` (C_T is linear in lambda_0).
+    ``C_T = ct_of_lam - k_lam lambda_0`` (C_T is linear in lambda_0).  Starts from the warm start
+    ``lam0``; an answer outside (-1, 1), which no physical inflow ratio reaches, is solved again from
+    ``restart`` and clamped to [-1, 1].
     """
+    lam = _newton_inflow(ct_of_lam, k_lam, mu, mu_z, lam0)
+    if not (-1.0 < lam < 1.0):
+        lam = max(-1.0, min(1.0, _newton_inflow(ct_of_lam, k_lam, mu, mu_z, restart)))
+    return lam
+
+
+def _newton_inflow(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float) -> float:
     lam = lam0
     for _ in range(30):
         d = lam - mu_z
@@ -153,10 +162,7 @@ class MainRotorModel:
         a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw + 0.5 * muz
         ct0 = k * a_part
         kl = 0.5 * k
-        lam = _glauert(ct0, kl, mu, muz, self.lam)
-        if not (-1.0 < lam < 1.0):  # no physical inflow ratio is this large: restart from hover
-            lam = _glauert(ct0, kl, mu, muz, 0.05)
-            lam = max(-1.0, min(1.0, lam))
+        lam = _glauert(ct0, kl, mu, muz, self.lam, restart=0.05)
         ct = ct0 - kl * lam
         # vortex-ring state: blend in Leishman's empirical axial-descent curve where momentum theory fails.
         # The blend starts at a descent rate of 0.25 v_h and is complete at 0.75 v_h, so hover and its
@@ -279,9 +285,7 @@ class TailRotorModel:
         k = self.k_ct
         ct0 = k * (theta_0t * (1.0 / 3.0 + 0.5 * mu2) + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
         kl = 0.5 * k
-        lam = _glauert(ct0, kl, mu, muz, self.lam)
-        if not (-1.0 < lam < 1.0):
-            lam = max(-1.0, min(1.0, _glauert(ct0, kl, mu, muz, 0.02)))
+        lam = _glauert(ct0, kl, mu, muz, self.lam, restart=0.02)
         self.lam = lam
         ct = ct0 - kl * lam
         thrust = ct * self.force_scale
