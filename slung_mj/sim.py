@@ -578,9 +578,8 @@ class Simulator:
             return
         # chain: turn the first link so the chain hangs vertically; stretch each link by the weight below it
         n = sl.segments
-        ls = sl.length / n
-        k_s = n * sl.axial_stiffness / sl.length
-        m_seg = sl.mass_per_length * ls
+        k_s = self._k_seg
+        m_seg = sl.mass_per_length * sl.length / n
         q_heli = frames.dcm_to_mj_quat(r_fe)
         q_inv = np.array([q_heli[0], -q_heli[1], -q_heli[2], -q_heli[3]])  # link 0 aligned with the world
         for i in range(n):

@@ -163,7 +163,7 @@ class _SlingTrim:
             return np.array(out)
         out = []
         ls = sl.length / self.n
-        k_s = self.n * sl.axial_stiffness / sl.length
+        k_s = self.sim._k_seg  # the links' axial spring, as built
         for i in range(self.n):
             t_i = tension + (self.n - i) * sl.mass_per_length * ls * g
             out += [0.0, 0.0, t_i / k_s]
