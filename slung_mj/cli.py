@@ -259,7 +259,7 @@ def _dispatch(args) -> int:
         from .runner import Outputs, run_scenario
 
         sc = scn.get(args.scenario)
-        assignments = ([f"airframe={args.airframe}"] if args.airframe else []) + args.assignments
+        assignments = _assignments(args)
         outputs = Outputs(mcap=not args.no_mcap, rrd=not args.no_rrd, mp4=args.mp4, mp4_size=args.size,
                           mp4_camera=args.camera, rerun_spawn=args.spawn, rerun_connect=args.connect)
         res = run_scenario(sc, assignments=assignments, duration=args.duration, out=args.out,
@@ -375,8 +375,13 @@ def _flight_config(args):
     from .config import make_config, override
 
     cfg = override(make_config("bo105"), ["load.kind=none"])
-    assignments = ([f"airframe={args.airframe}"] if args.airframe else []) + args.assignments
+    assignments = _assignments(args)
     return override(cfg, assignments) if assignments else cfg
+
+
+def _assignments(args) -> list[str]:
+    """--airframe and --set as one list of configuration assignments."""
+    return ([f"airframe={args.airframe}"] if args.airframe else []) + args.assignments
 
 
 def _flight_commands(args) -> int:
