@@ -12,8 +12,8 @@ from pathlib import Path
 import mujoco
 
 from slung_mj import Simulator, hover_trim, make_config, override
-from slung_mj.runner import run_scenario
-from slung_mj.scenario import get
+from slung_mj.runs.runner import run_scenario
+from slung_mj.runs.scenario import get
 
 CASES = {
     "helicopter alone": ["load.kind=none"],

@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from slung_mj import make_config, override
-from slung_mj.analysis.sweeps import sweep
+from slung_mj.studies.stability import sweep
 
 
 def main() -> None:

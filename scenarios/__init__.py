@@ -1,1 +1,1 @@
-"""Scenario files: each module defines ``SCENARIO`` (see slung_mj.scenario)."""
+"""Scenario files: each module defines ``SCENARIO`` (see slung_mj.runs.scenario)."""

@@ -3,7 +3,7 @@ drag equilibrium); a longitudinal-cyclic doublet at 5 s excites the longitudinal
 the stabiliser holds a point moving at the trimmed velocity."""
 import math
 
-from slung_mj.scenario import Scenario, doublet
+from slung_mj.runs.scenario import Scenario, doublet
 from slung_mj.units import KNOT
 
 SCENARIO = Scenario(

@@ -2,7 +2,7 @@
 starts the load swinging while the hands-off stabiliser holds the helicopter."""
 import math
 
-from slung_mj.scenario import Scenario, doublet
+from slung_mj.runs.scenario import Scenario, doublet
 
 SCENARIO = Scenario(
     name="hover",

@@ -2,7 +2,7 @@
 sling, is commanded 1.5 m down so that the container lands and the sling goes slack (the height hold's
 integrator takes most of it as the weight comes off), holds, then climbs 8 m: the sling comes taut and
 lifts the container off the ground (MuJoCo contact with the ground plane)."""
-from slung_mj.scenario import Scenario, vertical_profile
+from slung_mj.runs.scenario import Scenario, vertical_profile
 
 SCENARIO = Scenario(
     name="pickup",

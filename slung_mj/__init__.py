@@ -21,8 +21,14 @@ __version__ = "0.1.0"
 _LAZY = {
     "Config": "config", "ConfigError": "config", "load_airframe": "config", "make_config": "config",
     "override": "config",
-    "Simulator": "sim", "PilotControls": "sim", "FlightState": "sim", "SlingState": "sim", "RotorState": "sim",
-    "hover_trim": "trim", "HoverTrim": "trim", "TrimError": "trim",
+    "Simulator": "model.sim",
+    "PilotControls": "model.state", "FlightState": "model.state", "SlingState": "model.state",
+    "RotorState": "model.state",
+    "trim": "analysis.trim", "hover_trim": "analysis.trim", "HoverTrim": "analysis.trim", "TrimPoint": "analysis.trim",
+    "TrimError": "analysis.trim",
+    "linearize": "analysis.linearize", "LinearModel": "analysis.linearize",
+    "Scenario": "runs.scenario", "doublet": "runs.scenario", "vertical_profile": "runs.scenario",
+    "run_scenario": "runs.runner", "RunResult": "runs.runner", "RunStatus": "runs.status",
 }
 __all__ = list(_LAZY)
 

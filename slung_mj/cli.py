@@ -249,14 +249,14 @@ def _find(source: Path, suffixes: tuple[str, ...]) -> Path:
 
 
 def _dispatch(args) -> int:
-    from . import scenario as scn
+    from .runs import scenario as scn
 
     if args.command == "list":
         for name, sc in scn.available().items():
             print(f"{name:12s} {sc.description}")
         return 0
     if args.command == "run":
-        from .runner import Outputs, run_scenario
+        from .runs.runner import Outputs, run_scenario
 
         sc = scn.get(args.scenario)
         assignments = _assignments(args)
@@ -281,7 +281,7 @@ def _dispatch(args) -> int:
     if args.command in ("trim", "linearize", "stability"):
         return _flight_commands(args)
     if args.command == "validate":
-        from .analysis import validation
+        from .studies import validation
 
         airframes = tuple(args.airframe or ("bo105", "lynx", "puma"))
         misses = []
@@ -305,8 +305,8 @@ def _dispatch(args) -> int:
                     print(f"  {entry['airframe']:6s} {'pass' if chk['pass'] else 'MISS'}  {chk['check']:28s} {chk['detail']}")
         return 1 if (args.strict and misses) else 0
     if args.command == "vibration":
-        from .analysis.vibration import run_study
-        from .runner import new_run_folder
+        from .runs.runner import new_run_folder
+        from .studies.vibration import run_study
 
         folder = new_run_folder(args.out, "vibration")
         progress = sys.stderr.isatty() if args.progress is None else args.progress
@@ -324,7 +324,7 @@ def _dispatch(args) -> int:
         src = _find(args.source, (".rrd", ".mcap"))
         if src.suffix == ".mcap":
             from .io.mcap_log import read_record
-            from .record import scene_info
+            from .io.schema import scene_info
 
             arrays, meta = read_record(src)
             from .config import from_dict
@@ -355,12 +355,12 @@ def _dispatch(args) -> int:
 
             arrays, meta = read_record(src)
         else:
-            from .record import load_npz
+            from .io.record import load_npz
 
             arrays, meta = load_npz(src)
         if "qpos" not in arrays or not len(arrays.get("t", [])):
             raise ConfigError(f"{src}: no recorded MuJoCo states (qpos) to render")
-        from .build import build_model
+        from .model.build import build_model
 
         cfg = from_dict(meta["config"])
         model = build_model(cfg, mount=meta.get("mount", "free"), position_world=(0.0, 0.0, meta.get("altitude", 30.0)))
@@ -387,14 +387,14 @@ def _assignments(args) -> list[str]:
 def _flight_commands(args) -> int:
     import numpy as np
 
-    from .sim import Simulator
-    from .trim import TrimError, trim
+    from .analysis.trim import TrimError, trim
+    from .model.sim import Simulator
     from .units import kt
 
     cfg = _flight_config(args)
     if args.command == "stability":
-        from .analysis import sweeps
-        from .runner import new_run_folder
+        from .runs.runner import new_run_folder
+        from .studies import stability as sweeps
 
         if (args.study is None) == (args.sweep is None):
             raise ConfigError("stability: give a study name or --sweep key=start:stop:count (not both); studies: "

@@ -217,11 +217,6 @@ class Sling:
         """Spring constant c = EA / L_0 [N/m]."""
         return self.axial_stiffness / self.length
 
-    @property
-    def mass(self) -> float:
-        """Sling mass [kg] (carried only by the chain model)."""
-        return self.mass_per_length * self.length if self.kind == "chain" else 0.0
-
 
 #: 8 x 6 x 6 ft cargo container (the Thanapalan seed's references; Heli-Dyn+'s rigid load)
 CONTAINER_SIZE = (8 * FOOT, 6 * FOOT, 6 * FOOT)
@@ -287,6 +282,18 @@ class Physics:
 
 
 @dataclass(frozen=True)
+class Envelope:
+    """The limits that end a run (status ``upset`` or ``crashed``), checked at every log tick."""
+
+    max_roll: float = _f("angle", gt=0, le=math.pi, default=math.radians(80.0), doc="|phi| beyond this: upset")
+    max_pitch: float = _f("angle", gt=0, le=math.pi / 2, default=math.radians(80.0), doc="|theta| beyond this: upset")
+    max_airspeed: float = _f("speed", gt=0, le=200, default=100.0,
+                             doc="true airspeed beyond this: upset (the airframe data cover 0-140 kt = 72 m/s)")
+    min_skid_clearance: float = _f("length", ge=-5, le=100, default=0.0,
+                                   doc="skids this high above the ground or lower (CG height - skid height): crashed")
+
+
+@dataclass(frozen=True)
 class Config:
     """Everything a run needs, SI throughout."""
 
@@ -297,6 +304,7 @@ class Config:
     wind: Wind = Wind()
     environment: Environment = Environment()
     physics: Physics = Physics()
+    envelope: Envelope = Envelope()
     seed: int = _f(ge=0, default=0, doc="random seed for anything random in a run")
 
     @property
@@ -307,10 +315,6 @@ class Config:
     def load_mass(self) -> float:
         return 0.0 if self.load.kind == "none" else self.load.mass
 
-    @property
-    def total_mass(self) -> float:
-        """Helicopter + sling + load [kg]."""
-        return self.airframe.mass + self.sling.mass * (self.load.kind != "none") + self.load_mass
 
 
 # ----------------------------------------------------------------------------- validation
@@ -447,7 +451,8 @@ def make_config(airframe: str | Path | Airframe = "bo105", **sections) -> Config
     """A validated :class:`Config`; ``sections`` are dataclass instances or dicts of fields."""
     af = airframe if isinstance(airframe, Airframe) else load_airframe(airframe)
     kwargs = {}
-    types = {"sling": Sling, "load": Load, "hook": Hook, "wind": Wind, "environment": Environment, "physics": Physics}
+    types = {"sling": Sling, "load": Load, "hook": Hook, "wind": Wind, "environment": Environment, "physics": Physics,
+             "envelope": Envelope}
     for key, value in sections.items():
         if key == "seed":
             kwargs[key] = value
@@ -575,7 +580,8 @@ def _set_path(obj: Any, parts: list[str], text: str, full: str, prefix: str) -> 
 
 def from_dict(data: dict) -> Config:
     """The inverse of :func:`to_dict` for a whole :class:`Config` (e.g. read back from a log's metadata)."""
-    types = {"sling": Sling, "load": Load, "hook": Hook, "wind": Wind, "environment": Environment, "physics": Physics}
+    types = {"sling": Sling, "load": Load, "hook": Hook, "wind": Wind, "environment": Environment, "physics": Physics,
+             "envelope": Envelope}
     af = _from_dict(Airframe, data["airframe"], "airframe.")
     kwargs = {k: _from_dict(t, {n: tuple(v) if isinstance(v, list) else v for n, v in data[k].items()}, k + ".")
               for k, t in types.items() if k in data}

@@ -138,3 +138,32 @@ def euler_rates(phi: float, theta: float, p: float, q: float, r: float) -> tuple
     sf, cf = math.sin(phi), math.cos(phi)
     tt, ct = math.tan(theta), math.cos(theta)
     return (p + (q * sf + r * cf) * tt, q * cf - r * sf, (q * sf + r * cf) / ct)
+
+
+def quat_mul(a, b):
+    """Hamilton product a b of quaternions w-x-y-z (MuJoCo order)."""
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+
+def quat_from_rotvec(v):
+    """Unit quaternion w-x-y-z of the rotation vector ``v`` [rad] (axis times angle)."""
+    a = float(np.linalg.norm(v))
+    if a < 1e-12:
+        return np.array([1.0, 0.5 * v[0], 0.5 * v[1], 0.5 * v[2]]) / math.sqrt(1 + 0.25 * a * a)
+    s = math.sin(a / 2) / a
+    return np.array([math.cos(a / 2), v[0] * s, v[1] * s, v[2] * s])
+
+
+def quat_from_to(a, b):
+    """Unit quaternion rotating unit vector a onto b."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    c = np.cross(a, b)
+    w = 1.0 + float(np.dot(a, b))
+    if w < 1e-9:
+        return np.array([0.0, 1.0, 0.0, 0.0])
+    q = np.array([w, *c])
+    return q / np.linalg.norm(q)

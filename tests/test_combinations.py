@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from slung_mj import Simulator, hover_trim, make_config, override
-from slung_mj.runner import run_scenario
-from slung_mj.scenario import get
+from slung_mj.runs.runner import run_scenario
+from slung_mj.runs.scenario import get
 
 COMBOS = list(itertools.product(["bo105", "lynx", "puma"], ["rigid", "elastic", "chain"], ["none", "point", "box"]))
 

@@ -110,7 +110,7 @@ def test_cli_bad_input_exits_2_without_traceback(args, tmp_path):
     assert not any(tmp_path.iterdir())  # nothing written for a rejected run
 
 
-@pytest.mark.parametrize("name", sorted(__import__("slung_mj.scenario", fromlist=["available"]).available()))
+@pytest.mark.parametrize("name", sorted(__import__("slung_mj.runs.scenario", fromlist=["available"]).available()))
 def test_every_scenario_runs_briefly(name, tmp_path):
     res = _cli("run", name, "--duration", "2", "--json", "--out", str(tmp_path), "--no-rrd")
     assert res.returncode == 0, res.stderr

@@ -78,7 +78,7 @@ def test_set_down_and_pick_up(sling, load):
     airborne = np.array(airborne)
     weight = cfg.load.mass * G
     assert abs(np.mean(rest[:, 0]) / weight - 1) < 0.02, np.mean(rest[:, 0])
-    sling_weight = cfg.sling.mass * G
+    sling_weight = sim.sling.mass * G
     assert np.max(rest[:, 1]) <= sling_weight + 1e-6 * weight  # slack: at most the chain's own weight
     assert np.min(airborne[:, 1]) > 1.0  # lifted clear of the ground
     assert abs(np.mean(airborne[:, 0]) / (weight + sling_weight) - 1) < 0.05

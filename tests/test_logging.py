@@ -17,9 +17,10 @@ from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from slung_mj.io.mcap_log import read_mcap, read_record
-from slung_mj.record import TOPICS, load_npz
-from slung_mj.runner import Outputs, run_scenario
-from slung_mj.scenario import get
+from slung_mj.io.record import load_npz
+from slung_mj.io.schema import TOPICS
+from slung_mj.runs.runner import Outputs, run_scenario
+from slung_mj.runs.scenario import get
 
 
 @pytest.fixture(scope="module")
@@ -161,7 +162,7 @@ def test_render_from_log_and_frame_shows_the_helicopter(short_run, tmp_path):
     frame = frames[30].astype(float)
     assert frame.std() > 10  # not blank
     # the same camera, time and overlay with the helicopter, sling and load made invisible: the empty scene
-    from slung_mj.build import build_model
+    from slung_mj.model.build import build_model
     from slung_mj.config import from_dict
     from slung_mj.io.video import render_arrays
 

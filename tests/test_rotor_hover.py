@@ -22,7 +22,7 @@ def test_hover_thrust_equals_total_weight(airframe, load):
     cfg = override(make_config(airframe), [f"load.kind={load}", "sling.kind=chain" if load == "box" else "sling.kind=elastic"])
     sim = Simulator(cfg)
     trim = hover_trim(sim)
-    weight = cfg.total_mass * cfg.environment.gravity
+    weight = float(sim.model.body_mass.sum()) * cfg.environment.gravity  # every body MuJoCo carries
     assert abs(trim.thrust / weight - 1) < 0.005, (trim.thrust, weight)
     # and the whole model is at rest: every acceleration, load and sling included
     assert np.max(np.abs(sim.data.qacc)) < 1e-4
@@ -44,7 +44,7 @@ def test_hover_power_momentum_theory_and_figure_of_merit(airframe):
 
 def test_climb_and_descent_inflow_follow_momentum_theory():
     """Axial climb: v_i = -V_c/2 + sqrt(V_c^2/4 + v_h^2); windmill brake: v_i = V_d/2 - sqrt(V_d^2/4 - v_h^2)."""
-    from slung_mj.aero.rotor import MainRotorModel
+    from slung_mj.model.aero.rotor import MainRotorModel
 
     mr = make_config("bo105").airframe.main_rotor
     rotor = MainRotorModel(mr, 1.225)
@@ -133,7 +133,7 @@ def test_control_and_coupling_derivative_signs_all_airframes(airframe, padfield_
 
 def test_profile_power_is_the_blade_element_profile_torque():
     """Shaft power's dependence on delta_0 is rho A (Omega R)^3 sigma (1 + mu^2) / 8 (blade element), at any mu."""
-    from slung_mj.aero.rotor import MainRotorModel
+    from slung_mj.model.aero.rotor import MainRotorModel
     from dataclasses import replace
 
     mr = make_config("bo105").airframe.main_rotor

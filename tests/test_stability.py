@@ -16,7 +16,7 @@ from scipy.linalg import expm
 
 from slung_mj import Simulator, make_config, override
 from slung_mj.analysis.linearize import linearize
-from slung_mj.trim import TrimError, trim
+from slung_mj.analysis.trim import TrimError, trim
 from slung_mj.units import KNOT
 
 G = 9.80665
@@ -247,8 +247,8 @@ def test_hover_in_wind_holds_position_with_the_load_blown_downwind():
 
 
 def test_scenario_hover_in_wind_holds_its_ground_position(tmp_path):
-    from slung_mj.runner import run_scenario
-    from slung_mj.scenario import get
+    from slung_mj.runs.runner import run_scenario
+    from slung_mj.runs.scenario import get
 
     res = run_scenario(get("hover"), duration=4.0, out=None, progress=False, assignments=["wind.velocity=10kt,0,0"])
     a = res.arrays

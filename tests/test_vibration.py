@@ -1,4 +1,4 @@
-"""The sling vibration study (slung_mj.analysis.vibration) against independent analytic results.
+"""The sling vibration study (slung_mj.studies.vibration) against independent analytic results.
 
 References are computed here, not taken from the module: the seed's printed Table 1, an ODE
 integration of m x'' + c x' + k x = F, tabulated roots of beta tan(beta) = 1, the Bessel zeros of the
@@ -15,7 +15,7 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from slung_mj.analysis import vibration as vib
+from slung_mj.studies import vibration as vib
 
 G = 9.80665
 E, DIA, L, M_LOAD, M_CABLE = 2.1e11, 0.038, 10.0, 2000.0, 80.0  # the seed's Table 1

@@ -1,1 +1,1 @@
-"""Analysis on the Simulator directly (no sinks): derivatives and linear models."""
+"""Analysis on the Simulator directly (no sinks): trim, linearisation and modes."""

@@ -32,12 +32,15 @@ import mujoco
 import numpy as np
 
 from .. import frames
-from ..sim import Simulator
-from ..trim import TrimPoint, set_steady_state
+from ..model import names
+from ..model.sling.base import SLUNG_NEEDS
+from ..model.sim import Simulator
+from ..model.state import CONTROL_NAMES
+from .trim import TrimPoint, set_steady_state
 
 STATES = ("u", "w", "q", "theta", "v", "p", "phi", "r", "psi")
 SLUNG_STATES = STATES + ("theta_c", "phi_c", "theta_c_dot", "phi_c_dot")
-CONTROLS = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
+CONTROLS = CONTROL_NAMES
 UNITS = {"u": "m/s", "w": "m/s", "v": "m/s", "q": "rad/s", "p": "rad/s", "r": "rad/s", "theta": "rad", "phi": "rad",
          "psi": "rad", "theta_c": "rad", "phi_c": "rad", "theta_c_dot": "rad/s", "phi_c_dot": "rad/s"}
 MODELS = ("helicopter", "slung", "full")
@@ -112,6 +115,14 @@ class LinearModel:
 # ----------------------------------------------------------------------------- state maps
 
 
+def default_model(sim: Simulator, freeze_load: bool = False) -> str:
+    """The state set for ``sim``: ``helicopter`` without a load (or with it frozen), else the sling's own
+    (``slung`` for a rigid sling with a point load, ``full`` for the others)."""
+    if sim.sling is None or freeze_load:
+        return "helicopter"
+    return sim.sling.linear_models[0] if sim.sling.linear_models else "helicopter"
+
+
 class _Maps:
     """x <-> MuJoCo state for one state set, about a trim point."""
 
@@ -120,28 +131,27 @@ class _Maps:
         self.m, self.d = sim.model, sim.data
         self.scratch = mujoco.MjData(sim.model)
         self.freeze_load = freeze_load
-        set_steady_state(sim, tp.controls.as_tuple(), tp.phi, tp.theta, psi=tp.psi, airspeed=tp.airspeed,
-                         climb_rate=tp.climb_rate, sideslip=tp.sideslip, turn_rate=tp.turn_rate,
-                         position=tp.position, sling_x=tp.sling)
+        self.heli_q = sim.named.qpos.index(names.HELICOPTER)
+        self.heli_v = sim.named.qvel.index(names.HELICOPTER)
+        self._steady(tp)
         self.q0 = self.d.qpos.copy()
         self.v0 = self.d.qvel.copy()
+        sling = sim.sling
+        if kind == "helicopter":
+            if sling is not None and not freeze_load:
+                raise ValueError("model 'helicopter' (9 states) with a slung load needs freeze_load=True; "
+                                 "use model 'slung' or 'full' to let the load move")
+        elif sling is not None:
+            sling.check_linear_model(kind)
+        elif kind == "slung":
+            raise ValueError(SLUNG_NEEDS)
         if kind == "slung":
-            if not (sim.has_load and sim.sling_kind == "rigid" and sim.load_kind == "point"):
-                raise ValueError("model 'slung' (13 states) is for a rigid sling with a point load; "
-                                 "use model 'full' for elastic or chain slings and box loads")
-            ss = sim.sling_state()
-            self.length = ss.length
-            m = self.m
-            self.lq = m.jnt_qposadr[m.body_jntadr[sim.load_bid]]
-            self.lv = m.body_dofadr[sim.load_bid]
-        if kind == "full" and sim.has_load and sim.sling_kind == "rigid":
-            raise ValueError("model 'full' is for elastic and chain slings: the rigid sling's length limit is a "
-                             "constraint too stiff to difference; use model 'slung' (13 states) for it")
-        if kind == "helicopter" and sim.has_load and not freeze_load:
-            raise ValueError("model 'helicopter' (9 states) with a slung load needs freeze_load=True; "
-                             "use model 'slung' or 'full' to let the load move")
-        if kind == "helicopter" and sim.has_load:
-            self._load_rel = None
+            self.length = sim.sling_state().length
+
+    def _steady(self, tp: TrimPoint) -> None:
+        set_steady_state(self.sim, tp.controls.as_tuple(), tp.phi, tp.theta, psi=tp.psi, airspeed=tp.airspeed,
+                         climb_rate=tp.climb_rate, sideslip=tp.sideslip, turn_rate=tp.turn_rate,
+                         position=tp.position, sling_x=tp.sling, sling_reference=tp.sling_reference)
 
     # -- helicopter part
     def _put_heli(self, x9):
@@ -150,10 +160,11 @@ class _Maps:
                            rates=(p, q, r), hang_load=False, forward=False)
 
     def _get_heli(self, qpos, qvel):
-        r_fe = frames.mj_quat_to_dcm(qpos[3:7])
+        hq, hv = qpos[self.heli_q], qvel[self.heli_v]
+        r_fe = frames.mj_quat_to_dcm(hq[3:7])
         phi, theta, psi = frames.dcm_to_euler(r_fe)
-        vb = r_fe.T @ frames.world_to_ned(qvel[0:3])
-        p, q, r = frames.flu_to_frd(qvel[3:6])
+        vb = r_fe.T @ frames.world_to_ned(hv[0:3])
+        p, q, r = frames.flu_to_frd(hv[3:6])
         psi = self._unwrap(psi, self.tp.psi)
         return np.array([vb[0], vb[2], q, theta, vb[1], p, phi, r, psi])
 
@@ -180,36 +191,15 @@ class _Maps:
                 self._put_frozen_load()
             return
         # slung: the point load on the cable at angles (theta_c, phi_c) and their rates
-        th_c, ph_c, thd, phd = x[9:13]
-        hook_w = d.site_xpos[self.sim.hook_sid].copy()
-        psi = x[8]
-        rel = self._rel(th_c, ph_c, psi)
-        # hook velocity from the helicopter's motion; the cable's angular motion on top (heading turns with r)
-        r_fe = frames.euler_to_dcm(x[6], x[3], psi)
-        v_cg_e = r_fe @ np.array([x[0], x[4], x[1]])
-        omega_b = np.array([x[5], x[2], x[7]])
-        v_hook_e = v_cg_e + r_fe @ np.cross(omega_b, np.asarray(self.sim.config.hook_position, float))
-        psid = frames.euler_rates(x[6], x[3], x[5], x[2], x[7])[2]
-        h = 1e-6
-        rel_dot = (self._rel(th_c + h * thd, ph_c + h * phd, psi + h * psid)
-                   - self._rel(th_c - h * thd, ph_c - h * phd, psi - h * psid)) / (2 * h)
-        d.qpos[self.lq:self.lq + 3] = hook_w + frames.ned_to_world(rel) - m.body_pos[self.sim.load_bid]
-        d.qvel[self.lv:self.lv + 3] = frames.ned_to_world(v_hook_e + rel_dot)
-
-    def _rel(self, th_c, ph_c, psi):
-        """Hook -> load, earth NED, for cable angles (HALAS eqs. 21-23 inverted) and heading psi."""
-        tx, ty = math.tan(th_c), -math.tan(ph_c)
-        z = self.length / math.sqrt(1.0 + tx * tx + ty * ty)
-        xp, yp = z * tx, z * ty
-        c, s = math.cos(psi), math.sin(psi)
-        return np.array([c * xp - s * yp, s * xp + c * yp, z])
+        self.sim.sling.put_cable_states(d, x, self.length)
 
     def _put_frozen_load(self):
         """The load at its trim configuration relative to the hook, moving with the helicopter."""
         fs = self.sim.flight_state()
         r_fe = frames.euler_to_dcm(*fs.euler)
-        # the trim left its sling model on the simulator (with the reference cable direction it used)
-        self.sim._trim_sling.apply(self.tp.sling, np.asarray(fs.velocity_earth), self.tp.turn_rate, r_fe)
+        tp = self.tp
+        self.sim.sling.trim_apply(self.d, tp.sling, tp.sling_reference, np.asarray(fs.velocity_earth), tp.turn_rate,
+                                  r_fe)
 
     def get(self, qpos, qvel) -> np.ndarray:
         m = self.m
@@ -223,35 +213,7 @@ class _Maps:
         return np.concatenate([x9, self._cable(qpos, qvel)])
 
     def _cable(self, qpos, qvel) -> np.ndarray:
-        """Cable angles (HALAS eqs. 21-23) and their rates, analytic in positions and velocities."""
-        sd = self.scratch
-        sd.qpos[:] = qpos
-        sd.qvel[:] = qvel
-        mujoco.mj_kinematics(self.m, sd)
-        mujoco.mj_comPos(self.m, sd)
-        sim = self.sim
-        cg = sd.xpos[sim.hid]
-        xc = frames.world_to_ned(sd.site_xpos[sim.attach_sid] - sd.site_xpos[sim.hook_sid])
-        r_fe = frames.mj_xmat_to_dcm(sd.xmat[sim.hid])
-        phi, theta, psi = frames.dcm_to_euler(r_fe)
-        # velocities: hook = CG velocity + omega x (hook - CG); load from its slide joints
-        omega_w = sd.xmat[sim.hid].reshape(3, 3) @ qvel[3:6]
-        v_hook_w = qvel[0:3] + np.cross(omega_w, sd.site_xpos[sim.hook_sid] - cg)
-        v_load_w = qvel[self.lv:self.lv + 3]
-        xcd = frames.world_to_ned(v_load_w - v_hook_w)
-        p, q, r = frames.flu_to_frd(qvel[3:6])
-        psid = frames.euler_rates(phi, theta, p, q, r)[2]
-        c, s = math.cos(psi), math.sin(psi)
-        xp, yp, zp = c * xc[0] + s * xc[1], -s * xc[0] + c * xc[1], xc[2]
-        # d/dt of the heading-frame components: R_psi xdot + Rdot_psi x
-        xpd = c * xcd[0] + s * xcd[1] + psid * (-s * xc[0] + c * xc[1])
-        ypd = -s * xcd[0] + c * xcd[1] + psid * (-c * xc[0] - s * xc[1])
-        zpd = xcd[2]
-        th_c = math.atan2(xp, zp)
-        ph_c = -math.atan2(yp, zp)
-        th_cd = (zp * xpd - xp * zpd) / (xp * xp + zp * zp)
-        ph_cd = -(zp * ypd - yp * zpd) / (yp * yp + zp * zp)
-        return np.array([th_c, ph_c, th_cd, ph_cd])
+        return self.sim.sling.cable_states(self.scratch, qpos, qvel, qvel[self.heli_v])
 
     # -- the state derivative along the MuJoCo flow
     def xdot(self, x, u) -> np.ndarray:
@@ -269,7 +231,7 @@ class _Maps:
 
 def linearize(sim: Simulator, tp: TrimPoint, *, model: str = "helicopter", freeze_rotor: bool = False,
               freeze_load: bool = False, eps: float = 1e-5) -> LinearModel:
-    """Linearise ``sim`` about the trim point ``tp`` (from :func:`slung_mj.trim.trim`).
+    """Linearise ``sim`` about the trim point ``tp`` (from :func:`slung_mj.analysis.trim.trim`).
 
     Returns the continuous-time A, B for the state set ``model`` (see the module docstring).
     Leaves the simulator at the trim state.
@@ -307,8 +269,8 @@ def linearize(sim: Simulator, tp: TrimPoint, *, model: str = "helicopter", freez
         groups = {}
     cfg = sim.config
     pend = None
-    if sim.has_load:
-        length = cfg.sling.length + (cfg.load.size[2] / 2 if cfg.load.kind == "box" else 0.0)
+    if sim.load is not None:
+        length = cfg.sling.length + sim.load.attach_height
         pend = math.sqrt(cfg.environment.gravity / length)
     return LinearModel(A, B, states, CONTROLS, model, tp, x0, u0, groups, pend)
 
@@ -317,27 +279,11 @@ def _full_groups(sim: Simulator) -> dict[int, str]:
     """Physical role of each DOF of the full model: helicopter axes, load motion, chain bend and stretch."""
     m = sim.model
     roles = {}
-    for j in range(m.njnt):
-        name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or ""
-        adr = m.jnt_dofadr[j]
-        jt = m.jnt_type[j]
-        if j == 0 and jt == mujoco.mjtJoint.mjJNT_FREE:
-            for k, role in enumerate(("x", "y", "z", "roll", "pitch", "yaw")):
-                roles[adr + k] = role
-        elif name.startswith("load_") and jt == mujoco.mjtJoint.mjJNT_SLIDE:
-            roles[adr] = {"load_x": "load_x", "load_y": "load_y", "load_z": "load_z"}[name]
-        elif name == "load" and jt == mujoco.mjtJoint.mjJNT_FREE:
-            for k, role in enumerate(("load_x", "load_y", "load_z", "load_rot_x", "load_rot_y", "load_rot_z")):
-                roles[adr + k] = role
-        elif name.endswith("_bend"):
-            roles[adr] = "bend_x"
-            roles[adr + 1] = "bend_y"
-            roles[adr + 2] = "bend_twist"
-        elif name.endswith("_stretch"):
-            roles[adr] = "stretch"
-        elif name == "load_swing":
-            for k, role in enumerate(("load_rot_x", "load_rot_y", "load_rot_z")):
-                roles[adr + k] = role
+    if sim.mount == "free":
+        adr = sim.named.qvel.index(names.HELICOPTER).start
+        roles = {adr + k: role for k, role in enumerate(("x", "y", "z", "roll", "pitch", "yaw"))}
+    if sim.sling is not None:
+        roles |= sim.sling.dof_roles(m)
     nv = m.nv
     return {i: roles.get(i, "other") for i in range(nv)} | {nv + i: roles.get(i, "other") for i in range(nv)}
 
@@ -345,7 +291,7 @@ def _full_groups(sim: Simulator) -> dict[int, str]:
 def helicopter_linear_model(sim: Simulator, *, position=(0.0, 0.0, -30.0), step: float = 1e-5) -> LinearModel:
     """The 9-state model about the simulator's current hover trim (kept for the first API)."""
     fs = sim.flight_state()
-    from ..trim import trim
+    from .trim import trim
 
     tp = trim(sim, airspeed=0.0, psi=fs.euler[2], position=position)
     return linearize(sim, tp, model="helicopter", eps=step)

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Protocol, runtime_checkable
 
-from ..sim import FlightState, PilotControls
+from ..model.state import FlightState, PilotControls
 
 
 @dataclass(frozen=True)

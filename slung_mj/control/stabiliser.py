@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from ..sim import FlightState, PilotControls, Simulator
+from ..model.sim import Simulator
+from ..model.state import FlightState, PilotControls
 from .base import Reference
 
 

@@ -2,7 +2,7 @@
 
 Layout
 ------
-* One JSON channel per topic of :data:`slung_mj.record.TOPICS` (``/helicopter/state``, ``/load/state``,
+* One JSON channel per topic of :data:`slung_mj.io.schema.TOPICS` (``/helicopter/state``, ``/load/state``,
   ``/sling/state``, ``/controls/pilot``, ``/controls/autopilot``, ``/controls/applied``, ``/rotor/main``,
   ``/rotor/tail``, ``/hook/reaction``, ``/wind``, ``/mujoco/qpos``), each with a JSON Schema (encoding
   ``jsonschema``) that lists its fields with units.  NaN is written as ``null``.
@@ -33,7 +33,7 @@ from mcap_protobuf.schema import build_file_descriptor_set
 
 from .. import __version__
 from ..frames import ned_to_world
-from ..record import COLUMNS, TOPICS, VECTORS
+from .schema import COLUMNS, TOPICS, VECTORS
 
 CHUNK_SIZE = 256 * 1024
 
@@ -238,7 +238,7 @@ def _unclean(v):
 
 
 def read_record(path: Path) -> tuple[dict[str, np.ndarray], dict]:
-    """The trajectory record (as :meth:`slung_mj.record.Record.arrays` gives it) and metadata from an MCAP."""
+    """The trajectory record (as :meth:`slung_mj.io.record.Record.arrays` gives it) and metadata from an MCAP."""
     topics = read_mcap(path)
     heli = topics.get("/helicopter/state", {})
     n = len(heli.get("t", []))

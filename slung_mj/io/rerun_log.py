@@ -24,7 +24,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from ..frames import ned_to_world, wxyz_to_xyzw
-from ..record import COLUMNS, TOPICS, VECTORS
+from .schema import COLUMNS, TOPICS, VECTORS
 
 TIMELINE = "sim_time"
 APP_ID = "slung_mj"

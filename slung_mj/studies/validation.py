@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 
 from ..config import make_config, override
-from ..sim import Simulator
-from ..trim import trim
-from .linearize import LinearModel, linearize
+from ..analysis.linearize import LinearModel, linearize
+from ..analysis.trim import trim
+from ..model.sim import Simulator
 
 REFERENCE = Path(__file__).resolve().parent.parent / "data" / "padfield_hover.toml"
 ORDER = ("u", "w", "q", "theta", "v", "p", "phi", "r")

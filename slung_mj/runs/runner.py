@@ -7,6 +7,7 @@ stabiliser's output at the control rate.
 from __future__ import annotations
 
 import json
+import logging
 import math
 import platform
 import sys
@@ -18,19 +19,26 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from .config import Config, ConfigError, make_config, override, to_dict
-from .control import HoverStabiliser, Reference, control_sensitivity
-from .record import CsvSink, Record, sample, save_npz, write_atomic
+from ..analysis.trim import trim as trim_flight
+from ..config import Config, ConfigError, make_config, override, to_dict
+from ..control import HoverStabiliser, Reference, control_sensitivity
+from ..io.record import CsvSink, Record, save_npz, write_atomic
+from ..model.load import make_load
+from ..model.sim import Simulator
+from ..model.sling import make_sling
+from ..model.state import PilotControls
+from .sampling import sample
 from .scenario import Scenario
-from .sim import PilotControls, Simulator
-from .trim import trim as trim_flight
+from .status import RunStatus
+
+_log = logging.getLogger("slung_mj.runs")
 
 
 @dataclass
 class RunResult:
-    """What a run produced.  ``status`` is ``ok``, ``diverged``, ``crashed``, ``upset`` or ``interrupted``."""
+    """What a run produced (``status``: see :class:`~slung_mj.runs.status.RunStatus`)."""
 
-    status: str
+    status: RunStatus
     reason: str
     sim_time: float
     wall_time: float
@@ -60,12 +68,11 @@ def scenario_config(scenario: Scenario, assignments=()) -> Config:
 
 def start_altitude_for_clearance(cfg: Config, clearance: float) -> float:
     """CG height [m] that puts the hanging load's lowest point ``clearance`` above the ground (hover, no wind)."""
-    ld, sl = cfg.load, cfg.sling
-    if ld.kind == "none":
+    load = make_load(cfg)
+    sling = make_sling(cfg, load)
+    if sling is None:
         return max(clearance, cfg.airframe.geometry.skid_height + 1.0)
-    stretch = ld.mass * cfg.environment.gravity / sl.stiffness if sl.kind != "rigid" else 0.0
-    low = ld.size[2] if ld.kind == "box" else ld.size[0] / 4
-    return clearance + low + sl.length + stretch + cfg.hook_position[2]
+    return clearance + load.depth + cfg.sling.length + sling.static_stretch() + cfg.hook_position[2]
 
 
 def new_run_folder(out: Path, name: str) -> Path:
@@ -173,8 +180,9 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
             sim.close()
             raise
     record = Record(sinks)
-    skid = cfg.airframe.geometry.skid_height
-    status, reason = "ok", f"ran {duration:g} s"
+    env = cfg.envelope
+    floor = cfg.airframe.geometry.skid_height + env.min_skid_clearance
+    status, reason = RunStatus.OK, f"ran {duration:g} s"
     bar_cls = _progress(progress)
     bar = bar_cls(total=n_steps, unit="step", desc=scenario.name, leave=False) if bar_cls else None
     t0 = time.perf_counter()
@@ -192,32 +200,30 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
                 sim.forward()
                 row = sample(sim, ap, dp)
                 record.append(row)
-                if not all(math.isfinite(v) for v in (row["x"], row["z"], row["u"], row["p"], row["tension"])) \
-                        or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
-                    status, reason = "diverged", f"non-finite state or MuJoCo bad-acceleration warning at t = {row['t']:.3f} s"
-                    break
-                if -row["z"] < skid:
-                    status, reason = "crashed", f"helicopter reached the ground at t = {row['t']:.3f} s"
-                    break
-                if abs(row["phi"]) > math.radians(80) or abs(row["theta"]) > math.radians(80):
-                    status, reason = "upset", f"attitude beyond 80 deg at t = {row['t']:.3f} s"
+                ended = _envelope(row, d, env, floor)
+                if ended is not None:
+                    status, reason = ended
                     break
                 if bar is not None:
                     bar.update(n_log)
             if k < n_steps:
                 mujoco.mj_step(sim.model, d)
     except KeyboardInterrupt:
-        status, reason = "interrupted", f"interrupted at t = {sim.time:.3f} s"
+        status, reason = RunStatus.INTERRUPTED, f"interrupted at t = {sim.time:.3f} s"
     finally:
         record.close()
         if bar is not None:
             bar.close()
         sim.close()
+    mj_warnings = sim.warnings()
+    for name, n in mj_warnings.items():
+        _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
     wall = time.perf_counter() - t0
     arrays = record.arrays()
     summary = {
         "scenario": scenario.name,
-        "status": status,
+        "status": status.value,
+        "exit_code": status.exit_code,
         "reason": reason,
         "sim_time": float(arrays["t"][-1]) if len(record) else 0.0,
         "wall_time": wall,
@@ -233,6 +239,7 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
         "load": cfg.load.kind,
         "physics_timestep": dt,
         "rows": len(record),
+        "mujoco_warnings": mj_warnings,
     }
     if folder is not None:
         save_npz(folder / "trajectory.npz", arrays, meta)
@@ -246,29 +253,45 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
     return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
 
 
+def _envelope(row: dict, data: mujoco.MjData, env, floor: float) -> tuple[RunStatus, str] | None:
+    """The end of the run that this record row calls for, if any (``cfg.envelope``)."""
+    t = row["t"]
+    if not all(math.isfinite(v) for v in (row["x"], row["z"], row["u"], row["p"], row["tension"])) \
+            or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+        return RunStatus.DIVERGED, f"non-finite state or MuJoCo bad-acceleration warning at t = {t:.3f} s"
+    if -row["z"] < floor:
+        return RunStatus.CRASHED, f"helicopter reached the ground at t = {t:.3f} s"
+    if abs(row["phi"]) > env.max_roll or abs(row["theta"]) > env.max_pitch:
+        return RunStatus.UPSET, (f"attitude beyond {math.degrees(env.max_roll):g} deg roll or "
+                                 f"{math.degrees(env.max_pitch):g} deg pitch (envelope) at t = {t:.3f} s")
+    if row["airspeed"] > env.max_airspeed:
+        return RunStatus.UPSET, f"airspeed beyond {env.max_airspeed:g} m/s (envelope.max_airspeed) at t = {t:.3f} s"
+    return None
+
+
 def _open_sinks(sinks: list, folder: Path, outputs: Outputs, meta: dict, cfg: Config, sim: Simulator, duration: float,
                 progress: bool, files: list[str]) -> None:
     """Open the sinks ``outputs`` asks for, appending each to ``sinks`` as soon as it is open."""
-    from .record import scene_info
+    from ..io.schema import scene_info
 
     scene = scene_info(cfg)
     if outputs.csv:
         sinks.append(CsvSink(folder / "trajectory.csv"))
         files.append("trajectory.csv")
     if outputs.mcap:
-        from .io.mcap_log import McapSink
+        from ..io.mcap_log import McapSink
 
         sinks.append(McapSink(folder / "trajectory.mcap", meta, scene))
         files.append("trajectory.mcap")
     if outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
-        from .io.rerun_log import RerunSink
+        from ..io.rerun_log import RerunSink
 
         path = folder / "trajectory.rrd" if outputs.rrd else None
         sinks.append(RerunSink(path, spawn=outputs.rerun_spawn, connect=outputs.rerun_connect, scene=scene, meta=meta))
         if path is not None:
             files.append("trajectory.rrd")
     if outputs.mp4:
-        from .io.video import VideoWriter
+        from ..io.video import VideoWriter
 
         sinks.append(VideoWriter(sim.model, folder / "video.mp4", size=outputs.mp4_size, camera=outputs.mp4_camera,
                                  progress=progress, total_time=duration))
@@ -280,4 +303,4 @@ def _max_deg(arrays, names) -> float | None:
     return float(np.degrees(max(vals))) if vals else None
 
 
-__all__ = ["run_scenario", "RunResult", "scenario_config", "PilotControls"]
+__all__ = ["run_scenario", "RunResult", "RunStatus", "scenario_config", "Outputs", "new_run_folder"]

@@ -20,7 +20,7 @@ from __future__ import annotations
 import bisect
 import math
 
-from ..config import Airframe
+from ...config import Airframe
 
 # HEROES generalFus tables (shared/reference/airframes.toml), angles in deg
 _CX = ((-180.0, -160.0, -90.0, -30.0, 0.0, 20.0, 90.0, 160.0, 180.0), (0.1, 0.08, 0.0, -0.07, -0.08, -0.07, 0.0, 0.08, 0.1))

@@ -13,7 +13,7 @@ import pkgutil
 from dataclasses import dataclass, field
 from typing import Callable
 
-from .config import CONTROL_INDEX
+from ..model.state import CONTROL_INDEX
 
 
 def _no_input(t: float) -> tuple[float, float, float, float]:
@@ -90,7 +90,7 @@ def vertical_profile(*segments: tuple[float, float, float]):
 
 def available() -> dict[str, Scenario]:
     """All scenarios found in ``slung_mj.scenarios``, by name."""
-    from . import scenarios as pkg
+    from .. import scenarios as pkg
 
     found = {}
     for info in pkgutil.iter_modules(pkg.__path__):
@@ -106,7 +106,7 @@ def available() -> dict[str, Scenario]:
 def get(name: str) -> Scenario:
     scs = available()
     if name not in scs:
-        from .config import ConfigError
+        from ..config import ConfigError
 
         raise ConfigError(f"scenario = {name!r}: unknown; available: {', '.join(scs) or 'none'}")
     return scs[name]

@@ -28,9 +28,10 @@ import mujoco
 import numpy as np
 from scipy.optimize import root
 
-from . import frames
-from .build import NAMES
-from .sim import PilotControls, Simulator
+from .. import frames
+from ..model import names
+from ..model.sim import Simulator
+from ..model.state import CONTROL_NAMES, PilotControls
 
 G_MAX_SPEED = 140 * 1852 / 3600 * 1.05  # the data cover 0-140 kt
 
@@ -59,6 +60,7 @@ class TrimPoint:
     tail_power: float  # [W]
     residual: float  # max |residual|
     sling: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the sling/load unknowns at trim
+    sling_reference: np.ndarray | None = None  # the cable direction (NED) the sling unknowns are measured from
     cable_angle_long: float = float("nan")
     cable_angle_lat: float = float("nan")
     tension: float = float("nan")
@@ -102,172 +104,19 @@ def steady_kinematics(phi: float, theta: float, psi: float, airspeed: float, cli
 
 def _body_derivatives(sim: Simulator, v_b, rates) -> np.ndarray:
     """[udot vdot wdot pdot qdot rdot] of the helicopter, body FRD, from the current mj_forward."""
-    d = sim.data
-    r_fe = frames.mj_quat_to_dcm(d.qpos[3:7])
-    a_b = r_fe.T @ frames.world_to_ned(d.qacc[0:3])
-    vdot = a_b - np.cross(rates, v_b)
-    return np.concatenate([vdot, frames.flu_to_frd(d.qacc[3:6])])
-
-
-class _SlingTrim:
-    """The sling/load part of the trim: unknowns, how they set the MuJoCo state, and their residuals."""
-
-    def __init__(self, sim: Simulator):
-        self.sim = sim
-        m = sim.model
-        cfg = sim.config
-        self.kind = sim.sling_kind if sim.has_load else "none"
-        self.load_kind = cfg.load.kind
-        self.n = cfg.sling.segments
-        if self.kind in ("rigid", "elastic"):
-            self.qadr = m.jnt_qposadr[m.body_jntadr[sim.load_bid]]
-            self.vadr = m.body_dofadr[sim.load_bid]
-            self.size = 3 + (2 if self.load_kind == "box" else 0)
-        elif self.kind == "chain":
-            self.bend = [(m.joint(f"sling_{i}_bend").qposadr[0], m.joint(f"sling_{i}_bend").dofadr[0])
-                         for i in range(self.n)]
-            self.stretch = [(m.joint(f"sling_{i}_stretch").qposadr[0], m.joint(f"sling_{i}_stretch").dofadr[0])
-                            for i in range(self.n)]
-            js = m.joint("load_swing")
-            self.swing = (js.qposadr[0], js.dofadr[0])
-            self.size = 3 * self.n + (3 if self.load_kind == "box" else 0)
-            self.chain_dofs = np.arange(m.body_dofadr[m.body(NAMES.segment.format(i=0)).id], m.nv)
-        else:
-            self.size = 0
-
-    # -- the analytic guess: cable along gravity + drag + centripetal force
-    def guess(self, v_e, turn_rate, psi: float = 0.0) -> np.ndarray:
-        if self.size == 0:
-            return np.zeros(0)
-        cfg = self.sim.config
-        ld, sl = cfg.load, cfg.sling
-        g = cfg.environment.gravity
-        rho = cfg.environment.air_density
-        v_air = v_e - np.asarray(cfg.wind.velocity)
-        drag = -0.5 * rho * ld.reference_area * ld.cd0 * np.linalg.norm(v_air) * v_air
-        cent = -ld.mass * np.cross([0.0, 0.0, turn_rate], v_e)  # -m a, a = Omega x v (NED, z down)
-        f = np.array([0.0, 0.0, ld.mass * g]) + drag + cent  # what the cable must hold, NED
-        tension = float(np.linalg.norm(f))
-        direction = f / tension  # from the hook towards the load, NED
-        # rigid: start just inside the soft length limit, where its force (and the solver's gradient) exists
-        length = sl.length + (tension / sl.stiffness if self.kind in ("elastic", "chain") else 1e-5 * sl.length)
-        self._dir_e = direction
-        # the box hangs with its CG on the cable line: its "down" axis along the cable (pitch, roll)
-        cp, sp = math.cos(psi), math.sin(psi)
-        dx, dy, dz = cp * direction[0] + sp * direction[1], -sp * direction[0] + cp * direction[1], direction[2]
-        box = [math.atan2(dx, dz), -math.asin(max(-1.0, min(1.0, dy)))]
-        if self.kind in ("rigid", "elastic"):
-            out = list(direction * length)
-            if self.load_kind == "box":
-                out += box
-            return np.array(out)
-        out = []
-        ls = sl.length / self.n
-        k_s = self.sim._k_seg  # the links' axial spring, as built
-        for i in range(self.n):
-            t_i = tension + (self.n - i) * sl.mass_per_length * ls * g
-            out += [0.0, 0.0, t_i / k_s]
-        if self.load_kind == "box":
-            out += [0.0, 0.0, 0.0]  # swing and twist relative to the last link (the twist balances the swivel)
-        return np.array(out)
-
-    def apply(self, x, v_e_cg, turn_rate, r_fe) -> None:
-        """Write the sling/load configuration ``x`` into the MuJoCo state (after the helicopter's)."""
-        if self.size == 0:
-            return
-        sim, d, m = self.sim, self.sim.data, self.sim.model
-        mujoco.mj_kinematics(m, d)
-        omega_e = np.array([0.0, 0.0, turn_rate])
-        cg_w = d.xpos[sim.hid].copy()
-        if self.kind in ("rigid", "elastic"):
-            hook_w = d.site_xpos[sim.hook_sid].copy()
-            rel_w = frames.ned_to_world(x[0:3])
-            attach_w = hook_w + rel_w
-            if self.load_kind == "box":
-                # box: CG below the attachment along the box's own z; swing angles (pitch, roll) in heading axes
-                psi = frames.dcm_to_euler(r_fe)[2]
-                r_box = frames.euler_to_dcm(x[4], x[3], psi)
-                quat = frames.dcm_to_mj_quat(r_box)
-                half = sim.config.load.size[2] / 2
-                cg_l = attach_w - frames.ned_to_world(r_box @ np.array([0.0, 0.0, -half]))
-                d.qpos[self.qadr:self.qadr + 3] = cg_l
-                d.qpos[self.qadr + 3:self.qadr + 7] = quat
-                v = v_e_cg + np.cross(omega_e, frames.world_to_ned(cg_l - cg_w))
-                d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v)
-                d.qvel[self.vadr + 3:self.vadr + 6] = frames.frd_to_flu(r_box.T @ omega_e)
-            else:
-                d.qpos[self.qadr:self.qadr + 3] = attach_w - m.body_pos[sim.load_bid]
-                v = v_e_cg + np.cross(omega_e, frames.world_to_ned(attach_w - cg_w))
-                d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v)
-            return
-        # chain: link 0 starts along the analytic cable direction; each link then swings by (a_i, b_i)
-        dir_body_flu = frames.frd_to_flu(r_fe.T @ self._dir_e)
-        base = _quat_from_to(np.array([0.0, 0.0, -1.0]), dir_body_flu)
-        for i in range(self.n):
-            qa, _ = self.bend[i]
-            rot = _quat_rotvec(np.array([x[3 * i], x[3 * i + 1], 0.0]))
-            d.qpos[qa:qa + 4] = _quat_mul(base, rot) if i == 0 else rot
-            d.qpos[self.stretch[i][0]] = x[3 * i + 2]
-        qs, _ = self.swing
-        if self.load_kind == "box":
-            # the box hangs along the last link: swing relative to it
-            d.qpos[qs:qs + 4] = _quat_rotvec(np.array([x[-3], x[-2], x[-1]]))
-        else:
-            d.qpos[qs:qs + 4] = (1.0, 0.0, 0.0, 0.0)
-        d.qvel[self.chain_dofs] = 0.0
-
-    def residual(self, v_e_cg, turn_rate) -> np.ndarray:
-        if self.size == 0:
-            return np.zeros(0)
-        d = self.sim.data
-        if self.kind in ("rigid", "elastic"):
-            omega_e = np.array([0.0, 0.0, turn_rate])
-            v_l = frames.world_to_ned(d.qvel[self.vadr:self.vadr + 3])
-            a_req = np.cross(omega_e, v_l)
-            a = frames.world_to_ned(d.qacc[self.vadr:self.vadr + 3]) - a_req
-            if self.load_kind == "box":
-                return np.concatenate([a, d.qacc[self.vadr + 3:self.vadr + 5]])
-            return a
-        out = []
-        for i in range(self.n):
-            _, va = self.bend[i]
-            out += [d.qacc[va], d.qacc[va + 1], d.qacc[self.stretch[i][1]]]
-        if self.load_kind == "box":
-            out += [d.qacc[self.swing[1]], d.qacc[self.swing[1] + 1], d.qacc[self.swing[1] + 2]]
-        return np.array(out)
-
-
-def _quat_mul(a, b):
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
-
-
-def _quat_rotvec(v):
-    a = float(np.linalg.norm(v))
-    if a < 1e-12:
-        return np.array([1.0, 0.5 * v[0], 0.5 * v[1], 0.5 * v[2]]) / math.sqrt(1 + 0.25 * a * a)
-    s = math.sin(a / 2) / a
-    return np.array([math.cos(a / 2), v[0] * s, v[1] * s, v[2] * s])
-
-
-def _quat_from_to(a, b):
-    """Unit quaternion rotating unit vector a onto b."""
-    a = a / np.linalg.norm(a)
-    b = b / np.linalg.norm(b)
-    c = np.cross(a, b)
-    w = 1.0 + float(np.dot(a, b))
-    if w < 1e-9:
-        return np.array([0.0, 1.0, 0.0, 0.0])
-    q = np.array([w, *c])
-    return q / np.linalg.norm(q)
+    r_fe = frames.mj_quat_to_dcm(sim.named.qpos[names.HELICOPTER][3:7])
+    a_e, pqr_dot = sim.body_accelerations()
+    vdot = r_fe.T @ a_e - np.cross(rates, v_b)
+    return np.concatenate([vdot, pqr_dot])
 
 
 def set_steady_state(sim: Simulator, controls, phi, theta, *, psi, airspeed, climb_rate, sideslip, turn_rate,
-                     position, sling_x) -> tuple[np.ndarray, np.ndarray]:
+                     position, sling_x, sling_reference=None) -> tuple[np.ndarray, np.ndarray]:
     """Put ``sim`` in the steady condition (helicopter, then sling/load) and run mj_forward.
 
+    Args:
+        sling_x, sling_reference: the sling's trim unknowns and the reference cable direction (NED) they
+            are measured from (:meth:`~slung_mj.model.sling.SlingModel.trim_guess`).
     Returns the body-axes ground velocity and the rates, (v_b, rates).
     """
     _, rates, v_e = steady_kinematics(phi, theta, psi, airspeed, climb_rate, sideslip, turn_rate)
@@ -278,10 +127,8 @@ def set_steady_state(sim: Simulator, controls, phi, theta, *, psi, airspeed, cli
     v_b = r_fe.T @ v_e_ground
     sim.set_state(position=position, euler=(phi, theta, psi), velocity_body=tuple(v_b), rates=tuple(rates),
                   hang_load=False, forward=False)
-    sling = getattr(sim, "_trim_sling", None)
-    if sling is None:
-        sling = sim._trim_sling = _SlingTrim(sim)
-    sling.apply(np.asarray(sling_x, float), v_e_ground, turn_rate, r_fe)
+    if sim.sling is not None:
+        sim.sling.trim_apply(sim.data, np.asarray(sling_x, float), sling_reference, v_e_ground, turn_rate, r_fe)
     mujoco.mj_forward(sim.model, sim.data)
     return v_b, rates
 
@@ -324,9 +171,12 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
     if abs(sideslip) > math.radians(45) and not free_track:
         raise ValueError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
     speed = max(airspeed, abs(climb_rate))
-    sling = sim._trim_sling = _SlingTrim(sim)
+    sling = sim.sling
     v_e0 = steady_kinematics(0.0, 0.0, psi, speed, climb_rate, sideslip, turn_rate)[2]
-    xs0 = sling.guess(v_e0 + np.asarray(sim.config.wind.velocity), turn_rate, psi)
+    if sling is not None:
+        xs0, reference = sling.trim_guess(v_e0 + np.asarray(sim.config.wind.velocity), turn_rate, psi)
+    else:
+        xs0, reference = np.zeros(0), None
     n_s = len(xs0)
     g = sim.config.environment.gravity
     bank = math.atan2(turn_rate * speed, g)
@@ -339,9 +189,12 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
         # model is never handed a meaningless blade pitch; every real trim lies well inside this box
         x = np.concatenate([np.clip(x[:6], -1.5, 1.5), x[6:]])
         v_b, rates = set_steady_state(sim, x[:4], x[4], x[5], psi=psi, airspeed=speed, climb_rate=climb_rate,
-                                      sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=x[6:])
+                                      sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=x[6:],
+                                      sling_reference=reference)
         r = _body_derivatives(sim, v_b, rates)
-        return np.concatenate([r, sling.residual(None, turn_rate)])
+        if sling is None:
+            return np.concatenate([r, np.zeros(0)])
+        return np.concatenate([r, sling.trim_residual(sim.data, turn_rate)])
 
     def converged(res):
         # helicopter: 1e-5 m/s^2 or rad/s^2 (1e-6 g); sling and load DOFs (light chain links amplify round-off): 1e-3
@@ -357,8 +210,7 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
     err = float(np.max(np.abs(res))) if np.all(np.isfinite(res)) else float("inf")
     if not np.all(np.isfinite(sol.x)) or not converged(res):
         raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}")
-    names = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
-    for name, v, a, b in zip(names, sol.x[:4], lo, hi):
+    for name, v, a, b in zip(CONTROL_NAMES, sol.x[:4], lo, hi, strict=True):
         if v < a or v > b:
             raise TrimError(f"trim at V = {speed:.1f} m/s needs {name} = {math.degrees(v):.2f} deg, outside its "
                             f"travel [{math.degrees(a):.1f}, {math.degrees(b):.1f}] deg: control limit")
@@ -366,7 +218,8 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
         raise TrimError(f"trim at V = {speed:.1f} m/s needs an attitude of phi = {math.degrees(sol.x[4]):.1f}, "
                         f"theta = {math.degrees(sol.x[5]):.1f} deg: outside the steady-flight envelope")
     v_b, rates = set_steady_state(sim, sol.x[:4], sol.x[4], sol.x[5], psi=psi, airspeed=speed, climb_rate=climb_rate,
-                                  sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=sol.x[6:])
+                                  sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=sol.x[6:],
+                                  sling_reference=reference)
     r = sim.rotor_state()
     available = sim.config.airframe.installed_power
     if r.power + r.tail_power > available:
@@ -378,7 +231,7 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
                      climb_rate=climb_rate, sideslip=sideslip, turn_rate=turn_rate,
                      velocity_body=tuple(float(v) for v in v_b), rates=tuple(float(v) for v in rates),
                      position=tuple(position), thrust=r.thrust, power=r.power, tail_power=r.tail_power,
-                     residual=err, sling=sol.x[6:].copy(), cable_angle_long=ss.cable_angle_long,
+                     residual=err, sling=sol.x[6:].copy(), sling_reference=reference, cable_angle_long=ss.cable_angle_long,
                      cable_angle_lat=ss.cable_angle_lat, tension=ss.tension if n_s else float("nan"))
 
 

@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import math
 
-from ..config import MainRotor, TailRotor
+from ...config import MainRotor, TailRotor
 
 # Leishman (2006), Principles of Helicopter Aerodynamics, 2nd ed., eq. 2.124:
 # empirical induced velocity in axial descent, v_i/v_h = k0 + k1 x + ... for -2 <= x = V_c/v_h <= 0

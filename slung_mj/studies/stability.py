@@ -26,11 +26,11 @@ from pathlib import Path
 import numpy as np
 
 from ..config import Config, ConfigError, make_config, override
-from ..sim import Simulator
-from ..trim import trim
+from ..analysis.linearize import linearize
+from ..analysis.modes import least_stable
+from ..analysis.trim import trim
+from ..model.sim import Simulator
 from ..units import FOOT, POUND
-from .linearize import linearize
-from .modes import least_stable
 
 
 @dataclass

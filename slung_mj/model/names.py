@@ -1,0 +1,64 @@
+"""Every MJCF element name, actuator slot and contact bit of the model, each written once.
+
+``mjcf/helicopter.xml`` and ``mjcf/scene.xml`` use the same names; ``tests/test_model_names.py`` checks
+that the two agree and that every element of a built model is named (the dm_control convention).
+"""
+from __future__ import annotations
+
+# ----------------------------------------------------------------------------- bodies, joints, sites
+
+HELICOPTER = "helicopter"  #: the helicopter's body and its free joint
+HELICOPTER_SLIDE = "helicopter_{axis}"  #: mount 'translating': slide joints x, y, z
+LOAD = "load"  #: the load's body, its geom and (box on a tendon) its free joint
+LOAD_SLIDE = "load_{axis}"  #: point load on a tendon: slide joints x, y, z (HALAS: 3 DOF)
+LOAD_SWING = "load_swing"  #: load on a chain: ball joint under the last link
+LOAD_ATTACH = "load_attach"  #: site where the sling meets the load
+HOOK = "hook"  #: cargo-hook site on the helicopter
+HOOK_CELL = "hook_cell"  #: chain: site on the first link at the hook, where the hook force is sensed
+CG = "cg"  #: site at the CG, FRD axes
+IMU = "imu"  #: IMU site at the CG, FRD axes
+MAIN_HUB = "main_rotor_hub"  #: site, shaft axes
+TAIL_HUB = "tail_rotor_hub"  #: site, FRD axes
+GROUND = "ground"
+
+# ----------------------------------------------------------------------------- sling
+
+SLING = "sling"  #: tendon hook -> load (rigid and elastic slings)
+SLING_ACTUATOR = "sling_tension"  #: tendon actuator carrying the elastic sling's tension
+SLING_LIMIT_SENSOR = "sling_limit_force"  #: rigid sling: the tendon's length-limit force
+SEGMENT = "sling_{i}"  #: chain link i (body and capsule geom), hook first
+SEGMENT_BEND = "sling_{i}_bend"  #: chain link i: ball joint (bending)
+SEGMENT_STRETCH = "sling_{i}_stretch"  #: chain link i: slide joint along the link (stretch)
+SEGMENT_AXIAL = "sling_{i}_axial"  #: chain link i: fixed tendon, the tension-only axial spring
+
+# ----------------------------------------------------------------------------- sensors
+
+SENSOR_ACCELEROMETER = "imu_accelerometer"  #: specific force at the IMU site, FRD [m/s^2]
+SENSOR_GYRO = "imu_gyro"  #: body rates at the IMU site, FRD [rad/s]
+SENSOR_HOOK_FORCE = "hook_force"  #: force at the hook (first sling element on the helicopter) [N]
+SENSOR_HOOK_TORQUE = "hook_torque"  #: torque at the hook [N m]
+SENSOR_SLING_LENGTH = "sling_length"  #: tendon length hook -> load attachment [m]
+
+# ----------------------------------------------------------------------------- actuators
+
+#: the 14 helicopter actuators in ``mjcf/helicopter.xml`` order; ``ctrl`` slots below
+MAIN_ROTOR_ACTUATORS = tuple(f"main_rotor_{c}" for c in ("fx", "fy", "fz", "mx", "my", "mz"))
+TAIL_ROTOR_ACTUATORS = ("tail_rotor_thrust", "tail_rotor_torque")
+AIRFRAME_ACTUATORS = tuple(f"airframe_{c}" for c in ("fx", "fy", "fz", "mx", "my", "mz"))
+HELICOPTER_ACTUATORS = MAIN_ROTOR_ACTUATORS + TAIL_ROTOR_ACTUATORS + AIRFRAME_ACTUATORS
+
+CTRL_MAIN_ROTOR = slice(0, 6)  #: hub force and moment, shaft axes [N, N m]
+CTRL_TAIL_ROTOR = slice(6, 8)  #: tail-rotor thrust (+ starboard) and torque [N, N m]
+CTRL_AIRFRAME = slice(8, 14)  #: fuselage + empennage force and moment at the CG, FRD [N, N m]
+CTRL_HELICOPTER = slice(0, 14)  #: all of the above
+CTRL_SLING = 14  #: the elastic sling's tension [N] (only when that actuator exists)
+
+# ----------------------------------------------------------------------------- contact bits
+
+CONTACT_GROUND = 1
+CONTACT_HELICOPTER = 2
+CONTACT_LOAD = 4
+CONTACT_SLING = 8
+
+#: geom groups (what a viewer shows): 1 sling and load, 2 helicopter visual, 3 helicopter collision
+GROUP_SLUNG = 1

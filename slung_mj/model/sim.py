@@ -1,0 +1,426 @@
+"""The Simulator: MjModel + MjData + the force callback + flight-mechanics accessors.
+
+The force callback
+------------------
+MuJoCo's ``mjcb_control`` hook is process-global.  slung-mj installs one
+dispatcher that looks the :class:`Simulator` up by its ``MjData`` (a registry of
+weak references), so any number of simulators live in one process without
+sharing state; an ``MjData`` that no simulator owns passes through to
+whatever callback was installed before.  The hook runs inside every
+``mj_forward``/``mj_step`` after positions and velocities are computed and
+before actuation, so the rotor forces are always those of the current state:
+``mj_step`` with any integrator (RK4 calls it at every stage),
+``mjd_transitionFD`` and a hand-written finite difference all see the rotor
+forces' dependence on the state.
+
+Each call sums the parts' loads: the helicopter's (main rotor, tail rotor,
+fuselage and surfaces: 14 actuators), the sling's (the elastic sling's
+tension actuator) and the load's (drag and swivel torque, ``xfrc_applied``).
+
+MuJoCo's warnings
+-----------------
+MuJoCo's default warning handler appends to ``MUJOCO_LOG.TXT`` in the working
+directory.  slung-mj replaces it (unless a handler is installed already) with
+one that sends the text to the ``slung_mj.mujoco`` logger; each run counts its
+warnings from ``MjData.warning`` (:meth:`Simulator.warnings`).
+"""
+from __future__ import annotations
+
+import logging
+import math
+import weakref
+
+import mujoco
+import numpy as np
+
+from .. import frames
+from ..config import Config
+from . import names
+from .build import build_model
+from .helicopter import Helicopter
+from .load import make_load
+from .named import Named
+from .sling import make_sling
+from .state import CONTROL_NAMES, FlightState, PilotControls, RotorState, SlingState
+
+_log = logging.getLogger("slung_mj.mujoco")
+
+# ----------------------------------------------------------------------------- callback registry
+
+_REGISTRY: weakref.WeakValueDictionary[int, Simulator] = weakref.WeakValueDictionary()
+_PREVIOUS_CALLBACK = None
+
+
+def _dispatch(m, d):
+    sim = _REGISTRY.get(id(d))
+    if sim is not None and sim.data is d:
+        sim._apply_forces()
+    elif _PREVIOUS_CALLBACK is not None:
+        _PREVIOUS_CALLBACK(m, d)
+
+
+def _install_dispatcher() -> None:
+    global _PREVIOUS_CALLBACK
+    current = mujoco.get_mjcb_control()
+    if current is _dispatch:
+        return
+    _PREVIOUS_CALLBACK = current
+    mujoco.set_mjcb_control(_dispatch)
+
+
+def _mujoco_warning(text: str) -> None:
+    _log.warning("MuJoCo: %s", text)
+
+
+def install_warning_handler() -> None:
+    """Route MuJoCo's warnings to the ``slung_mj.mujoco`` logger instead of ``MUJOCO_LOG.TXT``."""
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(_mujoco_warning)
+
+
+# ----------------------------------------------------------------------------- simulator
+
+
+class Simulator:
+    """One helicopter-sling-load simulation.
+
+    Args:
+        config: validated :class:`~slung_mj.config.Config`.
+        mount: ``free`` (flight), ``fixed`` (helicopter welded to the world) or
+            ``translating`` (attitude held by three slide joints).
+        aero: compute rotor and airframe loads in the callback.  With ``False``
+            the helicopter actuators take :attr:`applied_wrench` instead (tests).
+        altitude: initial CG height above the ground [m].
+
+    Attributes:
+        helicopter: :class:`~slung_mj.model.helicopter.Helicopter` (rotors, airframe aerodynamics).
+        load: the :class:`~slung_mj.model.load.LoadModel`, or None (``load.kind = none``).
+        sling: the :class:`~slung_mj.model.sling.SlingModel` carrying it, or None.
+        named: ``qpos``/``qvel``/``qacc`` by joint or body name (``sim.named.qpos["load"]``).
+        applied_wrench: (X, Y, Z, L, M, N) body FRD at the CG [N, N m], used instead of the
+            aerodynamics when ``aero=False``.
+    """
+
+    def __init__(self, config: Config, *, mount: str = "free", aero: bool = True, altitude: float = 30.0):
+        self.config = config
+        self.mount = mount
+        self.aero = aero
+        self.load = make_load(config)
+        self.sling = make_sling(config, self.load)
+        install_warning_handler()
+        self.model = build_model(config, mount=mount, position_world=(0.0, 0.0, altitude), sling=self.sling)
+        self.data = mujoco.MjData(self.model)
+        self.named = Named(self.model, self.data)
+        self.helicopter = Helicopter(config)
+        if self.sling is not None:
+            self.sling.bind(self.model)
+        self._controls = PilotControls()
+        self.applied_wrench = (0.0,) * 6
+        self.hid = self.model.body(names.HELICOPTER).id
+        self.hook_sid = self.model.site(names.HOOK).id
+        w = config.wind.velocity
+        self._wind_world = (w[0], -w[1], -w[2])  # NED -> MuJoCo world (NWU)
+        self._frozen_aero = None
+        _REGISTRY[id(self.data)] = self
+        _install_dispatcher()
+        mujoco.mj_forward(self.model, self.data)
+
+    # ------------------------------------------------------------------ lifecycle
+
+    def close(self) -> None:
+        """Unregister from the callback dispatcher (idempotent)."""
+        _REGISTRY.pop(id(self.data), None)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    @property
+    def time(self) -> float:
+        """Sim time [s]."""
+        return float(self.data.time)
+
+    @property
+    def timestep(self) -> float:
+        """Physics step [s] (the chain sling may use a divisor of ``physics.timestep``)."""
+        return float(self.model.opt.timestep)
+
+    @property
+    def has_load(self) -> bool:
+        return self.load is not None
+
+    @property
+    def load_bid(self) -> int:
+        """Body id of the load (-1 without one)."""
+        return self.load.bid if self.load is not None else -1
+
+    @property
+    def attach_sid(self) -> int:
+        """Site id of the sling's attachment on the load (-1 without one)."""
+        return self.sling.attach_sid if self.sling is not None else -1
+
+    @property
+    def rotor(self):
+        """The main-rotor model (its last evaluation)."""
+        return self.helicopter.rotor
+
+    @property
+    def control_min(self) -> tuple[float, ...]:
+        return self.helicopter.control_min
+
+    @property
+    def control_max(self) -> tuple[float, ...]:
+        return self.helicopter.control_max
+
+    @property
+    def total_mass(self) -> float:
+        """Helicopter + sling + load [kg]."""
+        if self.load is None:
+            return self.config.airframe.mass
+        return self.config.airframe.mass + self.sling.mass + self.load.mass
+
+    def warnings(self) -> dict[str, int]:
+        """MuJoCo's warnings in this simulation so far: name (e.g. ``BADQACC``) -> count (only those > 0)."""
+        out = {}
+        for i in range(int(mujoco.mjtWarning.mjNWARNING)):
+            n = int(self.data.warning[i].number)
+            if n:
+                out[mujoco.mjtWarning(i).name.removeprefix("mjWARN_")] = n
+        return out
+
+    # ------------------------------------------------------------------ controls
+
+    @property
+    def controls(self) -> PilotControls:
+        return self._controls
+
+    @controls.setter
+    def controls(self, value) -> None:
+        self.set_controls(value)
+
+    def set_controls(self, value, *, clip: bool = True, check: bool = True) -> PilotControls:
+        """Set the pilot controls [rad]; a tuple is (theta_0, theta_1s, theta_1c, theta_0t).
+
+        Values outside the airframe's control travel are clipped (a pilot hits the stop) unless
+        ``clip=False``, which raises a ValueError instead.  ``check=False`` takes the values as they are
+        (trim and linearisation probe beyond the travel and report it afterwards).
+        """
+        vals = value.as_tuple() if isinstance(value, PilotControls) else tuple(float(v) for v in value)
+        if len(vals) != 4:
+            raise ValueError(f"controls: expected 4 values {CONTROL_NAMES}, got {len(vals)}")
+        if not check:
+            self._controls = PilotControls(*vals)
+            return self._controls
+        out = []
+        for name, v, lo, hi in zip(CONTROL_NAMES, vals, self.control_min, self.control_max, strict=True):
+            if not math.isfinite(v):
+                raise ValueError(f"controls.{name} = {v}: must be finite")
+            if v < lo or v > hi:
+                if not clip:
+                    raise ValueError(f"controls.{name} = {v:.4f} rad: outside the travel [{lo:.4f}, {hi:.4f}] rad")
+                v = min(max(v, lo), hi)
+            out.append(v)
+        self._controls = PilotControls(*out)
+        return self._controls
+
+    def freeze_aero(self, on: bool) -> None:
+        """Hold the rotor and airframe loads at their present values (body-fixed), or release them."""
+        self._frozen_aero = tuple(float(v) for v in self.data.ctrl[names.CTRL_HELICOPTER]) if on else None
+
+    # ------------------------------------------------------------------ stepping
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps (the callback applies the rotor forces at each)."""
+        m, d = self.model, self.data
+        for _ in range(n):
+            mujoco.mj_step(m, d)
+
+    def forward(self) -> None:
+        """Recompute everything derived from the current state (no time advance)."""
+        mujoco.mj_forward(self.model, self.data)
+
+    # ------------------------------------------------------------------ the force callback
+
+    def _helicopter_velocity(self) -> tuple[float, ...]:
+        """(vx, vy, vz) world and (wx, wy, wz) body FLU of the helicopter, as floats."""
+        d = self.data
+        if self.mount == "free":
+            return tuple(d.qvel[0:6].tolist())
+        if self.mount == "translating":
+            return (*d.qvel[0:3].tolist(), 0.0, 0.0, 0.0)
+        return (0.0,) * 6
+
+    def _apply_forces(self) -> None:
+        d = self.data
+        xm = d.xmat[self.hid].tolist()
+        vw0, vw1, vw2, o0, o1, o2 = self._helicopter_velocity()
+        ww0, ww1, ww2 = self._wind_world
+        a0, a1, a2 = vw0 - ww0, vw1 - ww1, vw2 - ww2
+        ctrl = d.ctrl
+        if self._frozen_aero is not None:
+            ctrl[names.CTRL_HELICOPTER] = self._frozen_aero
+        elif self.aero:
+            # world -> body FLU (R^T a) -> FRD
+            u = xm[0] * a0 + xm[3] * a1 + xm[6] * a2
+            v = -(xm[1] * a0 + xm[4] * a1 + xm[7] * a2)
+            w = -(xm[2] * a0 + xm[5] * a1 + xm[8] * a2)
+            ctrl[names.CTRL_HELICOPTER] = self.helicopter.wrench(u, v, w, o0, -o1, -o2, self._controls.as_tuple())
+        else:
+            ctrl[names.CTRL_MAIN_ROTOR] = 0.0
+            ctrl[names.CTRL_TAIL_ROTOR] = 0.0
+            ctrl[names.CTRL_AIRFRAME] = self.applied_wrench
+        sling = self.sling
+        if sling is None:
+            return
+        sling.apply(d)
+        air = None
+        if self.load.has_drag:
+            lv = sling.load_velocity(d)
+            air = (lv[0] - ww0, lv[1] - ww1, lv[2] - ww2)
+        self.load.apply(d, air, xm, (o0, o1, o2), lambda lm: sling.load_yaw_rate(d, lm))
+
+    # ------------------------------------------------------------------ state accessors
+
+    def flight_state(self) -> FlightState:
+        """The helicopter's flight-mechanics state, read from ``qpos``/``qvel`` (current after a step)."""
+        d = self.data
+        if self.mount == "free":
+            q = self.named.qpos[names.HELICOPTER]
+            v = self.named.qvel[names.HELICOPTER]
+            r_fe = frames.mj_quat_to_dcm(q[3:7])
+            pos_w, vw, om = q[0:3], v[0:3], v[3:6]
+        else:
+            r_fe = frames.mj_xmat_to_dcm(d.xmat[self.hid])
+            pos_w = d.xpos[self.hid]
+            vw = self.named.qvel[names.HELICOPTER] if self.mount == "translating" else np.zeros(3)
+            om = np.zeros(3)
+        phi, theta, psi = frames.dcm_to_euler(r_fe)
+        pos = frames.world_to_ned(pos_w)
+        v_e = frames.world_to_ned(vw)
+        v_b = r_fe.T @ v_e
+        air_b = r_fe.T @ (v_e - np.asarray(self.config.wind.velocity))
+        rates = frames.flu_to_frd(om)
+        return FlightState(
+            t=float(d.time), position=tuple(float(x) for x in pos), euler=(phi, theta, psi),
+            velocity_body=tuple(float(x) for x in v_b), rates=tuple(float(x) for x in rates),
+            velocity_earth=tuple(float(x) for x in v_e), airspeed_body=tuple(float(x) for x in air_b))
+
+    def body_accelerations(self) -> tuple[np.ndarray, np.ndarray]:
+        """The helicopter's (linear acceleration NED [m/s^2], angular acceleration body FRD [rad/s^2])."""
+        a = self.named.qacc[names.HELICOPTER]
+        return frames.world_to_ned(a[0:3]), frames.flu_to_frd(a[3:6])
+
+    def sling_state(self) -> SlingState:
+        """Sling tension, length and the HALAS cable angles (eqs. 13, 21-23)."""
+        d = self.data
+        hook = frames.world_to_ned(d.site_xpos[self.hook_sid])
+        if self.sling is None:
+            nan = float("nan")
+            return SlingState(0.0, nan, nan, nan, (nan,) * 3, (nan,) * 3, tuple(hook))
+        end = frames.world_to_ned(d.site_xpos[self.sling.attach_sid])
+        load = frames.world_to_ned(d.xpos[self.load.bid])
+        load_v = frames.world_to_ned(self.sling.load_velocity(d))
+        xc = end - hook  # HALAS eq. 11
+        psi = frames.dcm_to_euler(frames.mj_xmat_to_dcm(d.xmat[self.hid]))[2]
+        cp, sp = math.cos(psi), math.sin(psi)
+        x_psi = cp * xc[0] + sp * xc[1]  # eq. 21
+        y_psi = -sp * xc[0] + cp * xc[1]
+        z_psi = xc[2]
+        theta_c = math.atan2(x_psi, z_psi)  # eq. 22
+        phi_c = -math.atan2(y_psi, z_psi)  # eq. 23
+        return SlingState(self.sling_tension(), float(np.linalg.norm(xc)), theta_c, phi_c,
+                          tuple(float(x) for x in load), tuple(float(x) for x in load_v), tuple(float(x) for x in hook))
+
+    @property
+    def tension(self) -> float:
+        """Tension at the hook [N] (>= 0); 0 without a load."""
+        return self.sling_tension()
+
+    def sling_tension(self) -> float:
+        """Tension at the hook [N] (>= 0)."""
+        return self.sling.tension(self.data) if self.sling is not None else 0.0
+
+    def segment_tensions(self) -> np.ndarray:
+        """Tension in each sling element, hook first [N], shape (N,) (a tendon: one value)."""
+        if self.sling is None:
+            return np.array([0.0])
+        return self.sling.segment_tensions(self.data)
+
+    def hook_reaction(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force of the sling on the helicopter at the hook [N] and its moment about the CG [N m], body FRD.
+
+        Tendon slings: tension along the sling (HALAS eq. 14).  Chain: the joint force MuJoCo computes
+        between the helicopter and the first link (``cfrc_int``), so it includes the link's inertia.
+        """
+        if self.sling is None:
+            return np.zeros(3), np.zeros(3)
+        d = self.data
+        r_fe = frames.mj_xmat_to_dcm(d.xmat[self.hid])
+        f_world = self.sling.hook_force(d)
+        f_body = r_fe.T @ frames.world_to_ned(f_world)
+        moment = np.cross(np.asarray(self.config.hook_position, float), f_body)
+        return f_body, moment
+
+    def sling_points(self) -> np.ndarray:
+        """The sling as a polyline from the hook to the load attachment, earth NED [m], shape (K, 3)."""
+        d = self.data
+        if self.sling is None:
+            return np.zeros((0, 3))
+        pts = [d.site_xpos[self.hook_sid], *self.sling.points(d), d.site_xpos[self.sling.attach_sid]]
+        return frames.world_to_ned(np.array(pts))
+
+    def load_quaternion(self) -> np.ndarray:
+        """The load's attitude, MuJoCo world, quaternion w-x-y-z (identity without a load)."""
+        if self.load is None:
+            return np.array((1.0, 0.0, 0.0, 0.0))
+        return np.array(self.data.xquat[self.load.bid], dtype=float)
+
+    def rotor_state(self) -> RotorState:
+        """Main- and tail-rotor quantities from the last force evaluation."""
+        return self.helicopter.rotor_state()
+
+    # ------------------------------------------------------------------ setting the state
+
+    def set_state(self, *, position=(0.0, 0.0, -30.0), euler=(0.0, 0.0, 0.0), velocity_body=(0.0, 0.0, 0.0),
+                  rates=(0.0, 0.0, 0.0), hang_load: bool = True, forward: bool = True) -> None:
+        """Place the helicopter and (optionally) hang the load in static equilibrium under the hook.
+
+        Args:
+            position: CG in earth axes NED [m] (altitude = -position[2]).
+            euler: (phi, theta, psi) [rad], 3-2-1.
+            velocity_body: (u, v, w) [m/s], body FRD.
+            rates: (p, q, r) [rad/s], body FRD.
+            hang_load: put the load straight below the hook, the sling stretched by
+                the load's weight, moving with the hook.
+            forward: finish with ``mj_forward``; ``False`` leaves only the kinematics done, for callers
+                (trim, linearisation) that change more of the state and run ``mj_forward`` themselves.
+        """
+        m, d = self.model, self.data
+        pos_w = frames.ned_to_world(position)
+        r_fe = frames.euler_to_dcm(*euler)
+        quat = frames.dcm_to_mj_quat(r_fe)
+        v_e = r_fe @ np.asarray(velocity_body, float)
+        om_b = frames.frd_to_flu(rates)
+        if self.mount == "free":
+            q = self.named.qpos[names.HELICOPTER]
+            v = self.named.qvel[names.HELICOPTER]
+            q[0:3] = pos_w
+            q[3:7] = quat
+            v[0:3] = frames.ned_to_world(v_e)
+            v[3:6] = om_b
+        else:
+            if self.mount == "translating":
+                self.named.qpos[names.HELICOPTER] = pos_w - m.body_pos[self.hid]
+                self.named.qvel[names.HELICOPTER] = frames.ned_to_world(v_e)
+            if any(abs(x) > 0 for x in euler) and self.mount != "free":
+                raise ValueError("euler: a fixed or translating helicopter keeps its level attitude")
+        mujoco.mj_kinematics(m, d)
+        if self.sling is not None and hang_load:
+            rates_frd = np.asarray(rates, float)
+            hook_w = d.site_xpos[self.hook_sid].copy()
+            v_hook_e = v_e + r_fe @ np.cross(rates_frd, self.config.hook_position)
+            self.sling.hang(d, hook_w, frames.ned_to_world(v_hook_e), r_fe, rates_frd)
+        if forward:
+            mujoco.mj_forward(m, d)

@@ -1,0 +1,143 @@
+"""The :class:`SlingModel` interface every sling kind implements, and the parts they share.
+
+A sling owns everything about its kind: how it adds itself (and the load's joints) to the ``MjSpec``,
+the force it needs at each physics step, how the load hangs under the hook at equilibrium, its tension,
+shape and the load's velocity, its unknowns and residuals in trim, and which linear state sets it has.
+The simulator, trim and linearisation call these methods and never ask which kind it is.
+"""
+from __future__ import annotations
+
+from typing import ClassVar, Protocol, runtime_checkable
+
+import mujoco
+import numpy as np
+
+from ...config import Config
+from .. import names
+from ..load import LoadModel
+
+
+@runtime_checkable
+class SlingModel(Protocol):
+    """What the simulator, trim and linearisation need of a sling.  SI; MuJoCo world frame unless named."""
+
+    kind: str
+    #: the linear state sets (``slung``, ``full``) this sling supports besides ``helicopter``
+    linear_models: tuple[str, ...]
+    #: the sling's own mass [kg] (0 for a massless tendon)
+    mass: float
+    #: number of trim unknowns
+    trim_size: int
+
+    def timestep(self, base: float) -> float:
+        """The physics step this sling needs [s], given the configured one."""
+
+    def add_to_spec(self, spec: mujoco.MjSpec, hook_world: np.ndarray) -> None:
+        """Add the sling and the load's body and joints to ``spec`` (the helicopter is there)."""
+
+    def bind(self, model: mujoco.MjModel) -> None:
+        """Look up ids and constants in the compiled model."""
+
+    def apply(self, data: mujoco.MjData) -> None:
+        """The sling's force at this physics step, if the callback writes one."""
+
+    def tension(self, data: mujoco.MjData) -> float:
+        """Tension at the hook [N] (>= 0)."""
+
+    def segment_tensions(self, data: mujoco.MjData) -> np.ndarray:
+        """Tension in each element, hook first [N], shape (N,) (a tendon: one value)."""
+
+    def points(self, data: mujoco.MjData) -> list:
+        """Intermediate points of the sling between hook and load attachment, world frame [m]."""
+
+    def load_velocity(self, data: mujoco.MjData) -> list[float]:
+        """Linear velocity of the load CG, world frame [m/s] (3 floats)."""
+
+    def load_yaw_rate(self, data: mujoco.MjData, load_xmat) -> float:
+        """The load's yaw rate about world z [rad/s]."""
+
+    def hook_force(self, data: mujoco.MjData) -> np.ndarray:
+        """Force of the sling on the helicopter at the hook, world frame [N], shape (3,)."""
+
+    def static_stretch(self) -> float:
+        """Stretch of the sling under the load's weight [m]."""
+
+    def hang(self, data: mujoco.MjData, hook_world: np.ndarray, v_hook_world: np.ndarray, r_fe: np.ndarray,
+             rates_frd: np.ndarray) -> None:
+        """Put the load in static equilibrium straight below the hook, moving with it."""
+
+    def trim_guess(self, v_e: np.ndarray, turn_rate: float, psi: float) -> tuple[np.ndarray, np.ndarray]:
+        """(initial unknowns, reference cable direction NED) from the analytic cable force."""
+
+    def trim_apply(self, data: mujoco.MjData, x: np.ndarray, reference: np.ndarray, v_e_cg: np.ndarray,
+                   turn_rate: float, r_fe: np.ndarray) -> None:
+        """Write the unknowns ``x`` into the MuJoCo state (after the helicopter's)."""
+
+    def trim_residual(self, data: mujoco.MjData, turn_rate: float) -> np.ndarray:
+        """The residuals of the unknowns after ``mj_forward``, shape (trim_size,)."""
+
+    def dof_roles(self, model: mujoco.MjModel) -> dict[int, str]:
+        """Physical role of each of the sling's and the load's DOFs (linear mode names)."""
+
+
+#: why a sling has no 13-state model (Thanapalan and Zhang's cable angles)
+SLUNG_NEEDS = ("model 'slung' (13 states) is for a rigid sling with a point load; "
+               "use model 'full' for elastic or chain slings and box loads")
+
+
+class SlingBase:
+    """Shared state and helpers of the sling kinds (ids, the analytic cable force)."""
+
+    kind: ClassVar[str] = ""
+    linear_models: tuple[str, ...] = ()
+
+    def __init__(self, config: Config, load: LoadModel):
+        self.config = config
+        self.sling = config.sling
+        self.load = load
+        self.model: mujoco.MjModel | None = None
+        self.hid = self.hook_sid = self.attach_sid = -1
+
+    def bind(self, model: mujoco.MjModel) -> None:
+        self.model = model
+        self.hid = model.body(names.HELICOPTER).id
+        self.hook_sid = model.site(names.HOOK).id
+        self.attach_sid = model.site(names.LOAD_ATTACH).id
+        self.load.bind(model)
+
+    def timestep(self, base: float) -> float:
+        return base
+
+    def apply(self, data: mujoco.MjData) -> None:
+        return None
+
+    def segment_tensions(self, data: mujoco.MjData) -> np.ndarray:
+        return np.array([self.tension(data)])
+
+    def points(self, data: mujoco.MjData) -> list:
+        return []
+
+    def check_linear_model(self, model: str) -> None:
+        """Raise ValueError, naming what is allowed, if this sling has no state set ``model``."""
+        if model == "slung" and model not in self.linear_models:
+            raise ValueError(SLUNG_NEEDS)
+        if model not in self.linear_models:
+            raise ValueError(f"model {model!r} is not available for the {self.kind} sling with a {self.load.kind} "
+                             f"load: allowed helicopter (with the load frozen)"
+                             + "".join(f", {m}" for m in self.linear_models))
+
+    def cable_force(self, v_e: np.ndarray, turn_rate: float) -> np.ndarray:
+        """What the cable must hold in a steady condition: gravity + drag + centripetal force, NED [N].
+
+        Args:
+            v_e: the load's ground velocity, earth NED [m/s] (the helicopter's, in steady flight).
+            turn_rate: psi-dot [rad/s].
+        """
+        cfg = self.config
+        ld = cfg.load
+        g = cfg.environment.gravity
+        rho = cfg.environment.air_density
+        v_air = v_e - np.asarray(cfg.wind.velocity)
+        drag = -0.5 * rho * ld.reference_area * ld.cd0 * np.linalg.norm(v_air) * v_air
+        cent = -ld.mass * np.cross([0.0, 0.0, turn_rate], v_e)  # -m a, a = Omega x v (NED, z down)
+        return np.array([0.0, 0.0, ld.mass * g]) + drag + cent

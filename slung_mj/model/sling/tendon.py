@@ -1,0 +1,328 @@
+"""Tendon slings: a spatial tendon from the hook to the load's attachment site.
+
+* :class:`RigidSling` (``rigid``): the tendon has an upper length limit L_0 and no lower one, i.e. an
+  inextensible rope that goes slack in compression.  Tension is the limit constraint force.
+* :class:`ElasticSling` (``elastic``): the same tendon, its tension written every physics step by the force
+  callback as a tendon actuator, HALAS eqs. 14-20: ``F = c dL + d dLdot`` for ``dL > 0``, else 0, with
+  ``c = EA / L_0`` and ``d = 2 D sqrt(c m_L)`` (eq. 18), and additionally ``F >= 0`` (a rope cannot push).
+
+The load hangs free in space (a point mass on three slide joints, a box on a free joint).  The rigid sling
+with a point load has the 13-state linear model of Thanapalan and Zhang (the cable angles, HALAS
+eqs. 21-23); the elastic sling has the full MuJoCo state.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from ... import frames
+from ...config import Config
+from .. import names
+from ..load import LoadModel
+from .base import SlingBase
+
+
+class TendonSling(SlingBase):
+    """What the two tendon slings share: the tendon, the free load, hanging, trim and cable angles."""
+
+    mass = 0.0
+
+    def __init__(self, config: Config, load: LoadModel):
+        super().__init__(config, load)
+        self.trim_size = 3 + (2 if load.has_attitude else 0)
+        self.tid = -1
+        self.qadr = self.vadr = -1
+
+    # ------------------------------------------------------------------ MJCF
+
+    def add_to_spec(self, spec: mujoco.MjSpec, hook_world: np.ndarray) -> None:
+        sl, load = self.sling, self.load
+        drop = sl.length + load.attach_height
+        body = spec.worldbody.add_body(name=names.LOAD, pos=list(hook_world - [0, 0, drop]))
+        load.add_free_joints(body)
+        load.add_geoms(body)
+        # the drawn width is at least 4 cm, so that the rope shows in a video of a 15 m sling
+        ten = spec.add_tendon(name=names.SLING, width=max(sl.diameter / 2, 0.04), material="rope",
+                              group=names.GROUP_SLUNG)
+        ten.wrap_site(names.HOOK)
+        ten.wrap_site(names.LOAD_ATTACH)
+        self._add_tension(spec, ten)
+        spec.add_sensor(name=names.SENSOR_SLING_LENGTH, type=mujoco.mjtSensor.mjSENS_TENDONPOS,
+                        objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=names.SLING)
+
+    def _add_tension(self, spec: mujoco.MjSpec, tendon) -> None:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def bind(self, model: mujoco.MjModel) -> None:
+        super().bind(model)
+        self.tid = model.tendon(names.SLING).id
+        lb = self.load.bid
+        self.qadr = int(model.jnt_qposadr[model.body_jntadr[lb]])
+        self.vadr = int(model.body_dofadr[lb])
+
+    # ------------------------------------------------------------------ state
+
+    def load_velocity(self, data: mujoco.MjData) -> list[float]:
+        return data.qvel[self.vadr:self.vadr + 3].tolist()
+
+    def load_yaw_rate(self, data: mujoco.MjData, load_xmat) -> float:
+        o = data.qvel[self.vadr + 3:self.vadr + 6].tolist()
+        lm = load_xmat
+        return lm[6] * o[0] + lm[7] * o[1] + lm[8] * o[2]
+
+    def hook_force(self, data: mujoco.MjData) -> np.ndarray:
+        # tension along the sling (HALAS eq. 14)
+        vec = data.site_xpos[self.attach_sid] - data.site_xpos[self.hook_sid]
+        n = np.linalg.norm(vec)
+        return self.tension(data) * vec / n if n > 0 else np.zeros(3)
+
+    def dof_roles(self, model: mujoco.MjModel) -> dict[int, str]:
+        axes = ("load_x", "load_y", "load_z", "load_rot_x", "load_rot_y", "load_rot_z")
+        n = 6 if self.load.has_attitude else 3
+        return {self.vadr + k: axes[k] for k in range(n)}
+
+    # ------------------------------------------------------------------ hanging
+
+    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd) -> None:
+        m, d = self.model, data
+        below = self.load.attach_height
+        target = hook_world - np.array([0.0, 0.0, self.sling.length + self.static_stretch() + below])
+        adr, vadr = self.qadr, self.vadr
+        if self.load.has_attitude:
+            d.qpos[adr:adr + 3] = target
+            d.qpos[adr + 3:adr + 7] = frames.dcm_to_mj_quat(
+                frames.euler_to_dcm(0.0, 0.0, frames.dcm_to_euler(r_fe)[2]))
+            d.qvel[vadr:vadr + 3] = v_hook_world
+            d.qvel[vadr + 3:vadr + 6] = 0.0
+        else:
+            d.qpos[adr:adr + 3] = target - m.body_pos[self.load.bid]
+            d.qvel[vadr:vadr + 3] = v_hook_world
+
+    # ------------------------------------------------------------------ trim
+
+    def _guess_length(self, tension: float) -> float:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def trim_guess(self, v_e, turn_rate, psi):
+        f = self.cable_force(v_e, turn_rate)
+        tension = float(np.linalg.norm(f))
+        direction = f / tension  # from the hook towards the load, NED
+        out = list(direction * self._guess_length(tension))
+        if self.load.has_attitude:
+            # the box hangs with its CG on the cable line: its "down" axis along the cable (pitch, roll)
+            cp, sp = math.cos(psi), math.sin(psi)
+            dx, dy, dz = cp * direction[0] + sp * direction[1], -sp * direction[0] + cp * direction[1], direction[2]
+            out += [math.atan2(dx, dz), -math.asin(max(-1.0, min(1.0, dy)))]
+        return np.array(out), direction
+
+    def trim_apply(self, data, x, reference, v_e_cg, turn_rate, r_fe) -> None:
+        """``x``: hook -> attachment, earth NED [m]; the box's pitch and roll in heading axes [rad]."""
+        m, d = self.model, data
+        mujoco.mj_kinematics(m, d)
+        omega_e = np.array([0.0, 0.0, turn_rate])
+        cg_w = d.xpos[self.hid].copy()
+        hook_w = d.site_xpos[self.hook_sid].copy()
+        attach_w = hook_w + frames.ned_to_world(x[0:3])
+        if self.load.has_attitude:
+            # box: CG below the attachment along the box's own z; swing angles (pitch, roll) in heading axes
+            psi = frames.dcm_to_euler(r_fe)[2]
+            r_box = frames.euler_to_dcm(x[4], x[3], psi)
+            quat = frames.dcm_to_mj_quat(r_box)
+            cg_l = attach_w - frames.ned_to_world(r_box @ np.array([0.0, 0.0, -self.load.attach_height]))
+            d.qpos[self.qadr:self.qadr + 3] = cg_l
+            d.qpos[self.qadr + 3:self.qadr + 7] = quat
+            v = v_e_cg + np.cross(omega_e, frames.world_to_ned(cg_l - cg_w))
+            d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v)
+            d.qvel[self.vadr + 3:self.vadr + 6] = frames.frd_to_flu(r_box.T @ omega_e)
+        else:
+            d.qpos[self.qadr:self.qadr + 3] = attach_w - m.body_pos[self.load.bid]
+            v = v_e_cg + np.cross(omega_e, frames.world_to_ned(attach_w - cg_w))
+            d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v)
+
+    def trim_residual(self, data, turn_rate) -> np.ndarray:
+        """The load moves with the helicopter: its acceleration is the co-rotating centripetal one."""
+        d = data
+        omega_e = np.array([0.0, 0.0, turn_rate])
+        v_l = frames.world_to_ned(d.qvel[self.vadr:self.vadr + 3])
+        a_req = np.cross(omega_e, v_l)
+        a = frames.world_to_ned(d.qacc[self.vadr:self.vadr + 3]) - a_req
+        if self.load.has_attitude:
+            return np.concatenate([a, d.qacc[self.vadr + 3:self.vadr + 5]])
+        return a
+
+
+class RigidSling(TendonSling):
+    """Inextensible, tension-only tendon: a length limit L_0 (``sling.kind = rigid``)."""
+
+    kind = "rigid"
+
+    def __init__(self, config: Config, load: LoadModel):
+        super().__init__(config, load)
+        # the 13 states with the cable angles (Thanapalan and Zhang, sec. 3) need a point load
+        self.linear_models = ("slung",) if not load.has_attitude else ()
+        self._limit_adr = -1
+
+    def _add_tension(self, spec: mujoco.MjSpec, ten) -> None:
+        sl = self.sling
+        ten.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        ten.range = [0.0, sl.length]
+        # stiff, critically damped limit: an inextensible rope (stretch ~1e-4 L under 1 g)
+        ten.solref_limit = [max(2 * spec.option.timestep, 0.004), 1.0]
+        ten.solimp_limit = [0.99, 0.999, 0.001, 0.5, 2]
+        # active from 2 mm before the length limit: the equilibrium sits inside the band, so the force is
+        # smooth under the small perturbations of a linearisation (effective length L - 2 mm)
+        ten.margin = 0.002
+        spec.add_sensor(name=names.SLING_LIMIT_SENSOR, type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
+                        objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=names.SLING)
+
+    def bind(self, model: mujoco.MjModel) -> None:
+        super().bind(model)
+        self._limit_adr = int(model.sensor(names.SLING_LIMIT_SENSOR).adr[0])
+
+    def check_linear_model(self, model: str) -> None:
+        if model == "full":
+            raise ValueError("model 'full' is for elastic and chain slings: the rigid sling's length limit is a "
+                             "constraint too stiff to difference; use model 'slung' (13 states) for it")
+        super().check_linear_model(model)
+
+    def tension(self, data: mujoco.MjData) -> float:
+        return abs(float(data.sensordata[self._limit_adr]))
+
+    def static_stretch(self) -> float:
+        return 0.0
+
+    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd) -> None:
+        super().hang(data, hook_world, v_hook_world, r_fe, rates_frd)
+        self._settle(data, self.qadr + 2, self.vadr + 2)
+
+    def _settle(self, data: mujoco.MjData, qadr: int, vadr: int) -> None:
+        """Lower the load into the soft length limit until its vertical acceleration vanishes (secant)."""
+        m, d = self.model, data
+        z0 = float(d.qpos[qadr])
+
+        def acc(dz):
+            d.qpos[qadr] = z0 - dz
+            mujoco.mj_forward(m, d)
+            return float(d.qacc[vadr])
+
+        a, b = 0.0, 1e-4
+        fa, fb = acc(a), acc(b)
+        for _ in range(30):
+            if abs(fb) < 1e-10 or fb == fa:
+                break
+            a, b, fa = b, b - fb * (b - a) / (fb - fa), fb
+            fb = acc(b)
+        d.qpos[qadr] = z0 - b
+
+    def _guess_length(self, tension: float) -> float:
+        # start just inside the soft length limit, where its force (and the solver's gradient) exists
+        return self.sling.length + 1e-5 * self.sling.length
+
+    # ------------------------------------------------------------------ the cable-angle states
+
+    def cable_relative(self, th_c: float, ph_c: float, psi: float, length: float) -> np.ndarray:
+        """Hook -> load, earth NED, for cable angles (HALAS eqs. 21-23 inverted) and heading psi."""
+        tx, ty = math.tan(th_c), -math.tan(ph_c)
+        z = length / math.sqrt(1.0 + tx * tx + ty * ty)
+        xp, yp = z * tx, z * ty
+        c, s = math.cos(psi), math.sin(psi)
+        return np.array([c * xp - s * yp, s * xp + c * yp, z])
+
+    def put_cable_states(self, data: mujoco.MjData, x, length: float) -> None:
+        """The point load on the cable at the angles and rates of the 13-state ``x`` (helicopter placed).
+
+        ``x``: Padfield's 9 states then ``theta_c, phi_c, theta_c_dot, phi_c_dot``; ``length``: the sling's
+        trimmed length [m], held.
+        """
+        d, m = data, self.model
+        th_c, ph_c, thd, phd = x[9:13]
+        hook_w = d.site_xpos[self.hook_sid].copy()
+        psi = x[8]
+        rel = self.cable_relative(th_c, ph_c, psi, length)
+        # hook velocity from the helicopter's motion; the cable's angular motion on top (heading turns with r)
+        r_fe = frames.euler_to_dcm(x[6], x[3], psi)
+        v_cg_e = r_fe @ np.array([x[0], x[4], x[1]])
+        omega_b = np.array([x[5], x[2], x[7]])
+        v_hook_e = v_cg_e + r_fe @ np.cross(omega_b, np.asarray(self.config.hook_position, float))
+        psid = frames.euler_rates(x[6], x[3], x[5], x[2], x[7])[2]
+        h = 1e-6
+        rel_dot = (self.cable_relative(th_c + h * thd, ph_c + h * phd, psi + h * psid, length)
+                   - self.cable_relative(th_c - h * thd, ph_c - h * phd, psi - h * psid, length)) / (2 * h)
+        d.qpos[self.qadr:self.qadr + 3] = hook_w + frames.ned_to_world(rel) - m.body_pos[self.load.bid]
+        d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v_hook_e + rel_dot)
+
+    def cable_states(self, scratch: mujoco.MjData, qpos, qvel, heli_qvel) -> np.ndarray:
+        """Cable angles (HALAS eqs. 21-23) and their rates, analytic in positions and velocities.
+
+        Args:
+            scratch: an MjData of this model to compute the kinematics in.
+            qpos, qvel: the MuJoCo state.
+            heli_qvel: the helicopter's free-joint velocity in ``qvel`` (6, world linear then body angular).
+        """
+        m, sd = self.model, scratch
+        sd.qpos[:] = qpos
+        sd.qvel[:] = qvel
+        mujoco.mj_kinematics(m, sd)
+        mujoco.mj_comPos(m, sd)
+        cg = sd.xpos[self.hid]
+        xc = frames.world_to_ned(sd.site_xpos[self.attach_sid] - sd.site_xpos[self.hook_sid])
+        r_fe = frames.mj_xmat_to_dcm(sd.xmat[self.hid])
+        phi, theta, psi = frames.dcm_to_euler(r_fe)
+        # velocities: hook = CG velocity + omega x (hook - CG); load from its slide joints
+        omega_w = sd.xmat[self.hid].reshape(3, 3) @ heli_qvel[3:6]
+        v_hook_w = heli_qvel[0:3] + np.cross(omega_w, sd.site_xpos[self.hook_sid] - cg)
+        v_load_w = qvel[self.vadr:self.vadr + 3]
+        xcd = frames.world_to_ned(v_load_w - v_hook_w)
+        p, q, r = frames.flu_to_frd(heli_qvel[3:6])
+        psid = frames.euler_rates(phi, theta, p, q, r)[2]
+        c, s = math.cos(psi), math.sin(psi)
+        xp, yp, zp = c * xc[0] + s * xc[1], -s * xc[0] + c * xc[1], xc[2]
+        # d/dt of the heading-frame components: R_psi xdot + Rdot_psi x
+        xpd = c * xcd[0] + s * xcd[1] + psid * (-s * xc[0] + c * xc[1])
+        ypd = -s * xcd[0] + c * xcd[1] + psid * (-c * xc[0] - s * xc[1])
+        zpd = xcd[2]
+        th_c = math.atan2(xp, zp)
+        ph_c = -math.atan2(yp, zp)
+        th_cd = (zp * xpd - xp * zpd) / (xp * xp + zp * zp)
+        ph_cd = -(zp * ypd - yp * zpd) / (yp * yp + zp * zp)
+        return np.array([th_c, ph_c, th_cd, ph_cd])
+
+
+class ElasticSling(TendonSling):
+    """HALAS spring-damper tendon, tension only (``sling.kind = elastic``)."""
+
+    kind = "elastic"
+    linear_models = ("full",)
+
+    def __init__(self, config: Config, load: LoadModel):
+        super().__init__(config, load)
+        sl = config.sling
+        self._L0 = sl.length
+        self._c = sl.stiffness
+        self._d = 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * max(load.mass, 1e-9))  # HALAS eq. 18
+        self._tension = 0.0
+
+    def _add_tension(self, spec: mujoco.MjSpec, ten) -> None:
+        # tension written by the force callback (HALAS eqs. 14-20); gear -1: positive control = tension
+        spec.add_actuator(name=names.SLING_ACTUATOR, trntype=mujoco.mjtTrn.mjTRN_TENDON, target=names.SLING,
+                          gear=[-1, 0, 0, 0, 0, 0])
+
+    def apply(self, data: mujoco.MjData) -> None:
+        dl = data.ten_length[self.tid] - self._L0
+        if dl > 0.0:
+            t = self._c * dl + self._d * data.ten_velocity[self.tid]
+            self._tension = t if t > 0.0 else 0.0
+        else:
+            self._tension = 0.0
+        data.ctrl[names.CTRL_SLING] = self._tension
+
+    def tension(self, data: mujoco.MjData) -> float:
+        return self._tension
+
+    def static_stretch(self) -> float:
+        return self.load.mass * self.config.environment.gravity / self._c
+
+    def _guess_length(self, tension: float) -> float:
+        return self.sling.length + tension / self.sling.stiffness

@@ -1,0 +1,1 @@
+"""Studies built on the model and analysis: stability sweeps, validation against Padfield, the sling vibration study."""
