@@ -1,4 +1,6 @@
-"""Command line: ``slung-mj list | run | replay | render`` (thin: parses, calls the API, prints).
+"""Command line: ``slung-mj list | run | replay | render | trim | linearize | stability | validate | vibration``.
+
+Thin: it parses the arguments, calls the Python API and prints (a table, or JSON with ``--json``).
 
 Exit status: 0 ok; 1 the run ended abnormally (diverged, crashed, upset) or an unexpected error;
 2 bad input (the message names the option or field); 130 interrupted (files written so far are closed
@@ -19,6 +21,7 @@ import sys
 from pathlib import Path
 
 from .config import ConfigError
+from .runs.status import EXIT_BAD_INPUT, EXIT_FAILED, RunStatus
 from .units import UnitError, parse_quantity
 
 
@@ -26,7 +29,7 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):  # exit 2 with a one-line message, like every other bad input
         self.print_usage(sys.stderr)
         print(f"slung-mj: error: {message}", file=sys.stderr)
-        raise SystemExit(2)
+        raise SystemExit(EXIT_BAD_INPUT)
 
 
 def _duration(text: str) -> float:
@@ -214,10 +217,10 @@ def main(argv: list[str] | None = None) -> int:
         return _dispatch(args)
     except (ConfigError, UnitError, FileExistsError, FileNotFoundError) as exc:
         print(f"slung-mj: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("slung-mj: interrupted", file=sys.stderr)
-        return 130
+        return RunStatus.INTERRUPTED.exit_code
     except BrokenPipeError:  # e.g. piped into head: not an error of ours
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
@@ -226,157 +229,16 @@ def main(argv: list[str] | None = None) -> int:
 
         if isinstance(exc, VideoError):
             print(f"slung-mj: error: {exc}", file=sys.stderr)
-            return 2
+            return EXIT_BAD_INPUT
         if os.environ.get("SLUNG_MJ_DEBUG"):
             raise
         print(f"slung-mj: failed: {type(exc).__name__}: {exc} (set SLUNG_MJ_DEBUG=1 for the traceback)",
               file=sys.stderr)
-        return 1
+        return EXIT_FAILED
 
 
-def _find(source: Path, suffixes: tuple[str, ...]) -> Path:
-    if source.is_dir():
-        for suffix in suffixes:
-            cand = source / f"trajectory{suffix}"
-            if cand.exists():
-                return cand
-        raise FileNotFoundError(f"{source}: no trajectory{'/'.join(suffixes)} in this run folder")
-    if not source.exists():
-        raise FileNotFoundError(f"{source}: no such run folder or file")
-    if source.suffix not in suffixes:
-        raise ConfigError(f"{source}: expected a run folder or a {' or '.join(suffixes)} file")
-    return source
-
-
-def _dispatch(args) -> int:
-    from .runs import scenario as scn
-
-    if args.command == "list":
-        for name, sc in scn.available().items():
-            print(f"{name:12s} {sc.description}")
-        return 0
-    if args.command == "run":
-        from .runs.runner import Outputs, run_scenario
-
-        sc = scn.get(args.scenario)
-        assignments = _assignments(args)
-        outputs = Outputs(mcap=not args.no_mcap, rrd=not args.no_rrd, mp4=args.mp4, mp4_size=args.size,
-                          mp4_camera=args.camera, rerun_spawn=args.spawn, rerun_connect=args.connect)
-        res = run_scenario(sc, assignments=assignments, duration=args.duration, out=args.out,
-                           log_rate=args.log_rate, control_rate=args.control_rate, progress=args.progress,
-                           outputs=outputs)
-        s = res.summary
-        if args.json:
-            keys = ("scenario", "status", "reason", "sim_time", "wall_time", "realtime_factor", "max_cable_angle_deg",
-                    "max_tension_N", "static_tension_N", "airframe", "sling", "load", "folder", "files", "trim")
-            print(json.dumps({k: s.get(k) for k in keys}, indent=2))
-        else:
-            print(f"{sc.name}: {s['status']} ({s['reason']}); {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s wall "
-                  f"({s['realtime_factor']:.1f}x real time)")
-            if s["max_cable_angle_deg"] is not None:
-                print(f"  max cable angle {s['max_cable_angle_deg']:.2f} deg, max tension {s['max_tension_N']:.0f} N "
-                      f"(static {s['static_tension_N']:.0f} N)")
-            print(f"  written: {s.get('folder')}")
-        return {"ok": 0, "interrupted": 130}.get(res.status, 1)
-    if args.command in ("trim", "linearize", "stability"):
-        return _flight_commands(args)
-    if args.command == "validate":
-        from .studies import validation
-
-        airframes = tuple(args.airframe or ("bo105", "lynx", "puma"))
-        misses = []
-        out = []
-        for af in airframes:
-            c = validation.compare(af)
-            checks = validation.checks(c)
-            misses += [f"{af}: {name}: {why}" for name, ok, why in checks if not ok]
-            out.append({"airframe": af,
-                        "derivatives": [{"name": n, "model": a, "padfield": b, "ratio": r} for n, a, b, r in c["derivatives"]],
-                        "modes": [{"name": n, "model": None if a is None else [a.real, a.imag],
-                                   "padfield": None if b is None else [b.real, b.imag]} for n, a, b in c["modes"]],
-                        "checks": [{"check": n, "pass": ok, "detail": why} for n, ok, why in checks]})
-        if args.json:
-            print(json.dumps(out, indent=1))
-        else:
-            print(validation.report(airframes))
-            print("\nchecks (the stability issue's tolerances):")
-            for entry in out:
-                for chk in entry["checks"]:
-                    print(f"  {entry['airframe']:6s} {'pass' if chk['pass'] else 'MISS'}  {chk['check']:28s} {chk['detail']}")
-        return 1 if (args.strict and misses) else 0
-    if args.command == "vibration":
-        from .runs.runner import new_run_folder
-        from .studies.vibration import run_study
-
-        folder = new_run_folder(args.out, "vibration")
-        progress = sys.stderr.isatty() if args.progress is None else args.progress
-        r = run_study(folder, progress=progress)
-        if args.json:
-            keys = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors", "files")
-            print(json.dumps({k: r[k] for k in keys if k in r} | {"out_dir": str(folder)}, indent=1, default=float))
-        else:
-            print(r.get("summary", "vibration study done"))
-            print(f"written: {folder}")
-        return 0
-    if args.command == "replay":
-        from .io import rerun_log
-
-        src = _find(args.source, (".rrd", ".mcap"))
-        if src.suffix == ".mcap":
-            from .io.mcap_log import read_record
-            from .io.schema import scene_info
-
-            arrays, meta = read_record(src)
-            from .config import from_dict
-
-            cfg = from_dict(meta["config"])
-            dst = args.save or src.with_suffix(".from_mcap.rrd")
-            rerun_log.write_rrd(arrays, dst, scene=scene_info(cfg), meta=meta)
-            src = dst
-        elif args.save is not None:
-            if args.save.exists():
-                raise FileExistsError(f"{args.save} exists: replay never overwrites a file")
-            import shutil
-
-            shutil.copyfile(src, args.save)
-            src = args.save
-        if args.save is not None:
-            print(f"saved {src}")
-            return 0
-        rerun_log.spawn_viewer(src)
-        return 0
-    if args.command == "render":
-        from .config import from_dict
-        from .io.video import render_arrays
-
-        src = _find(args.source, (".mcap", ".npz"))
-        if src.suffix == ".mcap":
-            from .io.mcap_log import read_record
-
-            arrays, meta = read_record(src)
-        else:
-            from .io.record import load_npz
-
-            arrays, meta = load_npz(src)
-        if "qpos" not in arrays or not len(arrays.get("t", [])):
-            raise ConfigError(f"{src}: no recorded MuJoCo states (qpos) to render")
-        from .model.build import build_model
-
-        cfg = from_dict(meta["config"])
-        model = build_model(cfg, mount=meta.get("mount", "free"), position_world=(0.0, 0.0, meta.get("altitude", 30.0)))
-        progress = sys.stderr.isatty() if args.progress is None else args.progress
-        n = render_arrays(model, arrays, args.output, size=args.size, camera=args.camera, progress=progress)
-        print(f"rendered {n} frames to {args.output}")
-        return 0
-    raise AssertionError(args.command)
-
-
-def _flight_config(args):
-    from .config import make_config, override
-
-    cfg = override(make_config("bo105"), ["load.kind=none"])
-    assignments = _assignments(args)
-    return override(cfg, assignments) if assignments else cfg
+def _progress(args) -> bool:
+    return sys.stderr.isatty() if args.progress is None else args.progress
 
 
 def _assignments(args) -> list[str]:
@@ -384,78 +246,163 @@ def _assignments(args) -> list[str]:
     return ([f"airframe={args.airframe}"] if args.airframe else []) + args.assignments
 
 
-def _flight_commands(args) -> int:
-    import numpy as np
+def _cmd_list(args) -> int:
+    from .runs import scenario
 
-    from .analysis.trim import TrimError, trim
-    from .model.sim import Simulator
+    for name, sc in scenario.available().items():
+        print(f"{name:12s} {sc.description}")
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from .runs import scenario
+    from .runs.runner import Outputs, run_scenario
+
+    sc = scenario.get(args.scenario)
+    outputs = Outputs(mcap=not args.no_mcap, rrd=not args.no_rrd, mp4=args.mp4, mp4_size=args.size,
+                      mp4_camera=args.camera, rerun_spawn=args.spawn, rerun_connect=args.connect)
+    res = run_scenario(sc, assignments=_assignments(args), duration=args.duration, out=args.out,
+                       log_rate=args.log_rate, control_rate=args.control_rate, progress=args.progress,
+                       outputs=outputs)
+    s = res.summary
+    if args.json:
+        keys = ("scenario", "status", "exit_code", "reason", "sim_time", "wall_time", "realtime_factor",
+                "max_cable_angle_deg", "max_tension_N", "static_tension_N", "airframe", "sling", "load",
+                "mujoco_warnings", "folder", "files", "trim")
+        print(json.dumps({k: s.get(k) for k in keys}, indent=2))
+    else:
+        print(f"{sc.name}: {s['status']} ({s['reason']}); {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s wall "
+              f"({s['realtime_factor'] or 0.0:.1f}x real time)")
+        if s["max_cable_angle_deg"] is not None:
+            print(f"  max cable angle {s['max_cable_angle_deg']:.2f} deg, max tension {s['max_tension_N']:.0f} N "
+                  f"(static {s['static_tension_N']:.0f} N)")
+        if s["mujoco_warnings"]:
+            print("  MuJoCo warnings: " + ", ".join(f"{k} x {n}" for k, n in s["mujoco_warnings"].items()))
+        print(f"  written: {s.get('folder')}")
+    return res.status.exit_code
+
+
+def _cmd_validate(args) -> int:
+    from .studies import validation
+
+    airframes = tuple(args.airframe or validation.AIRFRAMES)
+    out = validation.validate(airframes)
+    misses = [c for entry in out for c in entry["checks"] if not c["pass"]]
+    if args.json:
+        print(json.dumps(out, indent=1))
+    else:
+        print(validation.report(airframes))
+        print("\nchecks (tolerances of the Padfield validation):")
+        for entry in out:
+            for chk in entry["checks"]:
+                print(f"  {entry['airframe']:6s} {'pass' if chk['pass'] else 'MISS'}  {chk['check']:28s} {chk['detail']}")
+    return 1 if (args.strict and misses) else 0
+
+
+def _cmd_vibration(args) -> int:
+    from .runs.runner import new_run_folder
+    from .studies.vibration import run_study
+
+    folder = new_run_folder(args.out, "vibration")
+    r = run_study(folder, progress=_progress(args))
+    if args.json:
+        keys = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors", "files")
+        print(json.dumps({k: r[k] for k in keys if k in r} | {"out_dir": str(folder)}, indent=1, default=float))
+    else:
+        print(r.get("summary", "vibration study done"))
+        print(f"written: {folder}")
+    return 0
+
+
+def _cmd_replay(args) -> int:
+    from .runs.replay import rerun_recording
+
+    src = rerun_recording(args.source, args.save)
+    if args.save is not None:
+        print(f"saved {src}")
+        return 0
+    from .io import rerun_log
+
+    rerun_log.spawn_viewer(src)
+    return 0
+
+
+def _cmd_render(args) -> int:
+    from .runs.replay import render_log
+
+    n = render_log(args.source, args.output, size=args.size, camera=args.camera, progress=_progress(args))
+    print(f"rendered {n} frames to {args.output}")
+    return 0
+
+
+def _cmd_stability(args) -> int:
+    from .analysis.trim import flight_config
+    from .runs.runner import new_run_folder
+    from .studies import stability
+
+    if (args.study is None) == (args.sweep is None):
+        raise ConfigError("stability: give a study name or --sweep key=start:stop:count (not both); studies: "
+                          + ", ".join(stability.STUDIES))
+    if args.study is not None:
+        study = stability.run_study(args.study, airspeed=args.speed, model=args.model, progress=_progress(args))
+    else:
+        study = stability.run_adhoc(flight_config(_assignments(args)), args.sweep, airspeed=args.speed,
+                                    model=args.model, progress=_progress(args))
+    folder = new_run_folder(args.out, study.name)
+    files = stability.write(study, folder)
+    if args.json:
+        print(json.dumps(study.to_dict() | {"folder": str(folder), "files": [str(f) for f in files]}, indent=1))
+    else:
+        print(stability.table(study))
+        print(f"written: {folder}")
+    return 0
+
+
+def _condition(args) -> dict:
+    return {"airspeed": args.speed, "climb_rate": args.climb, "sideslip": args.sideslip, "turn_rate": args.turn_rate}
+
+
+def _cmd_trim(args) -> int:
+    from .analysis.trim import flight_config, trim_condition
     from .units import kt
 
-    cfg = _flight_config(args)
-    if args.command == "stability":
-        from .runs.runner import new_run_folder
-        from .studies import stability as sweeps
-
-        if (args.study is None) == (args.sweep is None):
-            raise ConfigError("stability: give a study name or --sweep key=start:stop:count (not both); studies: "
-                              + ", ".join(sweeps.STUDIES))
-        progress = sys.stderr.isatty() if args.progress is None else args.progress
-        if args.study is not None:
-            study = sweeps.run_study(args.study, airspeed=args.speed, model=args.model, progress=progress)
-        else:
-            base = cfg if cfg.load.kind != "none" else _with_default_load(cfg)
-            study = sweeps.run_adhoc(base, args.sweep, airspeed=args.speed, model=args.model, progress=progress)
-        folder = new_run_folder(args.out, study.name)
-        files = sweeps.write(study, folder)
-        if args.json:
-            d = study.to_dict()
-            d["folder"] = str(folder)
-            d["files"] = [str(f) for f in files]
-            print(json.dumps(d, indent=1))
-        else:
-            print(sweeps.table(study))
-            print(f"written: {folder}")
+    cfg = flight_config(_assignments(args))
+    sim, tp = trim_condition(cfg, **_condition(args))
+    sim.close()
+    d = tp.as_dict()
+    if args.json:
+        print(json.dumps(d, indent=1))
         return 0
-    sim = Simulator(cfg, altitude=400.0)
-    try:
-        tp = trim(sim, airspeed=args.speed, climb_rate=args.climb, sideslip=args.sideslip, turn_rate=args.turn_rate,
-                  position=(0.0, 0.0, -400.0))
-    except TrimError as exc:
-        print(f"slung-mj: no trim: {exc}", file=sys.stderr)
-        return 1
-    except ValueError as exc:
-        raise ConfigError(str(exc)) from None
-    if args.command == "trim":
-        d = tp.as_dict()
-        if args.json:
-            print(json.dumps(d, indent=1))
-            return 0
-        print(f"trim: {cfg.airframe.name}, true airspeed {kt(tp.airspeed):.1f} kt, climb {tp.climb_rate:.2f} m/s, "
-              f"sideslip {math.degrees(tp.sideslip):.1f} deg, turn {math.degrees(tp.turn_rate):.2f} deg/s, "
-              f"load {cfg.load.kind}")
-        for k in ("theta_0", "theta_1s", "theta_1c", "theta_0t", "phi", "theta"):
-            print(f"  {k:10s} {math.degrees(d[k]):9.3f} deg   ({d[k]:+.5f} rad)")
-        print(f"  {'power':10s} {d['power'] / 1e3:9.1f} kW (main rotor); tail rotor {d['tail_power'] / 1e3:.1f} kW")
-        print(f"  {'thrust':10s} {d['thrust']:9.0f} N")
-        if cfg.load.kind != "none":
-            print(f"  cable angles {math.degrees(tp.cable_angle_long):.2f} / {math.degrees(tp.cable_angle_lat):.2f} deg,"
-                  f" tension {tp.tension:.0f} N")
-        return 0
-    from .analysis.linearize import linearize
+    print(f"trim: {cfg.airframe.name}, true airspeed {kt(tp.airspeed):.1f} kt, climb {tp.climb_rate:.2f} m/s, "
+          f"sideslip {math.degrees(tp.sideslip):.1f} deg, turn {math.degrees(tp.turn_rate):.2f} deg/s, "
+          f"load {cfg.load.kind}")
+    for k in ("theta_0", "theta_1s", "theta_1c", "theta_0t", "phi", "theta"):
+        print(f"  {k:10s} {math.degrees(d[k]):9.3f} deg   ({d[k]:+.5f} rad)")
+    print(f"  {'power':10s} {d['power'] / 1e3:9.1f} kW (main rotor); tail rotor {d['tail_power'] / 1e3:.1f} kW")
+    print(f"  {'thrust':10s} {d['thrust']:9.0f} N")
+    if math.isfinite(tp.tension):
+        print(f"  cable angles {math.degrees(tp.cable_angle_long):.2f} / {math.degrees(tp.cable_angle_lat):.2f} deg,"
+              f" tension {tp.tension:.0f} N")
+    return 0
 
-    model = args.model or ("helicopter" if cfg.load.kind == "none" or args.freeze_load else
-                           ("slung" if cfg.sling.kind == "rigid" and cfg.load.kind == "point" else "full"))
-    try:
-        lm = linearize(sim, tp, model=model, freeze_rotor=args.freeze_rotor, freeze_load=args.freeze_load)
-    except ValueError as exc:
-        raise ConfigError(str(exc)) from None
+
+def _cmd_linearize(args) -> int:
+    import numpy as np
+
+    from .analysis.linearize import linearize_condition
+    from .analysis.trim import flight_config
+    from .units import kt
+
+    cfg = flight_config(_assignments(args))
+    lm = linearize_condition(cfg, **_condition(args), model=args.model, freeze_rotor=args.freeze_rotor,
+                             freeze_load=args.freeze_load)
     if args.save is not None:
         lm.save(args.save)
     if args.json:
         print(json.dumps(lm.to_dict()))
         return 0
     np.set_printoptions(precision=4, suppress=True, linewidth=160)
-    print(f"linear model '{model}' ({len(lm.states)} states) at {kt(tp.airspeed):.1f} kt, {cfg.airframe.name}")
+    print(f"linear model '{lm.kind}' ({len(lm.states)} states) at {kt(lm.trim.airspeed):.1f} kt, {cfg.airframe.name}")
     print(f"{'mode':24s} {'eigenvalue':>22s} {'damping':>8s} {'omega [rad/s]':>13s}")
     zero = 0
     for m in lm.modes():
@@ -465,9 +412,9 @@ def _flight_commands(args) -> int:
         print(f"{m.name:24s} {m.eigenvalue.real:+10.4f} {m.eigenvalue.imag:+10.4f}j {m.damping:8.3f} {m.frequency:13.4f}")
     if zero:
         print(f"(and {zero} zero eigenvalues: heading and position, which nothing restores)")
-    if args.derivatives and model == "full":
+    if args.derivatives and lm.kind == "full":
         print("(--derivatives prints Padfield-style tables for the helicopter and slung models only)")
-    if args.derivatives and model != "full":
+    if args.derivatives and lm.kind != "full":
         print("\nderivatives (A: rows d/dt of, columns state; B: controls), SI:")
         print("      " + "".join(f"{s:>10s}" for s in lm.states))
         for i, s in enumerate(lm.states):
@@ -480,10 +427,24 @@ def _flight_commands(args) -> int:
     return 0
 
 
-def _with_default_load(cfg):
-    from .config import override
+_COMMANDS = {"list": _cmd_list, "run": _cmd_run, "trim": _cmd_trim, "linearize": _cmd_linearize,
+             "stability": _cmd_stability, "validate": _cmd_validate, "vibration": _cmd_vibration,
+             "replay": _cmd_replay, "render": _cmd_render}
 
-    return override(cfg, ["sling.kind=rigid", "load.kind=point"])
+
+def _dispatch(args) -> int:
+    from .analysis.trim import TrimError
+
+    try:
+        return _COMMANDS[args.command](args)
+    except TrimError as exc:
+        print(f"slung-mj: no trim: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except ValueError as exc:
+        # trim and linearisation refuse a value (a speed, a state set) with a ValueError: bad input
+        if args.command not in ("trim", "linearize") or isinstance(exc, (ConfigError, UnitError)):
+            raise
+        raise ConfigError(str(exc)) from None
 
 
 if __name__ == "__main__":

@@ -36,7 +36,7 @@ from ..model import names
 from ..model.sling.base import SLUNG_NEEDS
 from ..model.sim import Simulator
 from ..model.state import CONTROL_NAMES
-from .trim import TrimPoint, set_steady_state
+from .trim import FLIGHT_ALTITUDE, TrimPoint, set_steady_state, trim_condition
 
 STATES = ("u", "w", "q", "theta", "v", "p", "phi", "r", "psi")
 SLUNG_STATES = STATES + ("theta_c", "phi_c", "theta_c_dot", "phi_c_dot")
@@ -286,6 +286,22 @@ def _full_groups(sim: Simulator) -> dict[int, str]:
         roles |= sim.sling.dof_roles(m)
     nv = m.nv
     return {i: roles.get(i, "other") for i in range(nv)} | {nv + i: roles.get(i, "other") for i in range(nv)}
+
+
+def linearize_condition(config, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
+                        turn_rate: float = 0.0, model: str | None = None, freeze_rotor: bool = False,
+                        freeze_load: bool = False, altitude: float = FLIGHT_ALTITUDE) -> LinearModel:
+    """Trim ``config`` in the condition (:func:`~slung_mj.analysis.trim.trim_condition`) and linearise there.
+
+    ``model`` None: :func:`default_model` (the helicopter alone, or the sling's own state set).
+    """
+    sim, tp = trim_condition(config, airspeed=airspeed, climb_rate=climb_rate, sideslip=sideslip,
+                             turn_rate=turn_rate, altitude=altitude)
+    try:
+        return linearize(sim, tp, model=model or default_model(sim, freeze_load), freeze_rotor=freeze_rotor,
+                         freeze_load=freeze_load)
+    finally:
+        sim.close()
 
 
 def helicopter_linear_model(sim: Simulator, *, position=(0.0, 0.0, -30.0), step: float = 1e-5) -> LinearModel:

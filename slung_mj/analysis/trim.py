@@ -29,11 +29,14 @@ import numpy as np
 from scipy.optimize import root
 
 from .. import frames
+from ..config import Config, make_config, override
 from ..model import names
 from ..model.sim import Simulator
 from ..model.state import CONTROL_NAMES, PilotControls
 
 G_MAX_SPEED = 140 * 1852 / 3600 * 1.05  # the data cover 0-140 kt
+#: height of the CG [m] at which the trim, linearize and validate commands trim: the load clears the ground
+FLIGHT_ALTITUDE = 400.0
 
 
 class TrimError(RuntimeError):
@@ -238,3 +241,26 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
 def hover_trim(sim: Simulator, *, position=(0.0, 0.0, -30.0), psi: float = 0.0, tol: float = 1e-10) -> TrimPoint:
     """Steady hover with the load hanging in equilibrium; leaves the simulator there (see :func:`trim`)."""
     return trim(sim, airspeed=0.0, psi=psi, position=position, tol=tol)
+
+
+def flight_config(assignments=()) -> Config:
+    """The configuration of the trim, linearize and stability commands: the Bo105 without a load
+    (``load.kind=none``), then ``assignments`` (``key=value``, as ``--set`` takes them)."""
+    cfg = override(make_config("bo105"), ["load.kind=none"])
+    return override(cfg, list(assignments)) if assignments else cfg
+
+
+def trim_condition(config: Config, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
+                   turn_rate: float = 0.0, altitude: float = FLIGHT_ALTITUDE) -> tuple[Simulator, TrimPoint]:
+    """A new free-flying simulator of ``config`` trimmed in the condition, at ``altitude`` [m] (see :func:`trim`).
+
+    Returns ``(sim, trim point)``; the caller closes the simulator.
+    """
+    sim = Simulator(config, altitude=altitude)
+    try:
+        tp = trim(sim, airspeed=airspeed, climb_rate=climb_rate, sideslip=sideslip, turn_rate=turn_rate,
+                  position=(0.0, 0.0, -altitude))
+    except BaseException:
+        sim.close()
+        raise
+    return sim, tp

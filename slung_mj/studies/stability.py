@@ -32,6 +32,9 @@ from ..analysis.trim import trim
 from ..model.sim import Simulator
 from ..units import FOOT, POUND
 
+#: the load the studies and an ad-hoc sweep without one use: the 13-state model's rigid sling and point load
+DEFAULT_LOAD = ("sling.kind=rigid", "load.kind=point")
+
 
 @dataclass
 class Series:
@@ -242,7 +245,7 @@ def _lynx_bo105(base_sets):
 
 def _thanapalan_mass(n=7):
     loads = np.linspace(500, 2000, n) * POUND
-    sets = ["sling.kind=rigid", "load.kind=point"]
+    sets = list(DEFAULT_LOAD)
     lynx, bo, ratio = _lynx_bo105(sets)
     series = []
     for ft in (10.0, 15.0):
@@ -254,7 +257,7 @@ def _thanapalan_mass(n=7):
 
 def _thanapalan_length(n=6):
     lengths = np.linspace(10, 20, n) * FOOT
-    sets = ["sling.kind=rigid", "load.kind=point"]
+    sets = list(DEFAULT_LOAD)
     lynx, bo, ratio = _lynx_bo105(sets)
     series = []
     for lb in (500.0, 1000.0):
@@ -265,7 +268,7 @@ def _thanapalan_length(n=6):
 
 
 def _halas_hook(n=5):
-    bo = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point", "load.mass=500", "sling.length=15",
+    bo = override(make_config("bo105"), [*DEFAULT_LOAD, "load.mass=500", "sling.length=15",
                                          "hook.position=0,0,1"])
     below = np.linspace(0.5, 2.5, n)
     ahead = np.linspace(0.0, 1.0, n)
@@ -274,7 +277,7 @@ def _halas_hook(n=5):
 
 
 def _halas_length(n=10):
-    bo = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point", "load.mass=500"])
+    bo = override(make_config("bo105"), [*DEFAULT_LOAD, "load.mass=500"])
     return [("bo105", bo, "sling.length", np.linspace(5.0, 50.0, n), [], "Bo105, 500 kg")]
 
 
@@ -304,8 +307,12 @@ def run_study(name: str, *, airspeed: float = 0.0, model: str = "slung", progres
 
 
 def run_adhoc(base: Config, spec: str, *, airspeed: float = 0.0, model: str = "slung", progress: bool = False) -> Study:
-    """``--sweep key=start:stop:count`` (SI numbers or unit suffixes)."""
+    """``--sweep key=start:stop:count`` (SI numbers or unit suffixes); a ``base`` without a load gets
+    :data:`DEFAULT_LOAD`."""
     from ..units import parse_quantity
+
+    if base.load.kind == "none":
+        base = override(base, list(DEFAULT_LOAD))
 
     try:
         key, _, rng = spec.partition("=")

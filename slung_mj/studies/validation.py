@@ -3,16 +3,16 @@ into ``slung_mj/data/padfield_hover.toml``): derivatives and modes, for the Bo10
 from __future__ import annotations
 
 import tomllib
-from pathlib import Path
+from importlib.resources import files
 
 import numpy as np
 
-from ..config import make_config, override
 from ..analysis.linearize import LinearModel, linearize
-from ..analysis.trim import trim
+from ..analysis.trim import FLIGHT_ALTITUDE, trim
+from ..config import make_config, override
 from ..model.sim import Simulator
 
-REFERENCE = Path(__file__).resolve().parent.parent / "data" / "padfield_hover.toml"
+AIRFRAMES = ("bo105", "lynx", "puma")
 ORDER = ("u", "w", "q", "theta", "v", "p", "phi", "r")
 DERIVATIVES = {"Xu": ("u", "u"), "Zw": ("w", "w"), "Mq": ("q", "q"), "Lp": ("p", "p"), "Nr": ("r", "r"),
                "Mu": ("q", "u"), "Lv": ("p", "v"), "Lu": ("p", "u"), "Mv": ("q", "v"), "Nv": ("r", "v"),
@@ -21,14 +21,21 @@ CONTROL_DERIVATIVES = {"Z_theta0": ("w", 0), "M_theta1s": ("q", 1), "L_theta1c":
 MODES = ("roll subsidence", "pitch subsidence", "pitch-roll oscillation", "heave", "spiral", "phugoid", "dutch roll")
 
 
+def reference_data() -> dict:
+    """Padfield's hover stability and control matrices (the package's ``data/padfield_hover.toml``)."""
+    return tomllib.loads(files("slung_mj.data").joinpath("padfield_hover.toml").read_text())
+
+
 def reference(airframe: str) -> LinearModel:
-    data = tomllib.loads(REFERENCE.read_text())[airframe]
+    """Padfield's 8-state hover model of ``airframe`` (Helisim; SI, states :data:`ORDER`)."""
+    data = reference_data()[airframe]
     return LinearModel(np.array(data["A"]), np.array(data["B"]), ORDER)
 
 
 def model(airframe: str) -> LinearModel:
-    sim = Simulator(override(make_config(airframe), ["load.kind=none"]), altitude=400.0)
-    return linearize(sim, trim(sim, position=(0.0, 0.0, -400.0))).sub(ORDER)
+    """slung-mj's hover linearisation of ``airframe`` alone, Padfield's 8 states."""
+    sim = Simulator(override(make_config(airframe), ["load.kind=none"]), altitude=FLIGHT_ALTITUDE)
+    return linearize(sim, trim(sim, position=(0.0, 0.0, -FLIGHT_ALTITUDE))).sub(ORDER)
 
 
 def compare(airframe: str) -> dict:
@@ -56,7 +63,7 @@ def compare(airframe: str) -> dict:
     return {"airframe": airframe, "derivatives": rows, "modes": modes}
 
 
-def report(airframes=("bo105", "lynx", "puma")) -> str:
+def report(airframes=AIRFRAMES) -> str:
     out = []
     for af in airframes:
         c = compare(af)
@@ -96,4 +103,17 @@ def checks(c: dict) -> list[tuple[str, bool, str]]:
             continue
         ok = (a.real > 0) == (b.real > 0) and abs(abs(a) / abs(b) - 1) < 0.25
         out.append((f"{name} stability, frequency 25 %", ok, f"{a.real:+.3f}{a.imag:+.3f}j vs {b.real:+.3f}{b.imag:+.3f}j"))
+    return out
+
+
+def validate(airframes=AIRFRAMES) -> list[dict]:
+    """Each airframe's derivatives, modes and checks against Padfield, as JSON-ready dicts."""
+    out = []
+    for af in airframes:
+        c = compare(af)
+        out.append({"airframe": af,
+                    "derivatives": [{"name": n, "model": a, "padfield": b, "ratio": r} for n, a, b, r in c["derivatives"]],
+                    "modes": [{"name": n, "model": None if a is None else [a.real, a.imag],
+                               "padfield": None if b is None else [b.real, b.imag]} for n, a, b in c["modes"]],
+                    "checks": [{"check": n, "pass": ok, "detail": why} for n, ok, why in checks(c)]})
     return out
