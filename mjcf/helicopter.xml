@@ -31,6 +31,18 @@
     </body>
   </worldbody>
 
+  <sensor>
+    <!-- an IMU at the CG, FRD axes: specific force [m/s^2] and body rates [rad/s] -->
+    <accelerometer name="imu_accelerometer" site="imu"/>
+    <gyro name="imu_gyro" site="imu"/>
+  </sensor>
+
+  <keyframe>
+    <!-- hover: level, heading north, at rest; slung_mj/model/build.py sets the start position and the
+         load hanging still under the hook (the sling stretched by its weight) when it adds them -->
+    <key name="hover" qpos="0 0 30 1 0 0 0"/>
+  </keyframe>
+
   <actuator>
     <!-- main-rotor hub loads, shaft axes (FRD tilted by the shaft tilt) [N, N m] -->
     <motor name="main_rotor_fx" site="main_rotor_hub" gear="1 0 0 0 0 0"/>

@@ -13,6 +13,7 @@ imports mujoco, whenever a command renders.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -93,7 +94,8 @@ def _size(text: str):
 def _video_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH",
                    help="video size, even, up to 1920x1080 (default 1280x720)")
-    p.add_argument("--camera", choices=("chase", "side", "ground"), default="chase", help="camera preset (default chase)")
+    p.add_argument("--camera", choices=("chase", "side", "ground"), default="chase",
+                   help="camera preset (default chase)")
     p.add_argument("--gl", choices=("osmesa", "egl"), default=None,
                    help="offscreen OpenGL backend (default: $MUJOCO_GL, else osmesa)")
 
@@ -110,7 +112,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--airframe", default=None, metavar="NAME_OR_TOML",
                    help="bo105, lynx, puma, or the path of an airframe .toml file with the same schema")
     r.add_argument("--out", type=Path, default=Path("runs"), help="parent folder for the run folder (default: runs)")
-    r.add_argument("--duration", type=_duration, default=None, help="sim time, e.g. 60 or 2min (default: the scenario's)")
+    r.add_argument("--duration", type=_duration, default=None,
+                   help="sim time, e.g. 60 or 2min (default: the scenario's)")
     r.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                    help="override a configuration field by dotted name, e.g. --set load.mass=900kg "
                         "--set sling.kind=chain --set airframe=lynx (repeatable)")
@@ -133,12 +136,14 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--save", type=_new_file(".rrd"), default=None, metavar="OUT.rrd",
                     help="write the recording here, no viewer")
     def flight(pp, study=False):
-        pp.add_argument("--airframe", default=None, metavar="NAME_OR_TOML", help="bo105 (default), lynx, puma or a .toml")
+        pp.add_argument("--airframe", default=None, metavar="NAME_OR_TOML",
+                        help="bo105 (default), lynx, puma or a .toml")
         pp.add_argument("--speed", type=_quantity("speed"), default=0.0, help="airspeed, e.g. 60kt (default 0: hover)")
         if not study:
             pp.add_argument("--climb", type=_quantity("speed"), default=0.0, help="climb rate, e.g. 500ft/min (up +)")
             pp.add_argument("--sideslip", type=_quantity("angle"), default=0.0, help="sideslip, e.g. 5deg")
-            pp.add_argument("--turn-rate", type=_quantity("rate"), default=0.0, help="coordinated turn rate, e.g. 3deg/s")
+            pp.add_argument("--turn-rate", type=_quantity("rate"), default=0.0,
+                            help="coordinated turn rate, e.g. 3deg/s")
         pp.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
                         help="configuration override (repeatable), e.g. --set load.mass=500kg; "
                              "the default configuration has no load (load.kind=none)")
@@ -165,22 +170,25 @@ def build_parser() -> argparse.ArgumentParser:
         "the trend of the least-stable mode. Studies: thanapalan-mass, thanapalan-length, halas-hook, "
         "halas-length; or --sweep key=start:stop:count."))
     st.add_argument("study", nargs="?", default=None, help="named study")
-    st.add_argument("--sweep", default=None, metavar="KEY=START:STOP:COUNT", help="ad-hoc sweep, e.g. load.mass=200:1000:9")
+    st.add_argument("--sweep", default=None, metavar="KEY=START:STOP:COUNT",
+                    help="ad-hoc sweep, e.g. load.mass=200:1000:9")
     st.add_argument("--model", choices=("slung", "full"), default="slung", help="state set (default slung)")
     st.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
     st.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
     flight(st, study=True)
     va = sub.add_parser("validate", help="hover derivatives and modes against Padfield's Bo105, Lynx, Puma",
-                        description="Compare the hover linearisation with Padfield's Helisim models (derivatives, modes).")
+                        description="Compare the hover linearisation with Padfield's Helisim models "
+                                    "(derivatives, modes).")
     va.add_argument("--json", action="store_true", help="print JSON on stdout")
     va.add_argument("--airframe", choices=("bo105", "lynx", "puma"), action="append", default=None,
                     help="check only this aircraft (repeatable; default all three)")
     va.add_argument("--strict", action="store_true",
-                    help="exit 1 if any check misses its tolerance (the stability issue's: subsidences 15 %%, "
+                    help="exit 1 if any check misses its tolerance (subsidences 15 %%, "
                          "heave 20 %%, oscillations sign and 25 %%, Xu Zw Mq Lp Nr Z_theta0 25 %%, signs of Mu Lv)")
-    vb = sub.add_parser("vibration", help="the sling vibration study of the vibration seed", description=(
-        "Reproduce the vibration seed's Table 1 and four responses analytically and in MuJoCo (tendon and chain "
-        "slings), with the equivalent-mass, chain-mode, material and two-DOF extensions."))
+    vb = sub.add_parser("vibration", help="the sling vibration study (axial vibration of the sling)", description=(
+        "Reproduce Table 1 and the four responses of 'Mathematical modeling and vibrational analysis of "
+        "helicopter sling-load mechanism' analytically and in MuJoCo (tendon and chain slings), with the "
+        "equivalent-mass, chain-mode, material and two-DOF extensions."))
     vb.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
     vb.add_argument("--json", action="store_true", help="print the results as JSON")
     vb.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
@@ -209,10 +217,8 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.command == "render" or (args.command == "run" and args.mp4):
         _set_gl(args)
-    try:
+    with contextlib.suppress(ValueError):  # not the main thread: no signal handler
         signal.signal(signal.SIGTERM, _sigterm)
-    except ValueError:  # not the main thread
-        pass
     try:
         return _dispatch(args)
     except (ConfigError, UnitError, FileExistsError, FileNotFoundError) as exc:
@@ -295,7 +301,8 @@ def _cmd_validate(args) -> int:
         print("\nchecks (tolerances of the Padfield validation):")
         for entry in out:
             for chk in entry["checks"]:
-                print(f"  {entry['airframe']:6s} {'pass' if chk['pass'] else 'MISS'}  {chk['check']:28s} {chk['detail']}")
+                mark = "pass" if chk["pass"] else "MISS"
+                print(f"  {entry['airframe']:6s} {mark}  {chk['check']:28s} {chk['detail']}")
     return 1 if (args.strict and misses) else 0
 
 
@@ -409,7 +416,8 @@ def _cmd_linearize(args) -> int:
         if m.name in ("heading", "position"):
             zero += 1
             continue
-        print(f"{m.name:24s} {m.eigenvalue.real:+10.4f} {m.eigenvalue.imag:+10.4f}j {m.damping:8.3f} {m.frequency:13.4f}")
+        ev = m.eigenvalue
+        print(f"{m.name:24s} {ev.real:+10.4f} {ev.imag:+10.4f}j {m.damping:8.3f} {m.frequency:13.4f}")
     if zero:
         print(f"(and {zero} zero eigenvalues: heading and position, which nothing restores)")
     if args.derivatives and lm.kind == "full":

@@ -20,7 +20,6 @@ from typing import Any
 
 from .units import FOOT, SI_UNIT, UnitError, parse_quantity
 
-
 CONTROL_NAMES = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
 CONTROL_INDEX = {name: i for i, name in enumerate(CONTROL_NAMES)}
 
@@ -99,7 +98,8 @@ class TailRotor:
     hub_position: tuple[float, float, float] = _f("length", length=3, doc="hub centre relative to CG, body FRD")
     induced_power_factor: float = _f(ge=1.0, le=2.0, default=1.2, doc="kappa_T")
     torque_sign: float = _f(ge=-1.0, le=1.0, default=1.0,
-                            doc="+1: the rotor drag torque on the airframe acts about +y body (sense not in the source data)")
+                            doc="+1: the rotor drag torque on the airframe acts about +y body "
+                                "(sense not in the source data)")
 
     @property
     def solidity(self) -> float:
@@ -326,7 +326,7 @@ def _check_number(path: str, value: Any, meta: dict) -> None:
     unit = SI_UNIT.get(meta["unit"], meta["unit"])
     if math.isnan(value) or math.isinf(value):
         raise ConfigError(f"{path} = {value}: must be a finite number ({_range_text(meta)} {unit})")
-    for key, ok in (("gt", value > (meta["gt"] if meta["gt"] is not None else -math.inf)),
+    for _key, ok in (("gt", value > (meta["gt"] if meta["gt"] is not None else -math.inf)),
                     ("ge", value >= (meta["ge"] if meta["ge"] is not None else -math.inf)),
                     ("lt", value < (meta["lt"] if meta["lt"] is not None else math.inf)),
                     ("le", value <= (meta["le"] if meta["le"] is not None else math.inf))):
@@ -572,7 +572,8 @@ def _set_path(obj: Any, parts: list[str], text: str, full: str, prefix: str) -> 
             raise ConfigError(f"--set {full}: {name} has no fields")
         return dataclasses.replace(obj, **{name: _set_path(current, parts[1:], text, full, f"{prefix}{name}.")})
     if is_dataclass(current):
-        raise ConfigError(f"--set {full}: {name} is a section; set one of its fields, e.g. {full}.{fields(current)[0].name}")
+        raise ConfigError(f"--set {full}: {name} is a section; "
+                          f"set one of its fields, e.g. {full}.{fields(current)[0].name}")
     if current is None and f.metadata.get("length"):
         current = (0.0,) * f.metadata["length"]
     return dataclasses.replace(obj, **{name: _parse_value(full, text, f, current)})

@@ -105,7 +105,8 @@ def parse_quantity(text: str, dimension: str | None = None) -> float:
     dim, factor = SUFFIXES[suffix]
     if dimension is not None and dim != dimension:
         want = SI_UNIT.get(dimension, dimension)
-        raise UnitError(f"{text!r} is a {dim.replace('_', ' ')}, but a {dimension.replace('_', ' ')} in {want} is expected")
+        raise UnitError(f"{text!r} is a {dim.replace('_', ' ')}, "
+                        f"but a {dimension.replace('_', ' ')} in {want} is expected")
     if dimension is None:
         raise UnitError(f"{text!r}: this value takes no unit")
     return value * factor

@@ -45,8 +45,7 @@ def record(sim: Simulator, duration: float, fn, every: int = 1):
 
 @pytest.fixture(scope="session")
 def padfield_reference():
-    import tomllib
-    from pathlib import Path
+    """Padfield's hover matrices, read from the package's data (the one copy, cited in its header)."""
+    from slung_mj.studies.validation import reference_data
 
-    path = Path(__file__).parent / "data" / "padfield_hover.toml"
-    return tomllib.loads(path.read_text())
+    return reference_data()

@@ -7,11 +7,9 @@ airborne and hangs on the sling; no MuJoCo warning at any time.
 """
 from __future__ import annotations
 
-
 import mujoco
 import numpy as np
 import pytest
-
 from conftest import fixed_hook_sim
 
 G = 9.80665
@@ -62,7 +60,7 @@ def test_set_down_and_pick_up(sling, load):
     z0 = float(d.xpos[sim.hid][2])
     dt = sim.timestep
     rest, airborne = [], []
-    for k in range(int(round(15.0 / dt))):
+    for _ in range(int(round(15.0 / dt))):
         t = sim.time
         dz, vz = _profile(t)
         e, ed = z0 + dz - d.xpos[sim.hid][2], vz - d.qvel[2]

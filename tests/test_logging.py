@@ -162,9 +162,9 @@ def test_render_from_log_and_frame_shows_the_helicopter(short_run, tmp_path):
     frame = frames[30].astype(float)
     assert frame.std() > 10  # not blank
     # the same camera, time and overlay with the helicopter, sling and load made invisible: the empty scene
-    from slung_mj.model.build import build_model
     from slung_mj.config import from_dict
     from slung_mj.io.video import render_arrays
+    from slung_mj.model.build import build_model
 
     arrays, meta_run = read_record(short_run.folder / "trajectory.mcap")
     model = build_model(from_dict(meta_run["config"]), position_world=(0.0, 0.0, meta_run["altitude"]))

@@ -19,7 +19,8 @@ PADFIELD_ORDER = ("u", "w", "q", "theta", "v", "p", "phi", "r")
 @pytest.mark.parametrize("airframe", ["bo105", "lynx", "puma"])
 @pytest.mark.parametrize("load", ["none", "point", "box"])
 def test_hover_thrust_equals_total_weight(airframe, load):
-    cfg = override(make_config(airframe), [f"load.kind={load}", "sling.kind=chain" if load == "box" else "sling.kind=elastic"])
+    cfg = override(make_config(airframe),
+                   [f"load.kind={load}", "sling.kind=chain" if load == "box" else "sling.kind=elastic"])
     sim = Simulator(cfg)
     trim = hover_trim(sim)
     weight = float(sim.model.body_mass.sum()) * cfg.environment.gravity  # every body MuJoCo carries
@@ -133,8 +134,9 @@ def test_control_and_coupling_derivative_signs_all_airframes(airframe, padfield_
 
 def test_profile_power_is_the_blade_element_profile_torque():
     """Shaft power's dependence on delta_0 is rho A (Omega R)^3 sigma (1 + mu^2) / 8 (blade element), at any mu."""
-    from slung_mj.model.aero.rotor import MainRotorModel
     from dataclasses import replace
+
+    from slung_mj.model.aero.rotor import MainRotorModel
 
     mr = make_config("bo105").airframe.main_rotor
     mr = replace(mr, delta2=0.0)

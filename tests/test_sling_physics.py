@@ -9,9 +9,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy.linalg import eigh
-
 from conftest import fixed_hook_sim, measure_period, record
+from scipy.linalg import eigh
 
 G = 9.80665
 
@@ -153,7 +152,8 @@ def test_tension_only_goes_slack_when_thrown_up(kind):
     else:
         d.qvel[sim.model.body_dofadr[sim.load_bid] + 2] = 4.0
     sim.forward()
-    t, vals = record(sim, 1.5, lambda s: (s.sling_tension(), float(np.min(s.segment_tensions())), s.sling_state().length))
+    t, vals = record(sim, 1.5,
+                     lambda s: (s.sling_tension(), float(np.min(s.segment_tensions())), s.sling_state().length))
     tension, seg_min, length = vals.T
     assert np.all(tension >= 0.0) and np.all(seg_min >= 0.0)
     slack = length < sim.config.sling.length - 0.05

@@ -32,7 +32,7 @@ def test_power_bucket_and_attitudes_over_speed():
     speeds = [0, 20, 40, 60, 80, 100, 120, 140]
     power = [trim(sim, airspeed=v * KNOT).power for v in speeds]
     i = int(np.argmin(power))
-    assert 40 <= speeds[i] <= 100, list(zip(speeds, power))
+    assert 40 <= speeds[i] <= 100, list(zip(speeds, power, strict=True))
     assert power[i] < 0.7 * power[0] and power[i] < 0.8 * power[-1]
     # nose down and forward cyclic as speed grows
     tp = trim(sim, airspeed=120 * KNOT)
@@ -56,7 +56,8 @@ def test_coordinated_turn_bank_angle():
         tp = trim(sim, airspeed=60 * KNOT, turn_rate=omega)
         expect = math.atan(omega * 60 * KNOT / G)
         assert abs((tp.phi - straight.phi) - expect) < math.radians(1.5), (tp.phi, expect)
-        assert np.allclose(tp.rates, (0.0 * 0 - omega * math.sin(tp.theta), omega * math.sin(tp.phi) * math.cos(tp.theta),
+        assert np.allclose(tp.rates, (0.0 * 0 - omega * math.sin(tp.theta),
+                                      omega * math.sin(tp.phi) * math.cos(tp.theta),
                                       omega * math.cos(tp.phi) * math.cos(tp.theta)))
 
 
@@ -163,7 +164,8 @@ def test_slung_and_full_models_agree_for_a_stiff_elastic_sling():
     """The 13-state rigid-sling model and the full state of a stiff elastic sling give the same slow modes."""
     base = ["load.kind=point", "load.mass=500", "sling.length=15"]
     a = Simulator(override(make_config("bo105"), ["sling.kind=rigid", *base]), altitude=400.0)
-    b = Simulator(override(make_config("bo105"), ["sling.kind=elastic", "sling.axial_stiffness=5e8", *base]), altitude=400.0)
+    b = Simulator(override(make_config("bo105"), ["sling.kind=elastic", "sling.axial_stiffness=5e8", *base]),
+                  altitude=400.0)
     ma = linearize(a, trim(a, airspeed=60 * KNOT, position=(0, 0, -400.0)), model="slung").modes()
     mb = linearize(b, trim(b, airspeed=60 * KNOT, position=(0, 0, -400.0)), model="full").modes()
     for name in ("phugoid", "longitudinal pendulum", "lateral pendulum", "dutch roll", "roll subsidence"):

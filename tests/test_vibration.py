@@ -53,8 +53,8 @@ def test_textbook_responses_solve_the_equation_of_motion(zeta):
             (lambda tt: 0.0, vib.free_response(t, s, x0, v0)[0]),
             (lambda tt: f0 * math.sin(w * tt), vib.harmonic_response(t, s, f0, w, x0, v0)[0]),
             (lambda tt: f0, vib.step_response(t, s, f0, x0, v0)[0])):
-        sol = solve_ivp(lambda tt, y, force=force: [y[1], (force(tt) - c * y[1] - K * y[0]) / M_LOAD], (0, t[-1]), [x0, v0],
-                        t_eval=t, rtol=1e-11, atol=1e-15, method="DOP853")
+        sol = solve_ivp(lambda tt, y, force=force: [y[1], (force(tt) - c * y[1] - K * y[0]) / M_LOAD],
+                        (0, t[-1]), [x0, v0], t_eval=t, rtol=1e-11, atol=1e-15, method="DOP853")
         amp = np.max(np.abs(sol.y[0]))
         assert np.max(np.abs(analytic - sol.y[0])) < 1e-7 * amp
     if zeta:

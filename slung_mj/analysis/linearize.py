@@ -33,8 +33,8 @@ import numpy as np
 
 from .. import frames
 from ..model import names
-from ..model.sling.base import SLUNG_NEEDS
 from ..model.sim import Simulator
+from ..model.sling.base import SLUNG_NEEDS
 from ..model.state import CONTROL_NAMES
 from .trim import FLIGHT_ALTITUDE, TrimPoint, set_steady_state, trim_condition
 
@@ -64,7 +64,7 @@ class LinearModel:
     def eigenvalues(self) -> np.ndarray:
         return np.linalg.eigvals(self.A)
 
-    def sub(self, names) -> "LinearModel":
+    def sub(self, names) -> LinearModel:
         """The model restricted to the states ``names`` (e.g. Padfield's 8 without psi)."""
         idx = [self.states.index(n) for n in names]
         return LinearModel(self.A[np.ix_(idx, idx)], self.B[idx, :], tuple(names), self.controls, self.kind, self.trim,

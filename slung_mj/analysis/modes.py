@@ -37,7 +37,8 @@ class Mode:
         return {"name": self.name, "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
                 "damping": self.damping, "frequency": self.frequency,
                 "period": (2 * math.pi / abs(self.eigenvalue.imag)) if abs(self.eigenvalue.imag) > 1e-9 else None,
-                "time_to_half_or_double": (math.log(2) / abs(self.eigenvalue.real)) if abs(self.eigenvalue.real) > 1e-12 else None,
+                "time_to_half_or_double": (math.log(2) / abs(self.eigenvalue.real))
+                                          if abs(self.eigenvalue.real) > 1e-12 else None,
                 "participation": {k: round(v, 4) for k, v in self.participation.items() if v > 0.01}}
 
 
@@ -51,7 +52,7 @@ def _groups(roles, part):
     g = {"long": 0.0, "lat": 0.0, "load_long": 0.0, "load_lat": 0.0, "bounce": 0.0, "bend": 0.0, "twist": 0.0,
          "load_yaw": 0.0}
     top = {}
-    for role, p in zip(roles, part):
+    for role, p in zip(roles, part, strict=True):
         top[role] = top.get(role, 0.0) + p
         if role in LONG or role in ("x", "z", "pitch"):
             g["long"] += p
@@ -87,13 +88,14 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
         return "sling mode"
     load = g["load_long"] + g["load_lat"] + g["bend"]
     if load > 0.4:
-        return "longitudinal pendulum" if g["load_long"] + top.get("bend_y", 0) >= g["load_lat"] + top.get("bend_x", 0) \
-            else "lateral pendulum"
+        return "longitudinal pendulum" \
+            if g["load_long"] + top.get("bend_y", 0) >= g["load_lat"] + top.get("bend_x", 0) else "lateral pendulum"
     heli_top = max(((k, v) for k, v in top.items() if k in LONG + LAT + ("x", "y", "z", "roll", "pitch", "yaw")),
                    key=lambda kv: kv[1], default=("", 0.0))[0]
     attitude = sum(top.get(k, 0.0) for k in ("p", "q", "phi", "theta", "roll", "pitch"))
-    if osc and abs(lam) > 1.0 and attitude > 0.6 and min(top.get("p", 0) + top.get("phi", 0) + top.get("roll", 0),
-                                                         top.get("q", 0) + top.get("theta", 0) + top.get("pitch", 0)) > 0.15:
+    if osc and abs(lam) > 1.0 and attitude > 0.6 and min(
+            top.get("p", 0) + top.get("phi", 0) + top.get("roll", 0),
+            top.get("q", 0) + top.get("theta", 0) + top.get("pitch", 0)) > 0.15:
         # articulated rotors (the Puma) couple their pitch and roll subsidences into one oscillation
         return "pitch-roll oscillation"
     long_top = max(((k, top.get(k, 0.0)) for k in LONG + ("x", "z", "pitch")), key=lambda kv: kv[1])[0]
@@ -150,8 +152,8 @@ def analyse(model) -> list[Mode]:
         g, top = _groups(roles, part)
         first.append((lam[k], g, top))
     pend_freq = getattr(model, "pendulum_frequency", None)
-    kept = [(l, g, top) for l, g, top in first if l.imag >= -1e-9]
-    names = [_name(l, g, top, pend_freq) for l, g, top in kept]
+    kept = [(ev, g, top) for ev, g, top in first if ev.imag >= -1e-9]
+    names = [_name(ev, g, top, pend_freq) for ev, g, top in kept]
     # two modes claiming the same pendulum: the one with less cable-angle participation is the helicopter's
     # own mode it has coupled with (e.g. the hover dutch roll near a 15 m sling's lateral pendulum)
     for pname in ("longitudinal pendulum", "lateral pendulum"):
@@ -161,14 +163,14 @@ def analyse(model) -> list[Mode]:
             best = idx[int(np.argmax(share))]
             for i in idx:
                 if i != best:
-                    l, g, top = kept[i]
+                    ev, g, top = kept[i]
                     g2 = dict(g, load_long=0.0, load_lat=0.0, bend=0.0)
-                    names[i] = _name(l, g2, top, pend_freq)
+                    names[i] = _name(ev, g2, top, pend_freq)
     out = []
-    for (l, g, top), name in zip(kept, names):
-        mag = abs(l)
-        zeta = -l.real / mag if mag > 0 else 0.0
-        out.append(Mode(name, complex(l), zeta, mag, {k: v for k, v in top.items()}))
+    for (ev, _g, top), name in zip(kept, names, strict=True):
+        mag = abs(ev)
+        zeta = -ev.real / mag if mag > 0 else 0.0
+        out.append(Mode(name, complex(ev), zeta, mag, {k: v for k, v in top.items()}))
     return sorted(out, key=lambda m: m.frequency)
 
 

@@ -234,8 +234,9 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
                      climb_rate=climb_rate, sideslip=sideslip, turn_rate=turn_rate,
                      velocity_body=tuple(float(v) for v in v_b), rates=tuple(float(v) for v in rates),
                      position=tuple(position), thrust=r.thrust, power=r.power, tail_power=r.tail_power,
-                     residual=err, sling=sol.x[6:].copy(), sling_reference=reference, cable_angle_long=ss.cable_angle_long,
-                     cable_angle_lat=ss.cable_angle_lat, tension=ss.tension if n_s else float("nan"))
+                     residual=err, sling=sol.x[6:].copy(), sling_reference=reference,
+                     cable_angle_long=ss.cable_angle_long, cable_angle_lat=ss.cable_angle_lat,
+                     tension=ss.tension if n_s else float("nan"))
 
 
 def hover_trim(sim: Simulator, *, position=(0.0, 0.0, -30.0), psi: float = 0.0, tol: float = 1e-10) -> TrimPoint:

@@ -1,8 +1,9 @@
 """The controller protocol, after RotorPy: ``update(t, state, reference) -> controls``."""
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 from ..model.state import FlightState, PilotControls
 
@@ -28,8 +29,8 @@ class Reference:
         vel = list(v)
         if self.path is not None:
             dp, dv = self.path(t)
-            pos = [a + b for a, b in zip(pos, dp)]
-            vel = [a + b for a, b in zip(vel, dv)]
+            pos = [a + b for a, b in zip(pos, dp, strict=True)]
+            vel = [a + b for a, b in zip(vel, dv, strict=True)]
         return tuple(pos), tuple(vel)
 
 

@@ -89,8 +89,10 @@ class HoverStabiliser:
         vx = cp * (vn - rvn) + sp * (ve - rve)
         vy = -sp * (vn - rvn) + cp * (ve - rve)
         wo = self.omega_position
-        theta_cmd = ref.theta + max(-self.max_attitude, min(self.max_attitude, (2 * z * wo * vx + wo * wo * dx) / self.gravity))
-        phi_cmd = ref.phi - max(-self.max_attitude, min(self.max_attitude, (2 * z * wo * vy + wo * wo * dy) / self.gravity))
+        theta_cmd = ref.theta + max(-self.max_attitude,
+                                    min(self.max_attitude, (2 * z * wo * vx + wo * wo * dx) / self.gravity))
+        phi_cmd = ref.phi - max(-self.max_attitude,
+                                min(self.max_attitude, (2 * z * wo * vy + wo * wo * dy) / self.gravity))
         wh, wr, wp, wy = self.omega_height, self.omega_roll, self.omega_pitch, self.omega_yaw
         dpsi = (psi - ref.psi + math.pi) % (2 * math.pi) - math.pi
         # integral action on height, so that a change of weight (a load set down or picked up) leaves no offset

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import json
 import math
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +33,7 @@ from mcap_protobuf.schema import build_file_descriptor_set
 
 from .. import __version__
 from ..frames import ned_to_world
+from .record import SinkBase
 from .schema import COLUMNS, TOPICS, VECTORS
 
 CHUNK_SIZE = 256 * 1024
@@ -62,7 +63,7 @@ def _time(ns: int):
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
-class McapSink:
+class McapSink(SinkBase):
     """Writes record rows to an MCAP file as they come.
 
     Args:
@@ -74,7 +75,7 @@ class McapSink:
 
     def __init__(self, path: Path, meta: dict, scene: dict | None = None):
         self.path = Path(path)
-        self._fh = open(self.path, "xb")
+        self._fh = open(self.path, "xb")  # noqa: SIM115 - the sink owns the handle; close() closes it
         self._w = Writer(self._fh, chunk_size=CHUNK_SIZE, compression=CompressionType.ZSTD)
         self._w.start(profile="", library=f"slung-mj {__version__}")
         self._scene = scene or {}
@@ -89,7 +90,7 @@ class McapSink:
             self._channels[topic] = self._w.register_channel(topic=topic, message_encoding="protobuf", schema_id=sid)
         info = {k: json.dumps(v) if not isinstance(v, str) else v for k, v in meta.items()}
         info["time_epoch"] = "log_time = sim time in ns since the run's start (t = 0 at the trimmed start)"
-        info["wall_clock_start"] = datetime.now(timezone.utc).isoformat()
+        info["wall_clock_start"] = datetime.now(UTC).isoformat()
         self._w.add_metadata("slung_mj", info)
         self._closed = False
 
@@ -221,7 +222,7 @@ def _maybe_json(v: str):
 def read_mcap(path: Path) -> dict[str, dict[str, np.ndarray]]:
     """numpy arrays per JSON channel and field: ``{topic: {field: array (T,) or (T, k)}}``."""
     cols: dict[str, dict[str, list]] = {}
-    for schema, channel, message in _iter_messages(Path(path)):
+    for _schema, channel, message in _iter_messages(Path(path)):
         if channel.message_encoding != "json":
             continue
         msg = json.loads(message.data)

@@ -16,16 +16,38 @@ import numpy as np
 
 from .schema import COLUMNS, VECTORS
 
+
 class Sink(Protocol):
-    """Receives the rows of a run as they are recorded."""
+    """Receives the rows of a run as they are recorded; a context manager that closes itself."""
 
     def write(self, row: dict[str, float]) -> None: ...
 
     def close(self) -> None: ...
 
+    def __enter__(self) -> Sink: ...
 
-class Record:
-    """Columns of floats, one row per log tick; :meth:`arrays` gives numpy arrays."""
+    def __exit__(self, *exc) -> None: ...
+
+
+class SinkBase:
+    """The context-manager half of a :class:`Sink`: ``with Sink(...) as s:`` closes it on the way out,
+    an exception included, so the file ends properly."""
+
+    def close(self) -> None:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class Record(SinkBase):
+    """Columns of floats, one row per log tick; :meth:`arrays` gives numpy arrays.
+
+    It passes each row on to its ``sinks``, and closing it closes them.
+    """
 
     def __init__(self, sinks: list[Sink] | None = None):
         self._rows: dict[str, list] = {name: [] for name in (*COLUMNS, *VECTORS)}
@@ -55,12 +77,13 @@ class Record:
             s.close()
 
 
-class CsvSink:
+class CsvSink(SinkBase):
     """Streams rows to CSV as they come, flushed every ``flush_every`` rows: a crash loses at most those."""
 
     def __init__(self, path: Path, flush_every: int = 50):
         self.path = Path(path)
-        self._fh = open(self.path, "x", newline="")  # never overwrite a file already written
+        # never overwrite a file already written; the sink owns the handle and closes it in close()
+        self._fh = open(self.path, "x", newline="")  # noqa: SIM115
         self._w = csv.writer(self._fh)
         self._w.writerow([f"{n} [{COLUMNS[n][0]}]" for n in COLUMNS])
         self._n = 0

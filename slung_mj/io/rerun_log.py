@@ -24,6 +24,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from ..frames import ned_to_world, wxyz_to_xyzw
+from .record import SinkBase
 from .schema import COLUMNS, TOPICS, VECTORS
 
 TIMELINE = "sim_time"
@@ -42,7 +43,8 @@ def blueprint() -> rrb.Blueprint:
             rrb.Spatial3DView(origin="/world", name="helicopter + slung load"),
             rrb.Vertical(
                 rrb.TimeSeriesView(origin="/plots/sling/state", name="cable angles [rad]",
-                                   contents=["/plots/sling/state/cable_angle_long", "/plots/sling/state/cable_angle_lat"]),
+                                   contents=["/plots/sling/state/cable_angle_long",
+                                             "/plots/sling/state/cable_angle_lat"]),
                 rrb.TimeSeriesView(origin="/plots/sling/state/tension", name="sling tension [N]"),
                 rrb.TimeSeriesView(origin="/plots/helicopter/state", name="attitude [rad]",
                                    contents=["/plots/helicopter/state/phi", "/plots/helicopter/state/theta"]),
@@ -66,11 +68,13 @@ def _static_scene(rec: rr.RecordingStream, scene: dict) -> None:
     rec.log("/world/helicopter/rotor", rr.Cylinders3D(lengths=[0.05], radii=[r], centers=[hub],
                                                       colors=[[40, 40, 40, 90]], fill_mode="solid"), static=True)
     rec.log("/world/helicopter/tail_rotor", rr.Cylinders3D(lengths=[0.03], radii=[rt], centers=[tail],
-                                                           rotation_axis_angles=[rr.RotationAxisAngle(axis=[1, 0, 0], degrees=90)],
+                                                           rotation_axis_angles=[rr.RotationAxisAngle(axis=[1, 0, 0],
+                                                                                                      degrees=90)],
                                                            colors=[[40, 40, 40, 90]], fill_mode="solid"), static=True)
     rec.log("/world/helicopter/tail_boom", rr.Capsules3D(lengths=[float(np.linalg.norm(tail - [-0.3 * lf, 0, 0]))],
                                                          radii=[0.15], translations=[[-0.3 * lf, 0, 0.2 * hf]],
-                                                         rotation_axis_angles=[rr.RotationAxisAngle(axis=[0, 1, 0], degrees=-90)],
+                                                         rotation_axis_angles=[rr.RotationAxisAngle(axis=[0, 1, 0],
+                                                                                                    degrees=-90)],
                                                          colors=[[217, 64, 38]]), static=True)
     kind = scene.get("load_kind", "none")
     size = scene.get("load_size", (2.4, 1.8, 1.8))
@@ -116,7 +120,7 @@ def _series_names(rec: rr.RecordingStream) -> None:
             rec.log(_plot_path(topic, name), rr.SeriesLines(names=[f"{name} [{unit}]"]), static=True)
 
 
-class RerunSink:
+class RerunSink(SinkBase):
     """Streams record rows to Rerun in blocks of ``block`` rows with ``send_columns``.
 
     Args:
@@ -175,7 +179,8 @@ class RerunSink:
             self.rec.disconnect()
 
 
-def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None = None, meta: dict | None = None) -> Path:
+def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None = None,
+              meta: dict | None = None) -> Path:
     """Write a whole trajectory (``Record.arrays()`` layout) to a new .rrd file."""
     sink = RerunSink(path, scene=scene, meta=meta, block=10**9)
     n = len(arrays["t"])

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .record import SinkBase
+
 CAMERAS = ("chase", "side", "ground")
 MAX_SIZE = (1920, 1080)
 FPS = 30
@@ -99,7 +101,7 @@ def _overlay(img: np.ndarray, row: dict) -> np.ndarray:
     return np.asarray(pil)
 
 
-class VideoWriter:
+class VideoWriter(SinkBase):
     """Renders rows of a run into an MP4 as they come (the ``run --mp4`` sink) or from a whole log.
 
     Args:

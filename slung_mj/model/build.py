@@ -60,14 +60,31 @@ def build_spec(cfg: Config, *, mount: str = "free", position_world=(0.0, 0.0, 20
     return spec
 
 
-def build_model(cfg: Config, **kwargs) -> mujoco.MjModel:
-    """Compile the scene for ``cfg`` (see :func:`build_spec`)."""
-    spec = build_spec(cfg, **kwargs)
+def build_model(cfg: Config, *, mount: str = "free", position_world=(0.0, 0.0, 20.0),
+                sling: SlingBase | None = None) -> mujoco.MjModel:
+    """Compile the scene for ``cfg`` (see :func:`build_spec`), with its ``hover`` keyframe.
+
+    The keyframe (``names.KEY_HOVER``) is the helicopter level at ``position_world``, heading north, at rest,
+    and the load hanging still below the hook with the sling stretched by its weight (the analytic hang);
+    its ``ctrl`` is zero, since the force callback writes the helicopter's actuators at every step.
+    """
+    if sling is None:
+        sling = make_sling(cfg, make_load(cfg))
+    spec = build_spec(cfg, mount=mount, position_world=position_world, sling=sling)
     # The compiler runs mj_forward on MjData of its own, which a Python mjcb_control cannot be
     # handed (the bindings raise); the global hook is lifted for the duration of the compile.
     callback = mujoco.get_mjcb_control()
     mujoco.set_mjcb_control(None)
     try:
-        return spec.compile()
+        model = spec.compile()
+        if sling is not None:
+            data = mujoco.MjData(model)
+            mujoco.mj_kinematics(model, data)
+            sling.bind(model)
+            hook_w = data.site_xpos[model.site(names.HOOK).id].copy()
+            sling.hang(data, hook_w, np.zeros(3), np.eye(3), np.zeros(3), exact=False)
+            spec.key(names.KEY_HOVER).qpos = data.qpos.tolist()
+            model = spec.compile()
+        return model
     finally:
         mujoco.set_mjcb_control(callback)

@@ -55,6 +55,8 @@ def size_helicopter(spec: mujoco.MjSpec, cfg: Config, mount: str, position_world
     heli.fullinertia = [af.Ixx, af.Iyy, af.Izz, 0.0, af.Ixz, 0.0]
     heli.explicitinertial = True
     joint = heli.first_joint()
+    hover = spec.key(names.KEY_HOVER)
+    hover.qpos = [*position_world, 1.0, 0.0, 0.0, 0.0] if mount == "free" else []  # [] pads with qpos0
     if mount != "free":
         spec.delete(joint)
         if mount == "translating":

@@ -31,6 +31,10 @@ SEGMENT_BEND = "sling_{i}_bend"  #: chain link i: ball joint (bending)
 SEGMENT_STRETCH = "sling_{i}_stretch"  #: chain link i: slide joint along the link (stretch)
 SEGMENT_AXIAL = "sling_{i}_axial"  #: chain link i: fixed tendon, the tension-only axial spring
 
+# ----------------------------------------------------------------------------- keyframes
+
+KEY_HOVER = "hover"  #: level at the start position, at rest, the load hanging still (the analytic hang)
+
 # ----------------------------------------------------------------------------- sensors
 
 SENSOR_ACCELEROMETER = "imu_accelerometer"  #: specific force at the IMU site, FRD [m/s^2]

@@ -253,12 +253,19 @@ def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None =
     return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
 
 
+#: MuJoCo's warnings that say the simulation is unstable (NaN, Inf or huge values)
+_UNSTABLE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC,
+             mujoco.mjtWarning.mjWARN_BADCTRL)
+
+
 def _envelope(row: dict, data: mujoco.MjData, env, floor: float) -> tuple[RunStatus, str] | None:
     """The end of the run that this record row calls for, if any (``cfg.envelope``)."""
     t = row["t"]
-    if not all(math.isfinite(v) for v in (row["x"], row["z"], row["u"], row["p"], row["tension"])) \
-            or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
-        return RunStatus.DIVERGED, f"non-finite state or MuJoCo bad-acceleration warning at t = {t:.3f} s"
+    if not all(math.isfinite(v) for v in (row["x"], row["z"], row["u"], row["p"], row["tension"])):
+        return RunStatus.DIVERGED, f"non-finite state at t = {t:.3f} s"
+    bad = [w.name.removeprefix("mjWARN_") for w in _UNSTABLE if data.warning[w].number > 0]
+    if bad:
+        return RunStatus.DIVERGED, f"MuJoCo found the simulation unstable ({', '.join(bad)}) at t = {t:.3f} s"
     if -row["z"] < floor:
         return RunStatus.CRASHED, f"helicopter reached the ground at t = {t:.3f} s"
     if abs(row["phi"]) > env.max_roll or abs(row["theta"]) > env.max_pitch:

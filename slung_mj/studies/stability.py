@@ -25,10 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import Config, ConfigError, make_config, override
 from ..analysis.linearize import linearize
 from ..analysis.modes import least_stable
 from ..analysis.trim import trim
+from ..config import Config, ConfigError, make_config, override
 from ..model.sim import Simulator
 from ..units import FOOT, POUND
 
@@ -130,15 +130,16 @@ def conclude(study: Study) -> str:
             z0 = _frozen_pendulum_damping(base, s.key, s.values[0], s.airspeed, s.extra)
             z1 = _frozen_pendulum_damping(base, s.key, s.values[-1], s.airspeed, s.extra)
             if math.isfinite(z0) and math.isfinite(z1):
-                source = ("so the pendulum is damped by the helicopter's rotor and airframe aerodynamics acting through "
-                          "the hook" if max(abs(z0), abs(z1)) < 0.5 * max(abs(pend_zeta[0]), abs(pend_zeta[-1]))
+                source = ("so the pendulum is damped by the helicopter's rotor and airframe aerodynamics acting "
+                          "through the hook" if max(abs(z0), abs(z1)) < 0.5 * max(abs(pend_zeta[0]), abs(pend_zeta[-1]))
                           else "so most of the pendulum's damping is the load's own drag")
                 why = {"load.mass": "; a heavier load (larger load/helicopter mass ratio) moves the helicopter more, "
                                     "so more of the swing's energy goes into that damping",
                        "sling.length": "; a longer sling lowers the pendulum frequency (about sqrt(g/L)) towards the "
                                        "helicopter's own slow modes"}.get(s.key, "")
                 lines.append(f"  why: with the rotor and airframe loads frozen the pendulum damping ratio is "
-                             f"{z0:.3f} -> {z1:.3f} (against {pend_zeta[0]:.3f} -> {pend_zeta[-1]:.3f}), {source}{why}.")
+                             f"{z0:.3f} -> {z1:.3f} (against {pend_zeta[0]:.3f} -> {pend_zeta[-1]:.3f}), "
+                             f"{source}{why}.")
     return "\n".join(lines)
 
 
@@ -153,7 +154,7 @@ def plot(study: Study, folder: Path) -> list[Path]:
     fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
     markers = "os^vD<>p"
     for k, s in enumerate(study.series):
-        for ax, zoom in zip(axes, (False, True)):
+        for ax in axes:
             poles = s.poles()
             cmap = plt.get_cmap("viridis")
             for i, p in enumerate(poles):
@@ -161,7 +162,7 @@ def plot(study: Study, folder: Path) -> list[Path]:
                 p = np.concatenate([p, np.conj(p[np.abs(p.imag) > 1e-9])])
                 ax.scatter(p.real, p.imag, s=18, marker=markers[k % len(markers)],
                            color=cmap(i / max(1, len(poles) - 1)), label=s.label if i == 0 else None, zorder=3)
-    for ax, zoom in zip(axes, (False, True)):
+    for ax, zoom in zip(axes, (False, True), strict=True):
         ax.axvline(0.0, color="k", lw=0.8)
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_xlabel("Re [1/s]")
@@ -183,7 +184,8 @@ def plot(study: Study, folder: Path) -> list[Path]:
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for s in study.series:
         ax.plot(s.values, [least_stable(ms).eigenvalue.real for ms in s.modes], "o-", label=f"{s.label}: least stable")
-        ax.plot(s.values, [max((m.eigenvalue.real for m in _pendulum_and_heli(ms)[0]), default=np.nan) for ms in s.modes],
+        ax.plot(s.values, [max((m.eigenvalue.real for m in _pendulum_and_heli(ms)[0]), default=np.nan)
+                           for ms in s.modes],
                 "s--", label=f"{s.label}: pendulum")
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xlabel(f"{study.series[0].key} [SI]")
@@ -207,7 +209,7 @@ def write(study: Study, folder: Path) -> list[Path]:
         w = csv.writer(fh)
         w.writerow(["series", "key", "value", "mode", "re [1/s]", "im [rad/s]", "damping", "frequency [rad/s]"])
         for s in study.series:
-            for v, ms in zip(s.values, s.modes):
+            for v, ms in zip(s.values, s.modes, strict=True):
                 for m in ms:
                     w.writerow([s.label, s.key, repr(v), m.name, repr(m.eigenvalue.real), repr(m.eigenvalue.imag),
                                 repr(m.damping), repr(m.frequency)])
@@ -224,7 +226,7 @@ def table(study: Study) -> str:
     out = [f"{study.name}: {study.description}"]
     for s in study.series:
         out.append(f"  {s.label}")
-        for v, ms in zip(s.values, s.modes):
+        for v, ms in zip(s.values, s.modes, strict=True):
             pend, _ = _pendulum_and_heli(ms)
             ls = least_stable(ms)
             ptxt = ", ".join(f"{m.name.split()[0][:4]} {m.eigenvalue.real:+.3f}{m.eigenvalue.imag:+.3f}j" for m in pend)
@@ -283,7 +285,8 @@ def _halas_length(n=10):
 
 STUDIES = {
     "thanapalan-mass": ("Thanapalan-Zhang series 1: sling 10 and 15 ft, load 500-2000 lb, hover", _thanapalan_mass),
-    "thanapalan-length": ("Thanapalan-Zhang series 2: load 500 and 1000 lbm, sling 10-20 ft, hover", _thanapalan_length),
+    "thanapalan-length": ("Thanapalan-Zhang series 2: load 500 and 1000 lbm, sling 10-20 ft, hover",
+                          _thanapalan_length),
     "halas-hook": ("HALAS: hook position below and ahead of the CG, hover", _halas_hook),
     "halas-length": ("HALAS: cable length 5-50 m, hover", _halas_length),
 }

@@ -96,13 +96,15 @@ def checks(c: dict) -> list[tuple[str, bool, str]]:
         a, b = modes.get(name, (None, None))
         if a is None or b is None:
             continue
-        out.append((f"{name} within {tol * 100:.0f} %", abs(a.real / b.real - 1) < tol, f"{a.real:.4f} vs {b.real:.4f}"))
+        out.append((f"{name} within {tol * 100:.0f} %", abs(a.real / b.real - 1) < tol,
+                    f"{a.real:.4f} vs {b.real:.4f}"))
     for name in ("phugoid", "dutch roll"):
         a, b = modes.get(name, (None, None))
         if a is None or b is None:
             continue
         ok = (a.real > 0) == (b.real > 0) and abs(abs(a) / abs(b) - 1) < 0.25
-        out.append((f"{name} stability, frequency 25 %", ok, f"{a.real:+.3f}{a.imag:+.3f}j vs {b.real:+.3f}{b.imag:+.3f}j"))
+        out.append((f"{name} stability, frequency 25 %", ok,
+                    f"{a.real:+.3f}{a.imag:+.3f}j vs {b.real:+.3f}{b.imag:+.3f}j"))
     return out
 
 
@@ -112,7 +114,8 @@ def validate(airframes=AIRFRAMES) -> list[dict]:
     for af in airframes:
         c = compare(af)
         out.append({"airframe": af,
-                    "derivatives": [{"name": n, "model": a, "padfield": b, "ratio": r} for n, a, b, r in c["derivatives"]],
+                    "derivatives": [{"name": n, "model": a, "padfield": b, "ratio": r}
+                                    for n, a, b, r in c["derivatives"]],
                     "modes": [{"name": n, "model": None if a is None else [a.real, a.imag],
                                "padfield": None if b is None else [b.real, b.imag]} for n, a, b in c["modes"]],
                     "checks": [{"check": n, "pass": ok, "detail": why} for n, ok, why in checks(c)]})

@@ -63,8 +63,16 @@ class SlingModel(Protocol):
         """Stretch of the sling under the load's weight [m]."""
 
     def hang(self, data: mujoco.MjData, hook_world: np.ndarray, v_hook_world: np.ndarray, r_fe: np.ndarray,
-             rates_frd: np.ndarray) -> None:
-        """Put the load in static equilibrium straight below the hook, moving with it."""
+             rates_frd: np.ndarray, *, exact: bool = True) -> None:
+        """Put the load in static equilibrium straight below the hook, moving with it.
+
+        Args:
+            hook_world, v_hook_world: the hook's position [m] and velocity [m/s], world frame.
+            r_fe: the helicopter's attitude, body FRD -> earth NED, (3, 3).
+            rates_frd: its body rates [rad/s].
+            exact: refine the analytic hang with MuJoCo evaluations where the sling needs it (the rigid
+                sling's soft length limit); ``False`` for the analytic hang alone (the model's keyframe).
+        """
 
     def trim_guess(self, v_e: np.ndarray, turn_rate: float, psi: float) -> tuple[np.ndarray, np.ndarray]:
         """(initial unknowns, reference cable direction NED) from the analytic cable force."""

@@ -154,14 +154,14 @@ class ChainSling(SlingBase):
 
     def dof_roles(self, model: mujoco.MjModel) -> dict[int, str]:
         roles = {}
-        for (_, va), vs in zip(self._bend, self._stretch_dofs):
+        for (_, va), vs in zip(self._bend, self._stretch_dofs, strict=True):
             roles |= {va: "bend_x", va + 1: "bend_y", va + 2: "bend_twist", vs: "stretch"}
         va = self._swing[1]
         return roles | {va + k: role for k, role in enumerate(("load_rot_x", "load_rot_y", "load_rot_z"))}
 
     # ------------------------------------------------------------------ hanging
 
-    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd) -> None:
+    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd, *, exact: bool = True) -> None:
         """Turn the first link so the chain hangs vertically; stretch each link by the weight below it."""
         d, sl = data, self.sling
         g = self.config.environment.gravity

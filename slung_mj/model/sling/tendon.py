@@ -85,7 +85,7 @@ class TendonSling(SlingBase):
 
     # ------------------------------------------------------------------ hanging
 
-    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd) -> None:
+    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd, *, exact: bool = True) -> None:
         m, d = self.model, data
         below = self.load.attach_height
         target = hook_world - np.array([0.0, 0.0, self.sling.length + self.static_stretch() + below])
@@ -193,9 +193,10 @@ class RigidSling(TendonSling):
     def static_stretch(self) -> float:
         return 0.0
 
-    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd) -> None:
+    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd, *, exact: bool = True) -> None:
         super().hang(data, hook_world, v_hook_world, r_fe, rates_frd)
-        self._settle(data, self.qadr + 2, self.vadr + 2)
+        if exact:
+            self._settle(data, self.qadr + 2, self.vadr + 2)
 
     def _settle(self, data: mujoco.MjData, qadr: int, vadr: int) -> None:
         """Lower the load into the soft length limit until its vertical acceleration vanishes (secant)."""

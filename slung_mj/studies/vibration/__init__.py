@@ -33,15 +33,52 @@ MuJoCo's world is z-up, so ``x = z_eq - z`` and a downward force is ``xfrc_appli
 """
 from __future__ import annotations
 
-from .rigs import (chain_transverse_linearized, chain_transverse_measured, displace_load, fit_damped_oscillation,
-                   make_rig, measure_bounce_omega, simulate_case, simulate_load, simulate_two_dof)
+from .rigs import (
+                   chain_transverse_linearized,
+                   chain_transverse_measured,
+                   displace_load,
+                   fit_damped_oscillation,
+                   make_rig,
+                   measure_bounce_omega,
+                   simulate_case,
+                   simulate_load,
+                   simulate_two_dof,
+)
 from .study import run_study
-from .theory import (CASES, MATERIALS, SDOF, SEED, SEED_TABLE1_PRINTED, Case, G, SeedParameters, analytic_model,
-                     capsule_inertia, case_force, case_response, chain_axial_omega, chain_planar_modes,
-                     compound_pendulum_omega, equivalent_mass_continuum, equivalent_mass_rayleigh, free_response,
-                     hanging_chain_omega, harmonic_amplitude_phase, harmonic_response, materials_table,
-                     rod_tip_mass_omega, rod_tip_mass_roots, seed_cases, seed_formula_notes, seed_step_response,
-                     slack_check, step_response, table1, taut_string_omega, two_dof_heave)
+from .theory import (
+                   CASES,
+                   MATERIALS,
+                   SDOF,
+                   SEED,
+                   SEED_TABLE1_PRINTED,
+                   Case,
+                   G,
+                   SeedParameters,
+                   analytic_model,
+                   capsule_inertia,
+                   case_force,
+                   case_response,
+                   chain_axial_omega,
+                   chain_planar_modes,
+                   compound_pendulum_omega,
+                   equivalent_mass_continuum,
+                   equivalent_mass_rayleigh,
+                   free_response,
+                   hanging_chain_omega,
+                   harmonic_amplitude_phase,
+                   harmonic_response,
+                   materials_table,
+                   rod_tip_mass_omega,
+                   rod_tip_mass_roots,
+                   seed_cases,
+                   seed_formula_notes,
+                   seed_step_response,
+                   slack_check,
+                   step_response,
+                   table1,
+                   taut_string_omega,
+                   two_dof_heave,
+)
 
 __all__ = [
     # theory

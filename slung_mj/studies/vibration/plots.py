@@ -24,14 +24,14 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     for kind, label in (("elastic", "elastic (tendon) sling vs massless SDOF, m_eq = M"),
                         ("chain", f"chain sling (N = {chain_segments}) vs distributed-mass SDOF (rod with tip mass)")):
         fig, axes = plt.subplots(2, 2, figsize=(11, 7))
-        for ax, name in zip(axes.flat, CASES):
+        for ax, name in zip(axes.flat, CASES, strict=True):
             run, xa, xs, sc = runs[kind][name]
             t_ms = run["t"] * 1e3
             unit = 1e3 / sc  # mm at the seed's scale
             ax.plot(t_ms, xa * unit, "k-", lw=2.2, label="analytic")
             ax.plot(t_ms, run["x"] * unit, "C1--", lw=1.4, label="MuJoCo")
             if kind == "chain":
-                ax.plot(t_ms, xs * unit, "C2:", lw=1.2, label="seed m_eq = M + 33m/140")
+                ax.plot(t_ms, xs * unit, "C2:", lw=1.2, label="paper's m_eq = M + 33m/140")
             err = np.max(np.abs(run["x"] - xa)) / np.max(np.abs(xa))
             ax.set_title(f"{titles[name]}  (max error {100 * err:.2f} %)", fontsize=10)
             ax.set_xlabel("t [ms]")
@@ -52,7 +52,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     a1.set_ylabel("x [mm] (down)")
     a1.legend(fontsize=8)
     a1.grid(alpha=0.3)
-    a1.set_title(f"Seed's x0 = {p.x0} m, undamped, elastic sling: the rope goes slack and the load is thrown up")
+    a1.set_title(f"The paper's x0 = {p.x0} m, undamped, elastic sling: the rope goes slack and the load is thrown up")
     a2.plot(seed_run["t"] * 1e3, seed_run["tension"] / 1e6, "C3-")
     a2.set_ylabel("tension [MN]")
     a2.set_xlabel("t [ms]")
@@ -67,7 +67,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     ax.semilogx(mus, [1 / rod_tip_mass_roots(u)[0] ** 2 - 1 / u for u in mus], "k-",
                 label="continuum rod: (m/beta^2 - M)/m")
     ax.axhline(1 / 3, color="C0", ls="--", label="Rayleigh 1/3")
-    ax.axhline(33 / 140, color="C3", ls=":", label="seed 33/140")
+    ax.axhline(33 / 140, color="C3", ls=":", label="paper's 33/140")
     ax.plot([r["mass_ratio"] for r in eq_rows], [(r["m_eq_chain_richardson"] - r["load_mass"]) / r["cable_mass"]
                                                  for r in eq_rows], "C1o", ms=8,
             label="MuJoCo chain, N -> inf (Richardson 16, 32)")
@@ -102,7 +102,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
                                            for r in rows], f"C{j}x:", label=f"{mode}: N-link vs Bessel")
     a2.set_xlabel("links N")
     a2.set_ylabel("|omega / omega_hanging_chain - 1|")
-    a2.set_title("Transverse modes (seed cable, 2000 kg load)")
+    a2.set_title("Transverse modes (the paper's cable, 2000 kg load)")
     a2.grid(alpha=0.3, which="both")
     a2.legend(fontsize=7)
     fig.tight_layout()
@@ -115,7 +115,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     files.append("chain_convergence.png")
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    for ax, D in zip(axes, (0.0, p.damping_ratio)):
+    for ax, D in zip(axes, (0.0, p.damping_ratio), strict=True):
         for i, af in enumerate(("bo105", "puma")):
             r = two_runs[(af, D)]
             ax.plot(r["t"] * 1e3, r["stretch"] * 1e3, f"C{i}-", label=f"{af} (m_H = {r['m_h']:.0f} kg) MuJoCo")

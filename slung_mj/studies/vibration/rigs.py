@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from typing import Callable
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -25,9 +25,17 @@ from ...config import Load, Physics, Sling, load_airframe, make_config
 from ...model import names
 from ...model.sim import Simulator
 from ...model.sling import ChainSling
-from .theory import (SEED, Case, G, SeedParameters, case_force, chain_planar_modes, rod_tip_mass_omega,
-                     rod_tip_mass_roots, two_dof_heave)
-
+from .theory import (
+    SEED,
+    Case,
+    G,
+    SeedParameters,
+    case_force,
+    chain_planar_modes,
+    rod_tip_mass_omega,
+    rod_tip_mass_roots,
+    two_dof_heave,
+)
 
 # ============================================================================ MuJoCo rigs and measurement
 

@@ -16,13 +16,38 @@ from pathlib import Path
 import numpy as np
 
 from .plots import _plots
-from .rigs import (chain_transverse_linearized, chain_transverse_measured, fit_damped_oscillation,
-                   measure_bounce_omega, simulate_case, simulate_two_dof)
-from .theory import (SDOF, SEED, Case, G, SeedParameters, analytic_model, case_response, chain_axial_omega,
-                     chain_planar_modes, compound_pendulum_omega, equivalent_mass_rayleigh, free_response,
-                     hanging_chain_omega, harmonic_amplitude_phase, materials_table, rod_tip_mass_omega,
-                     rod_tip_mass_roots, seed_cases, seed_formula_notes, slack_check, table1,
-                     taut_string_omega)
+from .rigs import (
+    chain_transverse_linearized,
+    chain_transverse_measured,
+    fit_damped_oscillation,
+    measure_bounce_omega,
+    simulate_case,
+    simulate_two_dof,
+)
+from .theory import (
+    SDOF,
+    SEED,
+    Case,
+    G,
+    SeedParameters,
+    analytic_model,
+    case_response,
+    chain_axial_omega,
+    chain_planar_modes,
+    compound_pendulum_omega,
+    equivalent_mass_rayleigh,
+    free_response,
+    hanging_chain_omega,
+    harmonic_amplitude_phase,
+    materials_table,
+    rod_tip_mass_omega,
+    rod_tip_mass_roots,
+    seed_cases,
+    seed_formula_notes,
+    slack_check,
+    table1,
+    taut_string_omega,
+)
 
 
 def _summary(out: dict, n: int) -> str:
@@ -183,7 +208,7 @@ def _study_equivalent_mass(p: SeedParameters, log) -> tuple[dict, list[dict]]:
     verdict = ("The continuum rod with a tip mass (beta tan(beta) = m/M, m_eq = m / beta^2) is right: the chain "
                "sling converges to it at first order in 1/N, and its Richardson extrapolation (N = 16, 32) agrees "
                f"with it to {max(abs(r['err_continuum_vs_chain_richardson']) for r in eq_rows):.1e}. Rayleigh's "
-               f"M + m/3 is the light-cable limit (omega {pct('err_rayleigh_vs_chain_richardson')}). The seed's "
+               f"M + m/3 is the light-cable limit (omega {pct('err_rayleigh_vs_chain_richardson')}). The paper's "
                "M + (33/140) m is the coefficient of a cantilever beam in bending, not of a cable in tension "
                f"(omega {pct('err_seed_33_140_vs_chain_richardson')}).")
     return {"rows": eq_rows, "verdict": verdict}, conv_rows
@@ -283,7 +308,7 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
     chain_lag = 1 - out["omega_n"][f"chain_analytic_N{n}"] / out["omega_n"]["chain_analytic_continuum"]
     out["notes"] = [
         "x is the load's displacement down from static equilibrium (extra stretch); forces down are positive.",
-        f"The seed's x0 = {p.x0} m is {p.x0 / (M * G / k):.0f} times the static stretch M g / k = "
+        f"The paper's x0 = {p.x0} m is {p.x0 / (M * G / k):.0f} times the static stretch M g / k = "
         f"{M * G / k * 1e3:.3f} mm: the linear solution needs a compressive rope force, so a real (tension-only) "
         f"rope goes slack; that x0 would also strain the cable {p.x0 / p.length * 100:.1f} % "
         f"({k * p.x0 / p.area / 1e9:.1f} GPa), far past yield.",
@@ -291,7 +316,7 @@ def run_study(out_dir: Path | None = None, *, progress: bool = False) -> dict:
         "(responses.*.*.scale) so that the linear load tension M g + k x + c x' stays above M g / 2, and responses are "
         "compared after dividing by that factor (max_errors are relative to the analytic amplitude, so they do not "
         "depend on the scale). The forced cases start at rest at equilibrium and need no scaling.",
-        "Harmonic force F0 sin(omega t) (the seed writes F0 cos(omega t)); the step response is seed eq. 4 "
+        "Harmonic force F0 sin(omega t) (the paper writes F0 cos(omega t)); the step response is the paper's eq. 4 "
         "(zero initial conditions).",
         "elastic sling: compared with m_eq = M (massless tendon), zeta = D. chain sling: compared with the continuum "
         "rod with a tip mass, m_eq = k / omega_1^2, zeta_1 = D sqrt((M + m)/m_eq) (the link dampers are "

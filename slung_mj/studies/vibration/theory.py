@@ -12,8 +12,8 @@ equilibrium on the sling (extra stretch) [m]; forces on the load are positive do
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from scipy.linalg import eigh
@@ -251,7 +251,7 @@ def seed_formula_notes(p: SeedParameters = SEED) -> list[dict]:
          "33/140 is the coefficient of a cantilever beam in bending, not of a cable in tension"),
     )
     keys = ("eq", "printed", "correct", "seed_value", "correct_value", "unit", "comment")
-    return [dict(zip(keys, n)) for n in notes]
+    return [dict(zip(keys, n, strict=True)) for n in notes]
 
 
 # ============================================================================ continuum and discrete sling models
