@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from slung_mj import frames, units
+from slung_mj.model import names
 
 
 def test_unit_suffixes_are_the_defined_values():
@@ -82,11 +83,9 @@ def test_cable_angles_follow_halas_signs():
     for psi in (0.0, 1.0):
         sim = Simulator(override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point"]))
         sim.set_state(position=(0, 0, -40.0), euler=(0, 0, psi))
-        d = sim.data
-        adr = sim.model.jnt_qposadr[sim.model.body_jntadr[sim.load_bid]]
         fwd_e = np.array([math.cos(psi), math.sin(psi), 0.0])  # heading direction, NED
         right_e = np.array([-math.sin(psi), math.cos(psi), 0.0])
-        d.qpos[adr:adr + 3] += frames.ned_to_world(2.0 * fwd_e + 1.0 * right_e)
+        sim.named.qpos[names.LOAD] += frames.ned_to_world(2.0 * fwd_e + 1.0 * right_e)
         sim.forward()
         ss = sim.sling_state()
         dz = ss.load_position[2] - ss.hook_position[2]

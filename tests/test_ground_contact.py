@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 from conftest import fixed_hook_sim
 
+from slung_mj.model import names
+
 G = 9.80665
 
 
@@ -53,9 +55,8 @@ def test_set_down_and_pick_up(sling, load):
     # start with the load's lowest point 1 m above the ground
     low = (cfg.load.size[2] / 2 if load == "box" else cfg.load.size[0] / 4)
     lift = d.xpos[sim.load_bid][2] - low - 1.0
-    d.qpos[0:3] = 0.0
-    d.qpos[2] = -lift
-    d.qpos[1] = 0.3  # a real pick-up is never exactly overhead: 0.3 m off to one side
+    # the translating mount's slides, world x y z: a real pick-up is never exactly overhead, 0.3 m to one side
+    sim.named.qpos[names.HELICOPTER] = (0.0, 0.3, -lift)
     sim.set_state(position=(0.0, -0.3, -(40.0 - lift)))
     z0 = float(d.xpos[sim.hid][2])
     dt = sim.timestep
@@ -63,7 +64,7 @@ def test_set_down_and_pick_up(sling, load):
     for _ in range(int(round(15.0 / dt))):
         t = sim.time
         dz, vz = _profile(t)
-        e, ed = z0 + dz - d.xpos[sim.hid][2], vz - d.qvel[2]
+        e, ed = z0 + dz - d.xpos[sim.hid][2], vz - sim.named.qvel[names.HELICOPTER][2]
         fz = m_h * G + sim.sling_tension() + m_h * (16.0 * e + 8.0 * ed)
         sim.applied_wrench = (0.0, 0.0, -fz, 0.0, 0.0, 0.0)
         sim.step(1)

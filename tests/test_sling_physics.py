@@ -12,12 +12,9 @@ import pytest
 from conftest import fixed_hook_sim, measure_period, record
 from scipy.linalg import eigh
 
+from slung_mj.model import names
+
 G = 9.80665
-
-
-def _load_qadr(sim):
-    m = sim.model
-    return m.jnt_qposadr[m.body_jntadr[sim.load_bid]]
 
 
 def _swing_point_load(sim, angle):
@@ -28,8 +25,7 @@ def _swing_point_load(sim, angle):
     rvec = load - hook
     r = np.linalg.norm(rvec)
     new = hook + r * np.array([math.sin(angle), 0.0, -math.cos(angle)])
-    adr = _load_qadr(sim)
-    d.qpos[adr:adr + 3] += new - load
+    sim.named.qpos[names.LOAD][0:3] += new - load
     sim.forward()
 
 
@@ -65,14 +61,14 @@ def test_rigid_box_two_body_pendulum():
     omegas, vecs = _box_modes(1000.0, lx, lz, L)
     d = sim.data
     hook = d.site_xpos[sim.hook_sid].copy()
-    adr = _load_qadr(sim)
+    load_q, load_v = sim.named.qpos[names.LOAD], sim.named.qvel[names.LOAD]  # the box's free joint
     for mode in (0, 1):
         a, b = 0.01 * vecs[:, mode] / np.max(np.abs(vecs[:, mode]))
         attach = hook + L * np.array([math.sin(a), 0.0, -math.cos(a)])
         cg = attach + lz / 2 * np.array([math.sin(b), 0.0, -math.cos(b)])
-        d.qpos[adr:adr + 3] = cg
-        d.qpos[adr + 3:adr + 7] = (math.cos(-b / 2), 0.0, math.sin(-b / 2), 0.0)
-        d.qvel[:] = 0.0
+        load_q[0:3] = cg
+        load_q[3:7] = (math.cos(-b / 2), 0.0, math.sin(-b / 2), 0.0)
+        load_v[:] = 0.0
         sim.forward()
         periods = 2 * math.pi / omegas[mode]
         t, x = record(sim, 6 * periods, lambda s: s.data.xpos[s.load_bid][0])
@@ -84,11 +80,9 @@ def _chain_period(n):
     L = 4.0
     sim = fixed_hook_sim("sling.kind=chain", f"sling.length={L}", f"sling.segments={n}", "load.kind=point",
                          "sling.axial_stiffness=2e7", "sling.mass_per_length=1.0", "sling.damping_ratio=0.05")
-    d = sim.data
     # swing the whole chain as one straight line: turn the first link 1 deg about y
-    adr = sim.model.joint("sling_0_bend").qposadr[0]
     a = math.radians(1.0)
-    d.qpos[adr:adr + 4] = (math.cos(a / 2), 0.0, math.sin(a / 2), 0.0)
+    sim.named.qpos[names.SEGMENT_BEND.format(i=0)] = (math.cos(a / 2), 0.0, math.sin(a / 2), 0.0)
     sim.forward()
     t, x = record(sim, 13.0, lambda s: s.data.xpos[s.load_bid][0], every=10)
     return measure_period(t, x), 2 * math.pi * math.sqrt(L / G)
@@ -109,8 +103,8 @@ def test_elastic_static_stretch_and_bounce():
     # static stretch: start unstretched, let damping settle it, and compare with m g / c
     sim = fixed_hook_sim("sling.kind=elastic", f"sling.length={L}", f"sling.axial_stiffness={ea}", "load.kind=point",
                          f"load.mass={m}", "sling.damping_ratio=0.5")
-    adr = _load_qadr(sim)
-    sim.data.qpos[adr + 2] += m * G / c  # undo the hang-time stretch: the sling is now at its natural length
+    # undo the hang-time stretch: the sling is now at its natural length
+    sim.named.qpos[names.LOAD_SLIDE.format(axis="z")] += m * G / c
     sim.forward()
     t, ln = record(sim, 3.0, lambda s: s.data.ten_length[0])
     stretch = float(np.mean(ln[-100:])) - L
@@ -118,7 +112,7 @@ def test_elastic_static_stretch_and_bounce():
     # bounce: undamped, displaced 5 mm, frequency sqrt(c / m)
     sim = fixed_hook_sim("sling.kind=elastic", f"sling.length={L}", f"sling.axial_stiffness={ea}", "load.kind=point",
                          f"load.mass={m}", "sling.damping_ratio=0")
-    sim.data.qpos[_load_qadr(sim) + 2] -= 0.005
+    sim.named.qpos[names.LOAD_SLIDE.format(axis="z")] -= 0.005
     sim.forward()
     t, z = record(sim, 2.0, lambda s: s.data.xpos[s.load_bid][2])
     omega = 2 * math.pi / measure_period(t, z)
@@ -144,13 +138,12 @@ def test_coupled_pendulum_free_helicopter():
 def test_tension_only_goes_slack_when_thrown_up(kind):
     extra = ["sling.axial_stiffness=2e6", "sling.mass_per_length=1.0"] if kind == "chain" else []
     sim = fixed_hook_sim(f"sling.kind={kind}", "sling.length=6", "load.kind=point", *extra)
-    d = sim.data
     # throw the load straight up towards the hook at 4 m/s
     if kind == "chain":
         for i in range(sim.config.sling.segments):
-            d.qvel[sim.model.joint(f"sling_{i}_stretch").dofadr[0]] = -4.0 / sim.config.sling.segments
+            sim.named.qvel[names.SEGMENT_STRETCH.format(i=i)] = -4.0 / sim.config.sling.segments
     else:
-        d.qvel[sim.model.body_dofadr[sim.load_bid] + 2] = 4.0
+        sim.named.qvel[names.LOAD_SLIDE.format(axis="z")] = 4.0
     sim.forward()
     t, vals = record(sim, 1.5,
                      lambda s: (s.sling_tension(), float(np.min(s.segment_tensions())), s.sling_state().length))

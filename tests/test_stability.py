@@ -17,6 +17,7 @@ from scipy.linalg import expm
 from slung_mj import Simulator, make_config, override
 from slung_mj.analysis.linearize import linearize
 from slung_mj.analysis.trim import TrimError, trim
+from slung_mj.model import names
 from slung_mj.units import KNOT
 
 G = 9.80665
@@ -226,10 +227,9 @@ def test_box_drag_is_symmetric_fore_and_aft():
     cfg = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=box", "load.cd_alpha=1.0"])
     sim = Simulator(cfg, mount="fixed", aero=False, altitude=40.0)
     sim.set_state(position=(0, 0, -40.0))
-    adr = sim.model.body_dofadr[sim.load_bid]
     forces = []
     for vx in (10.0, -10.0):
-        sim.data.qvel[adr:adr + 3] = (vx, 0.0, 0.0)
+        sim.named.qvel[names.LOAD][0:3] = (vx, 0.0, 0.0)
         sim.forward()
         forces.append(float(sim.data.xfrc_applied[sim.load_bid, 0]))
     assert forces[0] == pytest.approx(-forces[1], rel=1e-9) and forces[0] < 0

@@ -41,8 +41,8 @@ def control_sensitivity(sim: Simulator, delta: float = 1e-4) -> np.ndarray:
             c[j] += sgn * delta
             sim.set_controls(c, check=False)
             mujoco.mj_forward(m, d)
-            a = d.qacc[0:6]
-            acc.append(np.array([-a[2], a[3], -a[4], -a[5]]))
+            a_e, pqr_dot = sim.body_accelerations()  # NED, body FRD
+            acc.append(np.array([a_e[2], *pqr_dot]))
         out[:, j] = (acc[0] - acc[1]) / (2 * delta)
     sim.set_controls(base, check=False)
     mujoco.mj_forward(m, d)

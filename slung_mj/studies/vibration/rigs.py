@@ -238,8 +238,8 @@ def chain_transverse_linearized(n: int, *, EA: float, length: float, mu: float, 
         dt = sim.timestep
         # the links' and the load's rotations about y (the load's ball joint is at its centre: its absolute
         # rotation is a free, zero-frequency mode, but its relative angle couples to the links' swing)
-        idx = [int(m.joint(f"sling_{i}_bend").dofadr[0]) + 1 for i in range(n)]
-        idx.append(int(m.joint("load_swing").dofadr[0]) + 1)
+        idx = [int(m.joint(names.SEGMENT_BEND.format(i=i)).dofadr[0]) + 1 for i in range(n)]
+        idx.append(int(m.joint(names.LOAD_SWING).dofadr[0]) + 1)
     sel = idx + [m.nv + i for i in idx]
     rest = [i for i in range(nx) if i not in sel]
     sub = a[np.ix_(sel, sel)]
@@ -265,13 +265,12 @@ def chain_transverse_measured(n: int, mode: int, *, EA: float, length: float, mu
         m, d = sim.model, sim.data
         prev = 0.0
         for i in range(n):
-            adr = m.joint(f"sling_{i}_bend").qposadr[0]
             rel = theta0[i] - prev  # ball joints are relative to the parent link
             # a rotation about +y turns the link's downward axis towards -x: theta (toward +x) = -rotation
-            d.qpos[adr:adr + 4] = (math.cos(-rel / 2), 0.0, math.sin(-rel / 2), 0.0)
+            sim.named.qpos[names.SEGMENT_BEND.format(i=i)] = (math.cos(-rel / 2), 0.0, math.sin(-rel / 2), 0.0)
             prev = theta0[i]
         sim.forward()
-        bids = [m.body(f"sling_{i}").id for i in range(n)]
+        bids = [m.body(names.SEGMENT.format(i=i)).id for i in range(n)]
         duration = periods * 2 * math.pi / w_an[mode]
         steps = int(round(duration / sim.timestep))
         every = max(1, steps // 4000)
