@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
-from .units import FOOT, SI_UNIT, UnitError, parse_quantity
+from .units import FOOT, G0, SI_UNIT, UnitError, parse_quantity
 
 CONTROL_NAMES = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
 CONTROL_INDEX = {name: i for i, name in enumerate(CONTROL_NAMES)}
@@ -272,7 +272,7 @@ class Wind:
 @dataclass(frozen=True)
 class Environment:
     air_density: float = _f("density", gt=0, le=2, default=1.225, doc="rho (ISA sea level)")
-    gravity: float = _f("acceleration", gt=0, le=30, default=9.80665, doc="g")
+    gravity: float = _f("acceleration", gt=0, le=30, default=G0, doc="g (standard gravity by default)")
 
 
 @dataclass(frozen=True)

@@ -49,6 +49,8 @@ def test_names_match_the_mjcf():
         assert m.site(site).id >= 0
     assert m.body(names.HELICOPTER).id == 1
     assert m.geom(names.GROUND).id >= 0
+    assert {m.geom(i).name for i in range(m.ngeom)} - {names.GROUND} == set(names.HELICOPTER_GEOMS)
+    assert m.material(names.MATERIAL_ROPE).id >= 0 and m.material(names.MATERIAL_LOAD).id >= 0
     actuators = tuple(m.actuator(i).name for i in range(m.nu))
     assert actuators == names.HELICOPTER_ACTUATORS
     assert len(names.HELICOPTER_ACTUATORS) == names.CTRL_HELICOPTER.stop

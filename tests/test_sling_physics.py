@@ -13,8 +13,9 @@ from conftest import fixed_hook_sim, measure_period, record
 from scipy.linalg import eigh
 
 from slung_mj.model import names
+from slung_mj.units import G0
 
-G = 9.80665
+G = G0  # standard gravity, the configuration's default
 
 
 def _swing_point_load(sim, angle):

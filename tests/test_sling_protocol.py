@@ -13,8 +13,9 @@ from slung_mj import Simulator, make_config, override
 from slung_mj.analysis.linearize import linearize
 from slung_mj.analysis.trim import set_steady_state, trim
 from slung_mj.model.sling import SLING_KINDS, SlingModel
+from slung_mj.units import G0
 
-G = 9.80665
+G = G0  # standard gravity, the configuration's default
 CASES = [(s, ld) for s in sorted(SLING_KINDS) for ld in ("point", "box")]
 
 

@@ -18,9 +18,9 @@ from slung_mj import Simulator, make_config, override
 from slung_mj.analysis.linearize import linearize
 from slung_mj.analysis.trim import TrimError, trim
 from slung_mj.model import names
-from slung_mj.units import KNOT
+from slung_mj.units import G0, KNOT
 
-G = 9.80665
+G = G0  # standard gravity, the configuration's default
 
 
 def _bo105(*sets):

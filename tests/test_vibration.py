@@ -16,8 +16,9 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from slung_mj.studies import vibration as vib
+from slung_mj.units import G0
 
-G = 9.80665
+G = G0  # standard gravity, the configuration's default
 E, DIA, L, M_LOAD, M_CABLE = 2.1e11, 0.038, 10.0, 2000.0, 80.0  # the seed's Table 1
 EA = E * math.pi / 4 * DIA**2
 K = EA / L

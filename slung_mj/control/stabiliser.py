@@ -22,6 +22,7 @@ import numpy as np
 
 from ..model.sim import Simulator
 from ..model.state import FlightState, PilotControls
+from ..units import G0
 from .base import Reference
 
 
@@ -54,7 +55,7 @@ class HoverStabiliser:
     """Hands-off hover hold.  Frequencies [rad/s] and damping ratios of the commanded responses."""
 
     sensitivity: np.ndarray  # from control_sensitivity(), (4, 4)
-    gravity: float = 9.80665
+    gravity: float = G0
     omega_height: float = 0.8
     omega_roll: float = 3.5
     omega_pitch: float = 2.5

@@ -109,7 +109,7 @@ class PointLoad(LoadModel):
 
     def add_geoms(self, body: mujoco.MjsBody) -> None:
         r, m = self.radius, self.mass
-        body.add_geom(name=names.LOAD, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0, 0], material="load",
+        body.add_geom(name=names.LOAD, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0, 0], material=names.MATERIAL_LOAD,
                       group=names.GROUP_SLUNG, contype=names.CONTACT_LOAD,
                       conaffinity=names.CONTACT_GROUND | names.CONTACT_HELICOPTER, density=0, friction=_FRICTION,
                       solref=[0.01, 1])
@@ -152,7 +152,7 @@ class BoxLoad(LoadModel):
         lx, ly, lz = self.size
         m = self.mass
         body.add_geom(name=names.LOAD, type=mujoco.mjtGeom.mjGEOM_BOX, size=[lx / 2, ly / 2, lz / 2],
-                      material="load", group=names.GROUP_SLUNG, contype=names.CONTACT_LOAD,
+                      material=names.MATERIAL_LOAD, group=names.GROUP_SLUNG, contype=names.CONTACT_LOAD,
                       conaffinity=names.CONTACT_GROUND | names.CONTACT_HELICOPTER, density=0, friction=_FRICTION,
                       solref=[0.01, 1])
         body.mass = m

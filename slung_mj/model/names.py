@@ -31,6 +31,14 @@ SEGMENT_BEND = "sling_{i}_bend"  #: chain link i: ball joint (bending)
 SEGMENT_STRETCH = "sling_{i}_stretch"  #: chain link i: slide joint along the link (stretch)
 SEGMENT_AXIAL = "sling_{i}_axial"  #: chain link i: fixed tendon, the tension-only axial spring
 
+# ----------------------------------------------------------------------------- the helicopter's geoms and materials
+
+#: geoms of mjcf/helicopter.xml that the builder sizes from the airframe (visual, then collision)
+HELICOPTER_GEOMS = ("cabin", "canopy", "tail_boom", "fin", "tailplane", "mast", "main_rotor_disc",
+                    "tail_rotor_disc", "skid_left", "skid_right", "cabin_collision")
+MATERIAL_ROPE = "rope"  #: the sling (scene.xml)
+MATERIAL_LOAD = "load"  #: the load (scene.xml)
+
 # ----------------------------------------------------------------------------- keyframes
 
 KEY_HOVER = "hover"  #: level at the start position, at rest, the load hanging still (the analytic hang)

@@ -85,7 +85,7 @@ class ChainSling(SlingBase):
             ax = spec.add_tendon(name=names.SEGMENT_AXIAL.format(i=i), stiffness=k_s, springlength=[-0.5 * ls, 0.0])
             ax.wrap_joint(names.SEGMENT_STRETCH.format(i=i), 1.0)
             b.add_geom(name=names.SEGMENT.format(i=i), type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                       size=[sl.diameter / 2, 0, 0], fromto=[0, 0, 0, 0, 0, -ls], material="rope",
+                       size=[sl.diameter / 2, 0, 0], fromto=[0, 0, 0, 0, 0, -ls], material=names.MATERIAL_ROPE,
                        group=names.GROUP_SLUNG, contype=names.CONTACT_SLING, conaffinity=names.CONTACT_GROUND,
                        mass=max(sl.mass_per_length * ls, 1e-4))
             if i == 0:

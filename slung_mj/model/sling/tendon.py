@@ -44,7 +44,7 @@ class TendonSling(SlingBase):
         load.add_free_joints(body)
         load.add_geoms(body)
         # the drawn width is at least 4 cm, so that the rope shows in a video of a 15 m sling
-        ten = spec.add_tendon(name=names.SLING, width=max(sl.diameter / 2, 0.04), material="rope",
+        ten = spec.add_tendon(name=names.SLING, width=max(sl.diameter / 2, 0.04), material=names.MATERIAL_ROPE,
                               group=names.GROUP_SLUNG)
         ten.wrap_site(names.HOOK)
         ten.wrap_site(names.LOAD_ATTACH)
