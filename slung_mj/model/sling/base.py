@@ -97,6 +97,8 @@ class SlingBase:
     """Shared state and helpers of the sling kinds (ids, the analytic cable force)."""
 
     kind: ClassVar[str] = ""
+    #: the sling carries distributed mass (its own axial and transverse modes); a tendon is massless
+    distributed_mass: ClassVar[bool] = False
     linear_models: tuple[str, ...] = ()
 
     def __init__(self, config: Config, load: LoadModel):

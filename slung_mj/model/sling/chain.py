@@ -42,6 +42,7 @@ class ChainSling(SlingBase):
     """N capsule links with axial spring-dampers and free bending, distributed mass."""
 
     kind = "chain"
+    distributed_mass = True
     linear_models = ("full",)
 
     def __init__(self, config: Config, load: LoadModel):

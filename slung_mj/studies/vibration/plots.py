@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...model.sling import SLING_KINDS
 from .theory import CASES, SDOF, free_response, rod_tip_mass_roots
 
 
@@ -30,7 +31,7 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
             unit = 1e3 / sc  # mm at the seed's scale
             ax.plot(t_ms, xa * unit, "k-", lw=2.2, label="analytic")
             ax.plot(t_ms, run["x"] * unit, "C1--", lw=1.4, label="MuJoCo")
-            if kind == "chain":
+            if SLING_KINDS[kind].distributed_mass:
                 ax.plot(t_ms, xs * unit, "C2:", lw=1.2, label="paper's m_eq = M + 33m/140")
             err = np.max(np.abs(run["x"] - xa)) / np.max(np.abs(xa))
             ax.set_title(f"{titles[name]}  (max error {100 * err:.2f} %)", fontsize=10)

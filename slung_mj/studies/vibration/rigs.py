@@ -24,7 +24,7 @@ from scipy.optimize import OptimizeWarning, curve_fit
 from ...config import Load, Physics, Sling, load_airframe, make_config
 from ...model import names
 from ...model.sim import Simulator
-from ...model.sling import ChainSling
+from ...model.sling import SLING_KINDS, ChainSling
 from .theory import (
     SEED,
     Case,
@@ -178,7 +178,8 @@ def measure_bounce_omega(kind: str, *, EA: float, length: float, mu: float, load
     """
     k = EA / length
     amp = 0.25 * load_mass * G / k if amplitude is None else amplitude
-    guess = rod_tip_mass_omega(EA, length, mu * length, load_mass)[0] if kind == "chain" else math.sqrt(k / load_mass)
+    massive = SLING_KINDS[kind].distributed_mass
+    guess = rod_tip_mass_omega(EA, length, mu * length, load_mass)[0] if massive else math.sqrt(k / load_mass)
     t0 = time.perf_counter()
     with make_rig(kind, EA=EA, length=length, mu=mu, load_mass=load_mass, damping_ratio=0.0,
                   segments=segments) as sim:
@@ -205,7 +206,7 @@ def simulate_case(kind: str, case: Case, scale: float, p: SeedParameters = SEED,
     """
     t0 = time.perf_counter()
     if timestep is None:
-        timestep = 1e-5 if kind == "elastic" else 5e-5
+        timestep = 5e-5 if SLING_KINDS[kind].distributed_mass else 1e-5
     with make_rig(kind, EA=p.axial_stiffness, length=p.length, mu=p.mass_per_length, load_mass=p.load_mass,
                   damping_ratio=case.zeta, segments=segments, diameter=p.diameter, timestep=timestep) as sim:
         z_eq = float(sim.data.xpos[sim.load_bid][2])

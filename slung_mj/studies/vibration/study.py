@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...model.sling import SLING_KINDS
 from .plots import _plots
 from .rigs import (
     chain_transverse_linearized,
@@ -95,7 +96,8 @@ def _study_responses(p: SeedParameters, n: int, log) -> tuple[dict, dict]:
     k, M = p.stiffness, p.load_mass
     seed_model = SDOF(p.equivalent_mass_seed, k, p.damping_ratio)
     cases = seed_cases(p)
-    refs = {kind: {c.name: analytic_model(kind, c.zeta, p) for c in cases} for kind in ("elastic", "chain")}
+    refs = {kind: {c.name: analytic_model(SLING_KINDS[kind].distributed_mass, c.zeta, p) for c in cases}
+            for kind in ("elastic", "chain")}
     slack = {c.name: slack_check(p, c, refs["elastic"][c.name], M) for c in cases}
     # the harmonic case with the seed's E1 initial displacement as well (eq. 3 with x0 = 0.25 m)
     harm_e1 = Case("damped_harmonic_x0", p.damping_ratio, p.x0, p.xdot0, "harmonic", p.force, p.excitation, 0.45)
@@ -103,17 +105,18 @@ def _study_responses(p: SeedParameters, n: int, log) -> tuple[dict, dict]:
     responses: dict = {"elastic": {}, "chain": {}}
     runs: dict = {"elastic": {}, "chain": {}}
     for kind in ("elastic", "chain"):
+        massive = SLING_KINDS[kind].distributed_mass
         for c in cases:
             log(f"response {kind} {c.name}")
             ref, sc = refs[kind][c.name], slack[c.name]["scale"]
             run = simulate_case(kind, c, sc, p, segments=n)
             xa, _ = case_response(run["t"], ref, c, sc)
             xs, _ = case_response(run["t"], seed_model if c.zeta else SDOF(p.equivalent_mass_seed, k, 0.0), c, sc)
-            xn = case_response(run["t"], analytic_model("chain", c.zeta, p, n), c, sc)[0] if kind == "chain" else xa
+            xn = case_response(run["t"], analytic_model(True, c.zeta, p, n), c, sc)[0] if massive else xa
             amp = float(np.max(np.abs(xa)))
             err = float(np.max(np.abs(run["x"] - xa)))
             entry = {"scale": sc, "x0_sim": sc * c.x0, "F0_sim": sc * c.f0, "duration": c.duration,
-                     "timestep": run["timestep"], "segments": n if kind == "chain" else None,
+                     "timestep": run["timestep"], "segments": n if massive else None,
                      "analytic_m_eq": ref.mass, "analytic_zeta": ref.zeta, "analytic_omega_n": ref.omega_n,
                      "amplitude_analytic": amp, "max_error_m": err, "max_error": err / amp,
                      "max_error_vs_seed_model": float(np.max(np.abs(run["x"] - xs))) / amp,

@@ -459,17 +459,18 @@ def slack_check(p: SeedParameters, case: Case, s: SDOF, load_mass: float, g: flo
             "slack_limit_x0": weight / s.stiffness, "scale": scale}
 
 
-def analytic_model(kind: str, zeta: float, p: SeedParameters = SEED, segments: int | None = None) -> SDOF:
+def analytic_model(distributed_mass: bool, zeta: float, p: SeedParameters = SEED,
+                   segments: int | None = None) -> SDOF:
     """The single-DOF reference for a sling model.
 
-    ``elastic``: massless sling, m_eq = M, zeta = D (HALAS d = 2 D sqrt(c M)).
-    ``chain``: distributed mass, m_eq = k / omega_1^2 from beta tan(beta) = m/M; the chain's link dampers
+    A massless sling (the elastic tendon): m_eq = M, zeta = D (HALAS d = 2 D sqrt(c M)).
+    Distributed mass (the chain): m_eq = k / omega_1^2 from beta tan(beta) = m/M; the chain's link dampers
     ``N d`` with ``d = 2 D sqrt(c (M + m))`` are stiffness-proportional (C = (d/c) K), so mode 1 has
     ``zeta_1 = D sqrt((M + m) / m_eq)``.  With ``segments``, the chain's own N-link first mode
     (:func:`chain_axial_omega`) instead of the continuum: the discretisation's share of the error.
     """
     k = p.stiffness
-    if kind == "elastic":
+    if not distributed_mass:
         return SDOF(p.load_mass, k, zeta)
     if segments is None:
         meq = equivalent_mass_continuum(p.cable_mass, p.load_mass)
