@@ -20,25 +20,31 @@ Quaternions: MuJoCo stores ``(w, x, y, z)``; SciPy and Rerun use
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy.typing as npt
 
 #: the flip between z-up and z-down frames (rotation of pi about x); S = S^-1 = S^T
 S = np.diag([1.0, -1.0, -1.0])
 
 
-def world_to_ned(v_w) -> np.ndarray:
+def world_to_ned(v_w: npt.ArrayLike) -> np.ndarray:
     """Vector(s) in the MuJoCo world frame (NWU) -> earth axes (NED). Shape (..., 3)."""
     v = np.asarray(v_w, dtype=float)
     return v * np.array([1.0, -1.0, -1.0])
 
 
-def ned_to_world(v_e) -> np.ndarray:
+def ned_to_world(v_e: npt.ArrayLike) -> np.ndarray:
     """Vector(s) in earth axes (NED) -> MuJoCo world frame (NWU). Shape (..., 3)."""
     return world_to_ned(v_e)
 
 
-def flu_to_frd(v_b) -> np.ndarray:
+def flu_to_frd(v_b: npt.ArrayLike) -> np.ndarray:
     """Vector(s) in MuJoCo body axes (FLU) -> flight-mechanics body axes (FRD). Shape (..., 3)."""
     return world_to_ned(v_b)
 
@@ -61,7 +67,7 @@ def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:
     ])
 
 
-def dcm_to_euler(r_fe) -> tuple[float, float, float]:
+def dcm_to_euler(r_fe: npt.ArrayLike) -> tuple[float, float, float]:
     """R_FE (body FRD -> earth NED), shape (3, 3) -> Euler 3-2-1 ``(phi, theta, psi)`` [rad].
 
     theta is in [-pi/2, pi/2]; phi and psi in (-pi, pi].
@@ -73,13 +79,13 @@ def dcm_to_euler(r_fe) -> tuple[float, float, float]:
     return phi, theta, psi
 
 
-def mj_xmat_to_dcm(xmat) -> np.ndarray:
+def mj_xmat_to_dcm(xmat: npt.ArrayLike) -> np.ndarray:
     """MuJoCo body-to-world rotation (``xmat``, 9 values or (3, 3)) -> R_FE (FRD -> NED)."""
     r_bw = np.asarray(xmat, dtype=float).reshape(3, 3)
     return S @ r_bw @ S
 
 
-def dcm_to_mj_quat(r_fe) -> np.ndarray:
+def dcm_to_mj_quat(r_fe: npt.ArrayLike) -> np.ndarray:
     """R_FE (FRD -> NED) -> MuJoCo body quaternion ``(w, x, y, z)`` of R_BW."""
     r = S @ np.asarray(r_fe, dtype=float) @ S
     q = np.empty(4)
@@ -106,7 +112,7 @@ def euler_to_mj_quat(phi: float, theta: float, psi: float) -> np.ndarray:
     return dcm_to_mj_quat(euler_to_dcm(phi, theta, psi))
 
 
-def mj_quat_to_dcm(quat_wxyz) -> np.ndarray:
+def mj_quat_to_dcm(quat_wxyz: Sequence[float] | np.ndarray) -> np.ndarray:
     """MuJoCo quaternion ``(w, x, y, z)`` of R_BW -> R_FE (FRD -> NED)."""
     w, x, y, z = (float(v) for v in quat_wxyz)
     n = math.sqrt(w * w + x * x + y * y + z * z)
@@ -119,12 +125,12 @@ def mj_quat_to_dcm(quat_wxyz) -> np.ndarray:
     return S @ r_bw @ S
 
 
-def mj_quat_to_euler(quat_wxyz) -> tuple[float, float, float]:
+def mj_quat_to_euler(quat_wxyz: Sequence[float] | np.ndarray) -> tuple[float, float, float]:
     """MuJoCo quaternion ``(w, x, y, z)`` -> Euler 3-2-1 ``(phi, theta, psi)`` [rad]."""
     return dcm_to_euler(mj_quat_to_dcm(quat_wxyz))
 
 
-def wxyz_to_xyzw(q) -> np.ndarray:
+def wxyz_to_xyzw(q: npt.ArrayLike) -> np.ndarray:
     """MuJoCo ``(w, x, y, z)`` -> SciPy/Rerun ``(x, y, z, w)``, shape (..., 4)."""
     q = np.asarray(q)
     return np.concatenate([q[..., 1:], q[..., :1]], axis=-1)
@@ -140,16 +146,16 @@ def euler_rates(phi: float, theta: float, p: float, q: float, r: float) -> tuple
     return (p + (q * sf + r * cf) * tt, q * cf - r * sf, (q * sf + r * cf) / ct)
 
 
-def quat_mul(a, b):
-    """Hamilton product a b of quaternions w-x-y-z (MuJoCo order)."""
+def quat_mul(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> np.ndarray:
+    """Hamilton product a b of quaternions w-x-y-z (MuJoCo order), shape (4,) each; the result shape (4,)."""
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
     return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
                      w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
 
 
-def quat_from_rotvec(v):
-    """Unit quaternion w-x-y-z of the rotation vector ``v`` [rad] (axis times angle)."""
+def quat_from_rotvec(v: Sequence[float] | np.ndarray) -> np.ndarray:
+    """Unit quaternion w-x-y-z, shape (4,), of the rotation vector ``v`` [rad] (axis times angle), shape (3,)."""
     a = float(np.linalg.norm(v))
     if a < 1e-12:
         return np.array([1.0, 0.5 * v[0], 0.5 * v[1], 0.5 * v[2]]) / math.sqrt(1 + 0.25 * a * a)
@@ -157,8 +163,11 @@ def quat_from_rotvec(v):
     return np.array([math.cos(a / 2), v[0] * s, v[1] * s, v[2] * s])
 
 
-def quat_from_to(a, b):
-    """Unit quaternion rotating unit vector a onto b."""
+def quat_from_to(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Unit quaternion w-x-y-z, shape (4,), rotating unit vector a onto b.
+
+    ``a`` and ``b``: shape (3,), in the same frame (normalised here); antiparallel: a rotation of pi about x.
+    """
     a = a / np.linalg.norm(a)
     b = b / np.linalg.norm(b)
     c = np.cross(a, b)

@@ -27,6 +27,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -37,6 +38,14 @@ from ..model.sim import Simulator
 from ..model.sling.base import SLUNG_NEEDS
 from ..model.state import CONTROL_NAMES
 from .trim import FLIGHT_ALTITUDE, TrimPoint, set_steady_state, trim_condition
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import control
+
+    from ..config import Config
+    from .modes import Mode
 
 STATES = ("u", "w", "q", "theta", "v", "p", "phi", "r", "psi")
 SLUNG_STATES = STATES + ("theta_c", "phi_c", "theta_c_dot", "phi_c_dot")
@@ -62,20 +71,24 @@ class LinearModel:
     pendulum_frequency: float | None = None  # sqrt(g / L) of the sling [rad/s], for telling sling modes apart
 
     def eigenvalues(self) -> np.ndarray:
+        """The eigenvalues of A [1/s], complex, shape (n,)."""
         return np.linalg.eigvals(self.A)
 
-    def sub(self, names) -> LinearModel:
+    def sub(self, names: Sequence[str]) -> LinearModel:
         """The model restricted to the states ``names`` (e.g. Padfield's 8 without psi)."""
         idx = [self.states.index(n) for n in names]
         return LinearModel(self.A[np.ix_(idx, idx)], self.B[idx, :], tuple(names), self.controls, self.kind, self.trim,
                            self.x0[idx] if len(self.x0) else self.x0, self.u0, {}, self.pendulum_frequency)
 
-    def modes(self):
+    def modes(self) -> list[Mode]:
+        """Every mode, named from its eigenvector, sorted by frequency (:func:`~slung_mj.analysis.modes.analyse`)."""
         from .modes import analyse
 
         return analyse(self)
 
     def to_dict(self) -> dict:
+        """JSON-ready: the state set, state and control names, state units, A and B (SI), the eigenvalues as
+        [Re, Im] [1/s], the named modes and the trim point (:meth:`TrimPoint.as_dict`, or None)."""
         ev = self.eigenvalues()
         return {
             "model": self.kind, "states": list(self.states), "controls": list(self.controls),
@@ -101,7 +114,7 @@ class LinearModel:
             raise ValueError(f"{path}: expected a .npz or .json file name")
         return path
 
-    def to_statespace(self):
+    def to_statespace(self) -> control.StateSpace:
         """A ``control.StateSpace`` (python-control, the optional ``control`` extra), outputs = all states."""
         try:
             import control
@@ -288,7 +301,7 @@ def _full_groups(sim: Simulator) -> dict[int, str]:
     return {i: roles.get(i, "other") for i in range(nv)} | {nv + i: roles.get(i, "other") for i in range(nv)}
 
 
-def linearize_condition(config, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
+def linearize_condition(config: Config, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
                         turn_rate: float = 0.0, model: str | None = None, freeze_rotor: bool = False,
                         freeze_load: bool = False, altitude: float = FLIGHT_ALTITUDE) -> LinearModel:
     """Trim ``config`` in the condition (:func:`~slung_mj.analysis.trim.trim_condition`) and linearise there.
@@ -304,7 +317,8 @@ def linearize_condition(config, *, airspeed: float = 0.0, climb_rate: float = 0.
         sim.close()
 
 
-def helicopter_linear_model(sim: Simulator, *, position=(0.0, 0.0, -30.0), step: float = 1e-5) -> LinearModel:
+def helicopter_linear_model(sim: Simulator, *, position: Sequence[float] = (0.0, 0.0, -30.0),
+                            step: float = 1e-5) -> LinearModel:
     """The 9-state model about the simulator's current hover trim (kept for the first API)."""
     fs = sim.flight_state()
     from .trim import trim

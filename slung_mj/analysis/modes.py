@@ -18,8 +18,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from .linearize import LinearModel
 
 LONG = ("u", "w", "q", "theta")
 LAT = ("v", "p", "phi", "r", "psi")
@@ -27,6 +33,8 @@ LAT = ("v", "p", "phi", "r", "psi")
 
 @dataclass(frozen=True)
 class Mode:
+    """One eigenvalue of a linear model (a complex pair once, Im >= 0) with its physical name."""
+
     name: str
     eigenvalue: complex
     damping: float  # zeta = -Re / |lambda| (1 for a stable real pole, -1 unstable)
@@ -34,6 +42,8 @@ class Mode:
     participation: dict
 
     def as_dict(self) -> dict:
+        """JSON-ready: name, eigenvalue [Re, Im] [1/s], damping ratio, frequency [rad/s], period [s] (None for a
+        real pole), time to half or double amplitude [s] (None for Re = 0), participations above 0.01."""
         return {"name": self.name, "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
                 "damping": self.damping, "frequency": self.frequency,
                 "period": (2 * math.pi / abs(self.eigenvalue.imag)) if abs(self.eigenvalue.imag) > 1e-9 else None,
@@ -132,7 +142,7 @@ def _relative_coordinates(model, roles) -> np.ndarray:
     return M
 
 
-def analyse(model) -> list[Mode]:
+def analyse(model: LinearModel) -> list[Mode]:
     """Every mode of ``model`` (complex pairs once, Im >= 0), sorted by frequency."""
     A = model.A
     roles = _roles(model)
@@ -174,5 +184,6 @@ def analyse(model) -> list[Mode]:
     return sorted(out, key=lambda m: m.frequency)
 
 
-def least_stable(modes: list[Mode], exclude=("heading", "position")) -> Mode:
+def least_stable(modes: list[Mode], exclude: Sequence[str] = ("heading", "position")) -> Mode:
+    """The mode with the largest real part [1/s] among those not named in ``exclude`` (default: the zero modes)."""
     return max((m for m in modes if m.name not in exclude), key=lambda m: m.eigenvalue.real)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -33,6 +34,9 @@ from ..config import Config, make_config, override
 from ..model import names
 from ..model.sim import Simulator
 from ..model.state import CONTROL_NAMES, PilotControls
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 G_MAX_SPEED = 140 * 1852 / 3600 * 1.05  # the data cover 0-140 kt
 #: height of the CG [m] at which the trim, linearize and validate commands trim: the load clears the ground
@@ -70,9 +74,12 @@ class TrimPoint:
 
     @property
     def total_power(self) -> float:
+        """Main- plus tail-rotor shaft power [W]."""
         return self.power + self.tail_power
 
     def as_dict(self) -> dict:
+        """The scalar fields, JSON-ready (SI, angles [rad]): the four controls by name, the attitude, powers,
+        thrust, the flight condition, cable angles, tension and the residual."""
         c = self.controls
         return {"theta_0": c.theta_0, "theta_1s": c.theta_1s, "theta_1c": c.theta_1c, "theta_0t": c.theta_0t,
                 "phi": self.phi, "theta": self.theta, "psi": self.psi, "power": self.power,
@@ -87,7 +94,7 @@ HoverTrim = TrimPoint
 
 
 def steady_kinematics(phi: float, theta: float, psi: float, airspeed: float, climb_rate: float, sideslip: float,
-                      turn_rate: float):
+                      turn_rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Body-axes velocity and rates of a steady (turning) flight condition.
 
     Returns ``(v_body (3,), rates (3,), v_earth (3,))``; rates from the 3-2-1 kinematics with
@@ -113,8 +120,9 @@ def _body_derivatives(sim: Simulator, v_b, rates) -> np.ndarray:
     return np.concatenate([vdot, pqr_dot])
 
 
-def set_steady_state(sim: Simulator, controls, phi, theta, *, psi, airspeed, climb_rate, sideslip, turn_rate,
-                     position, sling_x, sling_reference=None) -> tuple[np.ndarray, np.ndarray]:
+def set_steady_state(sim: Simulator, controls: Sequence[float] | np.ndarray, phi: float, theta: float, *, psi: float,
+                     airspeed: float, climb_rate: float, sideslip: float, turn_rate: float, position: Sequence[float],
+                     sling_x: np.ndarray, sling_reference: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Put ``sim`` in the steady condition (helicopter, then sling/load) and run mj_forward.
 
     Args:
@@ -137,8 +145,8 @@ def set_steady_state(sim: Simulator, controls, phi, theta, *, psi, airspeed, cli
 
 
 def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
-         turn_rate: float = 0.0, psi: float = 0.0, position=(0.0, 0.0, -300.0), tol: float = 1e-10,
-         ground_velocity=None) -> TrimPoint:
+         turn_rate: float = 0.0, psi: float = 0.0, position: Sequence[float] = (0.0, 0.0, -300.0), tol: float = 1e-10,
+         ground_velocity: Sequence[float] | None = None) -> TrimPoint:
     """Trim ``sim`` (free mount) in a steady flight condition and leave it there.
 
     Args:
@@ -239,12 +247,13 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
                      tension=ss.tension if n_s else float("nan"))
 
 
-def hover_trim(sim: Simulator, *, position=(0.0, 0.0, -30.0), psi: float = 0.0, tol: float = 1e-10) -> TrimPoint:
+def hover_trim(sim: Simulator, *, position: Sequence[float] = (0.0, 0.0, -30.0), psi: float = 0.0,
+               tol: float = 1e-10) -> TrimPoint:
     """Steady hover with the load hanging in equilibrium; leaves the simulator there (see :func:`trim`)."""
     return trim(sim, airspeed=0.0, psi=psi, position=position, tol=tol)
 
 
-def flight_config(assignments=()) -> Config:
+def flight_config(assignments: Sequence[str] = ()) -> Config:
     """The configuration of the trim, linearize and stability commands: the Bo105 without a load
     (``load.kind=none``), then ``assignments`` (``key=value``, as ``--set`` takes them)."""
     cfg = override(make_config("bo105"), ["load.kind=none"])

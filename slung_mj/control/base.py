@@ -38,4 +38,7 @@ class Reference:
 class Controller(Protocol):
     """Runs at the control rate.  ``update`` returns the pilot controls [rad]."""
 
-    def update(self, t: float, state: FlightState, reference: Reference) -> PilotControls: ...
+    def update(self, t: float, state: FlightState, reference: Reference) -> PilotControls:
+        """The pilot controls [rad] at sim time ``t`` [s] for the flight state (body FRD, earth NED) and the
+        reference to hold."""
+        ...

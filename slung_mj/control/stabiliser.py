@@ -73,10 +73,13 @@ class HoverStabiliser:
         self._last_t = None
 
     def reset(self) -> None:
+        """Clear the height integral and the time of the last update (before a new run)."""
         self._int_h = 0.0
         self._last_t = None
 
     def update(self, t: float, state: FlightState, ref: Reference) -> PilotControls:
+        """The controls [rad] at sim time ``t`` [s]: ``ref.trim`` plus the increments that give the commanded
+        height, roll, pitch and heading responses (earth NED, body FRD), through the inverse sensitivity."""
         phi, theta, psi = state.euler
         p, q, r = state.rates
         n, e, dn = state.position

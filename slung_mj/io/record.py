@@ -20,9 +20,14 @@ from .schema import COLUMNS, VECTORS
 class Sink(Protocol):
     """Receives the rows of a run as they are recorded; a context manager that closes itself."""
 
-    def write(self, row: dict[str, float]) -> None: ...
+    def write(self, row: dict[str, float]) -> None:
+        """Take one row: name -> value for every :data:`~slung_mj.io.schema.COLUMNS` (floats, SI, units and
+        frames as listed there) and :data:`~slung_mj.io.schema.VECTORS` (numpy arrays)."""
+        ...
 
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Finish the output (flush and close what it writes to); no rows after it."""
+        ...
 
     def __enter__(self) -> Sink: ...
 
@@ -34,6 +39,7 @@ class SinkBase:
     an exception included, so the file ends properly."""
 
     def close(self) -> None:  # pragma: no cover - interface
+        """Finish the output; each sink implements it."""
         raise NotImplementedError
 
     def __enter__(self):
@@ -57,6 +63,7 @@ class Record(SinkBase):
         return len(self._rows["t"])
 
     def append(self, row: dict[str, float]) -> None:
+        """Add one row (every column and vector channel of :mod:`slung_mj.io.schema`) and pass it to the sinks."""
         for name, col in self._rows.items():
             col.append(row[name])
         for s in self.sinks:
@@ -73,6 +80,7 @@ class Record(SinkBase):
         return out
 
     def close(self) -> None:
+        """Close the sinks."""
         for s in self.sinks:
             s.close()
 
@@ -96,6 +104,7 @@ class CsvSink(SinkBase):
             self._fh.flush()
 
     def close(self) -> None:
+        """Flush, fsync and close the file (idempotent)."""
         if not self._fh.closed:
             self._fh.flush()
             os.fsync(self._fh.fileno())

@@ -9,6 +9,7 @@ ground and the helicopter, the sling only the ground.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -18,6 +19,9 @@ from . import names
 from .helicopter import MOUNTS, frd_to_flu, size_helicopter
 from .load import make_load
 from .sling import SlingBase, make_sling
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 # mjcf/ is installed as the data package slung_mj.mjcf (see pyproject.toml)
 try:
@@ -35,7 +39,7 @@ _INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoc
 __all__ = ["build_spec", "build_model", "MOUNTS", "MJCF_DIR"]
 
 
-def build_spec(cfg: Config, *, mount: str = "free", position_world=(0.0, 0.0, 20.0),
+def build_spec(cfg: Config, *, mount: str = "free", position_world: Sequence[float] = (0.0, 0.0, 20.0),
                sling: SlingBase | None = None) -> mujoco.MjSpec:
     """The MjSpec of the whole scene for ``cfg``.
 
@@ -60,7 +64,7 @@ def build_spec(cfg: Config, *, mount: str = "free", position_world=(0.0, 0.0, 20
     return spec
 
 
-def build_model(cfg: Config, *, mount: str = "free", position_world=(0.0, 0.0, 20.0),
+def build_model(cfg: Config, *, mount: str = "free", position_world: Sequence[float] = (0.0, 0.0, 20.0),
                 sling: SlingBase | None = None) -> mujoco.MjModel:
     """Compile the scene for ``cfg`` (see :func:`build_spec`), with its ``hover`` keyframe.
 

@@ -8,6 +8,7 @@ body's velocity relative to the air and its rates (Padfield 2007, ch. 3), in pla
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -18,10 +19,13 @@ from .aero.airframe import AirframeAero
 from .aero.rotor import MainRotorModel, TailRotorModel
 from .state import RotorState
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
 MOUNTS = ("free", "fixed", "translating")
 
 
-def frd_to_flu(v) -> list[float]:
+def frd_to_flu(v: Sequence[float]) -> list[float]:
     """Body FRD vector -> MuJoCo body FLU, as a list (for ``MjSpec`` fields)."""
     return [float(v[0]), -float(v[1]), -float(v[2])]
 
@@ -36,7 +40,7 @@ def shaft_site_quat(shaft_tilt: float) -> np.ndarray:
     return q
 
 
-def size_helicopter(spec: mujoco.MjSpec, cfg: Config, mount: str, position_world) -> None:
+def size_helicopter(spec: mujoco.MjSpec, cfg: Config, mount: str, position_world: Sequence[float]) -> None:
     """Mass, inertia, mount, sites and geoms of the helicopter in ``spec`` from the airframe data.
 
     Args:
@@ -133,7 +137,7 @@ class Helicopter:
         self._rate_c = math.cos(mr.shaft_tilt) if mr.shaft_rate_coupling else 1.0
         self._rate_tilt = math.sin(mr.shaft_tilt) if mr.shaft_rate_coupling else 0.0
 
-    def wrench(self, u: float, v: float, w: float, p: float, q: float, r: float, controls) -> tuple:
+    def wrench(self, u: float, v: float, w: float, p: float, q: float, r: float, controls: Sequence[float]) -> tuple:
         """The 14 actuator values (``names.HELICOPTER_ACTUATORS``) for the airspeed and rates of the CG.
 
         Args:

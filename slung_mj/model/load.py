@@ -11,11 +11,15 @@ A new load kind is one class here with the :class:`LoadModel` interface, and a c
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import mujoco
 
 from ..config import Config
 from . import names
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
 
 _FRICTION = [0.8, 0.01, 0.001]
 
@@ -74,7 +78,8 @@ class LoadModel:
         """C_D for the airspeed (r0, r1, r2) of the load, world frame."""
         return self._cd0
 
-    def apply(self, data: mujoco.MjData, air_velocity, heli_xmat, heli_omega, yaw_rate) -> None:
+    def apply(self, data: mujoco.MjData, air_velocity: Sequence[float] | None, heli_xmat: Sequence[float],
+              heli_omega: Sequence[float], yaw_rate: Callable[[Sequence[float]], float]) -> None:
         """Write the load's aerodynamic (and swivel) loads into ``xfrc_applied``.
 
         Args:
@@ -82,7 +87,8 @@ class LoadModel:
                 when the load has no drag (:attr:`has_drag`).
             heli_xmat: the helicopter's rotation matrix, row-major (9 floats).
             heli_omega: the helicopter's angular velocity, body FLU [rad/s] (3 floats).
-            yaw_rate: callable ``(load_xmat) -> `` the load's world yaw rate [rad/s].
+            yaw_rate: callable ``(load_xmat) -> `` the load's world yaw rate [rad/s], ``load_xmat`` the load's
+                rotation matrix, row-major (9 floats).
         """
         # drag (HALAS eq. 10; Heli-Dyn+ eqs. 8-9) on the load's airspeed, world frame
         if air_velocity is not None:
@@ -179,7 +185,8 @@ class BoxLoad(LoadModel):
             cd += self._cda * alpha * alpha
         return cd
 
-    def apply(self, data, air_velocity, heli_xmat, heli_omega, yaw_rate) -> None:
+    def apply(self, data: mujoco.MjData, air_velocity: Sequence[float] | None, heli_xmat: Sequence[float],
+              heli_omega: Sequence[float], yaw_rate: Callable[[Sequence[float]], float]) -> None:
         super().apply(data, air_velocity, heli_xmat, heli_omega, yaw_rate)
         if self._swivel:
             # Heli-Dyn+ eq. 14: yaw spring-damper between helicopter and load headings (about world z)

@@ -29,6 +29,7 @@ from __future__ import annotations
 import logging
 import math
 import weakref
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -42,6 +43,11 @@ from .load import make_load
 from .named import Named
 from .sling import make_sling
 from .state import CONTROL_NAMES, FlightState, PilotControls, RotorState, SlingState
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from .aero.rotor import MainRotorModel
 
 _log = logging.getLogger("slung_mj.mujoco")
 
@@ -149,6 +155,7 @@ class Simulator:
 
     @property
     def has_load(self) -> bool:
+        """A load (and its sling) is in the model: ``load.kind`` is not ``none``."""
         return self.load is not None
 
     @property
@@ -162,16 +169,18 @@ class Simulator:
         return self.sling.attach_sid if self.sling is not None else -1
 
     @property
-    def rotor(self):
+    def rotor(self) -> MainRotorModel:
         """The main-rotor model (its last evaluation)."""
         return self.helicopter.rotor
 
     @property
     def control_min(self) -> tuple[float, ...]:
+        """Lower end of the control travel [rad], (theta_0, theta_1s, theta_1c, theta_0t)."""
         return self.helicopter.control_min
 
     @property
     def control_max(self) -> tuple[float, ...]:
+        """Upper end of the control travel [rad], (theta_0, theta_1s, theta_1c, theta_0t)."""
         return self.helicopter.control_max
 
     @property
@@ -194,13 +203,16 @@ class Simulator:
 
     @property
     def controls(self) -> PilotControls:
+        """The pilot controls [rad] the force callback applies; assigning calls :meth:`set_controls`."""
         return self._controls
 
     @controls.setter
-    def controls(self, value) -> None:
+    def controls(self, value: PilotControls | Sequence[float]) -> None:
+        """``set_controls(value)``: clipped to the control travel."""
         self.set_controls(value)
 
-    def set_controls(self, value, *, clip: bool = True, check: bool = True) -> PilotControls:
+    def set_controls(self, value: PilotControls | Sequence[float] | np.ndarray, *, clip: bool = True,
+                     check: bool = True) -> PilotControls:
         """Set the pilot controls [rad]; a tuple is (theta_0, theta_1s, theta_1c, theta_0t).
 
         Values outside the airframe's control travel are clipped (a pilot hits the stop) unless
@@ -383,8 +395,9 @@ class Simulator:
 
     # ------------------------------------------------------------------ setting the state
 
-    def set_state(self, *, position=(0.0, 0.0, -30.0), euler=(0.0, 0.0, 0.0), velocity_body=(0.0, 0.0, 0.0),
-                  rates=(0.0, 0.0, 0.0), hang_load: bool = True, forward: bool = True) -> None:
+    def set_state(self, *, position: Sequence[float] = (0.0, 0.0, -30.0), euler: Sequence[float] = (0.0, 0.0, 0.0),
+                  velocity_body: Sequence[float] = (0.0, 0.0, 0.0), rates: Sequence[float] = (0.0, 0.0, 0.0),
+                  hang_load: bool = True, forward: bool = True) -> None:
         """Place the helicopter and (optionally) hang the load in static equilibrium under the hook.
 
         Args:

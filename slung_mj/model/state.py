@@ -29,6 +29,7 @@ class PilotControls:
     theta_0t: float = 0.0
 
     def as_tuple(self) -> tuple[float, float, float, float]:
+        """``(theta_0, theta_1s, theta_1c, theta_0t)`` [rad], the order of ``CONTROL_NAMES``."""
         return (self.theta_0, self.theta_1s, self.theta_1c, self.theta_0t)
 
 
@@ -47,10 +48,12 @@ class FlightState:
 
     @property
     def altitude(self) -> float:
+        """Height of the CG above the ground plane [m]: ``-position[2]`` (earth NED, z down)."""
         return -self.position[2]
 
     @property
     def airspeed(self) -> float:
+        """Speed relative to the air [m/s], the magnitude of ``airspeed_body``."""
         return math.sqrt(sum(c * c for c in self.airspeed_body))
 
 

@@ -6,6 +6,7 @@ stabiliser's output at the control rate.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import math
@@ -13,8 +14,9 @@ import platform
 import sys
 import time
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -26,10 +28,12 @@ from ..io.record import CsvSink, Record, save_npz, write_atomic
 from ..model.load import make_load
 from ..model.sim import Simulator
 from ..model.sling import make_sling
-from ..model.state import PilotControls
 from .sampling import sample
 from .scenario import Scenario
 from .status import RunStatus
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 _log = logging.getLogger("slung_mj.runs")
 
@@ -49,18 +53,18 @@ class RunResult:
 
 
 def versions() -> dict[str, str]:
+    """Package -> version: Python, MuJoCo and NumPy, and those of slung-mj, scipy, dm-control, mcap and
+    rerun-sdk that are installed (for the run's metadata)."""
     from importlib.metadata import PackageNotFoundError, version
 
     out = {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__}
     for pkg in ("slung-mj", "scipy", "dm-control", "mcap", "rerun-sdk"):
-        try:
+        with contextlib.suppress(PackageNotFoundError):  # not installed: not reported
             out[pkg] = version(pkg)
-        except PackageNotFoundError:
-            pass
     return out
 
 
-def scenario_config(scenario: Scenario, assignments=()) -> Config:
+def scenario_config(scenario: Scenario, assignments: Sequence[str] = ()) -> Config:
     """The scenario's configuration with the user's ``--set`` assignments on top."""
     cfg = override(make_config("bo105"), list(scenario.overrides))
     return override(cfg, list(assignments)) if assignments else cfg
@@ -79,7 +83,7 @@ def new_run_folder(out: Path, name: str) -> Path:
     """A fresh folder ``out/<name>-<UTC time>[-k]``; never reuses one that exists."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
     for k in range(1000):
         folder = out / (f"{name}-{stamp}" + (f"-{k}" if k else ""))
         try:
@@ -114,9 +118,9 @@ class Outputs:
     rerun_connect: str | None = None
 
 
-def run_scenario(scenario: Scenario, *, assignments=(), duration: float | None = None, out: Path | None = Path("runs"),
-                 log_rate: float = 50.0, control_rate: float = 100.0, progress: bool | None = None,
-                 outputs: Outputs = Outputs()) -> RunResult:
+def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duration: float | None = None,
+                 out: Path | None = Path("runs"), log_rate: float = 50.0, control_rate: float = 100.0,
+                 progress: bool | None = None, outputs: Outputs = Outputs()) -> RunResult:
     """Run ``scenario`` headless.
 
     Args:

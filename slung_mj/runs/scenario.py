@@ -10,8 +10,8 @@ from __future__ import annotations
 import importlib
 import math
 import pkgutil
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 from ..model.state import CONTROL_INDEX
 
@@ -50,7 +50,8 @@ class Scenario:
     load_clearance: float | None = None
 
 
-def doublet(control: str, start: float, width: float, amplitude: float):
+def doublet(control: str, start: float, width: float,
+            amplitude: float) -> Callable[[float], tuple[float, float, float, float]]:
     """A doublet on one control: +amplitude for ``width`` s from ``start``, then -amplitude for ``width`` s [rad]."""
     idx = CONTROL_INDEX[control]
 
@@ -66,7 +67,9 @@ def doublet(control: str, start: float, width: float, amplitude: float):
     return pilot
 
 
-def vertical_profile(*segments: tuple[float, float, float]):
+def vertical_profile(
+        *segments: tuple[float, float, float],
+) -> Callable[[float], tuple[tuple[float, float, float], tuple[float, float, float]]]:
     """A height-change path from ``(start [s], end [s], climb [m])`` segments (up positive), smooth in speed.
 
     Each segment ramps its climb with a cosine velocity profile; returns ``t -> (offset NED, rate NED)``.
@@ -104,6 +107,7 @@ def available() -> dict[str, Scenario]:
 
 
 def get(name: str) -> Scenario:
+    """The scenario called ``name`` (:func:`available`); a ConfigError naming the available ones if unknown."""
     scs = available()
     if name not in scs:
         from ..config import ConfigError

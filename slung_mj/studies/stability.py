@@ -22,6 +22,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -31,6 +32,11 @@ from ..analysis.trim import trim
 from ..config import Config, ConfigError, make_config, override
 from ..model.sim import Simulator
 from ..units import FOOT, POUND
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    from tqdm import tqdm
 
 #: the load the studies and an ad-hoc sweep without one use: the 13-state model's rigid sling and point load
 DEFAULT_LOAD = ("sling.kind=rigid", "load.kind=point")
@@ -46,24 +52,28 @@ class Series:
     modes: list[list] = field(default_factory=list)  # per value: list of Mode
 
     def poles(self) -> list[np.ndarray]:
+        """Per swept value, the eigenvalues of its modes [1/s] (complex, pairs once with Im >= 0), shape (n_modes,)."""
         return [np.array([m.eigenvalue for m in ms]) for ms in self.modes]
 
 
 @dataclass
 class Study:
+    """A named set of sweeps and the plain-words conclusion drawn from their poles (:func:`conclude`)."""
+
     name: str
     description: str
     series: list[Series]
     conclusion: str = ""
 
     def to_dict(self) -> dict:
+        """JSON-ready: name, description, conclusion, and per series its label, key, values (SI) and modes."""
         return {"study": self.name, "description": self.description, "conclusion": self.conclusion,
                 "series": [{"label": s.label, "key": s.key, "values": s.values,
                             "modes": [[m.as_dict() for m in ms] for ms in s.modes]} for s in self.series]}
 
 
-def sweep(base: Config, key: str, values, *, label: str | None = None, airspeed: float = 0.0,
-          model: str = "slung", extra: list[str] | None = None, progress=None) -> Series:
+def sweep(base: Config, key: str, values: Iterable[float], *, label: str | None = None, airspeed: float = 0.0,
+          model: str = "slung", extra: list[str] | None = None, progress: tqdm | None = None) -> Series:
     """Trim and linearise ``base`` with ``key`` set to each of ``values`` (SI), return the modes."""
     s = Series(label or key, key, [float(v) for v in values])
     s.base, s.airspeed, s.extra = base, airspeed, list(extra or [])

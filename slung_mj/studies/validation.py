@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import tomllib
 from importlib.resources import files
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -11,6 +12,9 @@ from ..analysis.linearize import LinearModel, linearize
 from ..analysis.trim import FLIGHT_ALTITUDE, trim
 from ..config import make_config, override
 from ..model.sim import Simulator
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 AIRFRAMES = ("bo105", "lynx", "puma")
 ORDER = ("u", "w", "q", "theta", "v", "p", "phi", "r")
@@ -63,7 +67,9 @@ def compare(airframe: str) -> dict:
     return {"airframe": airframe, "derivatives": rows, "modes": modes}
 
 
-def report(airframes=AIRFRAMES) -> str:
+def report(airframes: Sequence[str] = AIRFRAMES) -> str:
+    """A printed comparison per airframe: the hover derivatives (model, Padfield, ratio; SI) and the modes'
+    eigenvalues [1/s], model against Padfield."""
     out = []
     for af in airframes:
         c = compare(af)
@@ -108,7 +114,7 @@ def checks(c: dict) -> list[tuple[str, bool, str]]:
     return out
 
 
-def validate(airframes=AIRFRAMES) -> list[dict]:
+def validate(airframes: Sequence[str] = AIRFRAMES) -> list[dict]:
     """Each airframe's derivatives, modes and checks against Padfield, as JSON-ready dicts."""
     out = []
     for af in airframes:

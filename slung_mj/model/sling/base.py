@@ -7,7 +7,7 @@ The simulator, trim and linearisation call these methods and never ask which kin
 """
 from __future__ import annotations
 
-from typing import ClassVar, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 
 import mujoco
 import numpy as np
@@ -15,6 +15,9 @@ import numpy as np
 from ...config import Config
 from .. import names
 from ..load import LoadModel
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 
 @runtime_checkable
@@ -53,8 +56,8 @@ class SlingModel(Protocol):
     def load_velocity(self, data: mujoco.MjData) -> list[float]:
         """Linear velocity of the load CG, world frame [m/s] (3 floats)."""
 
-    def load_yaw_rate(self, data: mujoco.MjData, load_xmat) -> float:
-        """The load's yaw rate about world z [rad/s]."""
+    def load_yaw_rate(self, data: mujoco.MjData, load_xmat: Sequence[float]) -> float:
+        """The load's yaw rate about world z [rad/s]; ``load_xmat``: its rotation matrix, row-major (9 floats)."""
 
     def hook_force(self, data: mujoco.MjData) -> np.ndarray:
         """Force of the sling on the helicopter at the hook, world frame [N], shape (3,)."""

@@ -10,6 +10,7 @@ a steady state they stay constant: trim asks all the chain's joint accelerations
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -19,6 +20,9 @@ from ...config import Config, ConfigError
 from .. import names
 from ..load import LoadModel
 from .base import SlingBase
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 
 def chain_timestep(config: Config) -> float:
@@ -140,7 +144,7 @@ class ChainSling(SlingBase):
     def load_velocity(self, data: mujoco.MjData) -> list[float]:
         return self._load_velocity6(data)[3:6].tolist()
 
-    def load_yaw_rate(self, data: mujoco.MjData, load_xmat) -> float:
+    def load_yaw_rate(self, data: mujoco.MjData, load_xmat: Sequence[float]) -> float:
         return float(self._load_velocity6(data)[2])
 
     def hook_force(self, data: mujoco.MjData) -> np.ndarray:
@@ -162,7 +166,8 @@ class ChainSling(SlingBase):
 
     # ------------------------------------------------------------------ hanging
 
-    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd, *, exact: bool = True) -> None:
+    def hang(self, data: mujoco.MjData, hook_world: np.ndarray, v_hook_world: np.ndarray, r_fe: np.ndarray,
+             rates_frd: np.ndarray, *, exact: bool = True) -> None:
         """Turn the first link so the chain hangs vertically; stretch each link by the weight below it."""
         d, sl = data, self.sling
         g = self.config.environment.gravity
@@ -182,7 +187,7 @@ class ChainSling(SlingBase):
 
     # ------------------------------------------------------------------ trim
 
-    def trim_guess(self, v_e, turn_rate, psi):
+    def trim_guess(self, v_e: np.ndarray, turn_rate: float, psi: float) -> tuple[np.ndarray, np.ndarray]:
         """Unknowns: each link's swing (two angles) and stretch, then the box's swing and twist."""
         f = self.cable_force(v_e, turn_rate)
         tension = float(np.linalg.norm(f))
@@ -198,7 +203,8 @@ class ChainSling(SlingBase):
             out += [0.0, 0.0, 0.0]  # swing and twist relative to the last link (the twist balances the swivel)
         return np.array(out), direction
 
-    def trim_apply(self, data, x, reference, v_e_cg, turn_rate, r_fe) -> None:
+    def trim_apply(self, data: mujoco.MjData, x: np.ndarray, reference: np.ndarray, v_e_cg: np.ndarray,
+                   turn_rate: float, r_fe: np.ndarray) -> None:
         """Link 0 starts along the reference cable direction; each link then swings by (a_i, b_i)."""
         d = data
         mujoco.mj_kinematics(self.model, d)
@@ -217,7 +223,7 @@ class ChainSling(SlingBase):
             d.qpos[qs:qs + 4] = (1.0, 0.0, 0.0, 0.0)
         d.qvel[self._chain_dofs] = 0.0
 
-    def trim_residual(self, data, turn_rate) -> np.ndarray:
+    def trim_residual(self, data: mujoco.MjData, turn_rate: float) -> np.ndarray:
         d = data
         out = []
         for i in range(self.n):

@@ -13,6 +13,7 @@ eqs. 21-23); the elastic sling has the full MuJoCo state.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -22,6 +23,9 @@ from ...config import Config
 from .. import names
 from ..load import LoadModel
 from .base import SlingBase
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 
 class TendonSling(SlingBase):
@@ -67,7 +71,7 @@ class TendonSling(SlingBase):
     def load_velocity(self, data: mujoco.MjData) -> list[float]:
         return data.qvel[self.vadr:self.vadr + 3].tolist()
 
-    def load_yaw_rate(self, data: mujoco.MjData, load_xmat) -> float:
+    def load_yaw_rate(self, data: mujoco.MjData, load_xmat: Sequence[float]) -> float:
         o = data.qvel[self.vadr + 3:self.vadr + 6].tolist()
         lm = load_xmat
         return lm[6] * o[0] + lm[7] * o[1] + lm[8] * o[2]
@@ -85,7 +89,8 @@ class TendonSling(SlingBase):
 
     # ------------------------------------------------------------------ hanging
 
-    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd, *, exact: bool = True) -> None:
+    def hang(self, data: mujoco.MjData, hook_world: np.ndarray, v_hook_world: np.ndarray, r_fe: np.ndarray,
+             rates_frd: np.ndarray, *, exact: bool = True) -> None:
         m, d = self.model, data
         below = self.load.attach_height
         target = hook_world - np.array([0.0, 0.0, self.sling.length + self.static_stretch() + below])
@@ -105,7 +110,7 @@ class TendonSling(SlingBase):
     def _guess_length(self, tension: float) -> float:  # pragma: no cover - interface
         raise NotImplementedError
 
-    def trim_guess(self, v_e, turn_rate, psi):
+    def trim_guess(self, v_e: np.ndarray, turn_rate: float, psi: float) -> tuple[np.ndarray, np.ndarray]:
         f = self.cable_force(v_e, turn_rate)
         tension = float(np.linalg.norm(f))
         direction = f / tension  # from the hook towards the load, NED
@@ -117,7 +122,8 @@ class TendonSling(SlingBase):
             out += [math.atan2(dx, dz), -math.asin(max(-1.0, min(1.0, dy)))]
         return np.array(out), direction
 
-    def trim_apply(self, data, x, reference, v_e_cg, turn_rate, r_fe) -> None:
+    def trim_apply(self, data: mujoco.MjData, x: np.ndarray, reference: np.ndarray, v_e_cg: np.ndarray,
+                   turn_rate: float, r_fe: np.ndarray) -> None:
         """``x``: hook -> attachment, earth NED [m]; the box's pitch and roll in heading axes [rad]."""
         m, d = self.model, data
         mujoco.mj_kinematics(m, d)
@@ -141,7 +147,7 @@ class TendonSling(SlingBase):
             v = v_e_cg + np.cross(omega_e, frames.world_to_ned(attach_w - cg_w))
             d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v)
 
-    def trim_residual(self, data, turn_rate) -> np.ndarray:
+    def trim_residual(self, data: mujoco.MjData, turn_rate: float) -> np.ndarray:
         """The load moves with the helicopter: its acceleration is the co-rotating centripetal one."""
         d = data
         omega_e = np.array([0.0, 0.0, turn_rate])
@@ -193,7 +199,8 @@ class RigidSling(TendonSling):
     def static_stretch(self) -> float:
         return 0.0
 
-    def hang(self, data, hook_world, v_hook_world, r_fe, rates_frd, *, exact: bool = True) -> None:
+    def hang(self, data: mujoco.MjData, hook_world: np.ndarray, v_hook_world: np.ndarray, r_fe: np.ndarray,
+             rates_frd: np.ndarray, *, exact: bool = True) -> None:
         super().hang(data, hook_world, v_hook_world, r_fe, rates_frd)
         if exact:
             self._settle(data, self.qadr + 2, self.vadr + 2)
@@ -231,7 +238,7 @@ class RigidSling(TendonSling):
         c, s = math.cos(psi), math.sin(psi)
         return np.array([c * xp - s * yp, s * xp + c * yp, z])
 
-    def put_cable_states(self, data: mujoco.MjData, x, length: float) -> None:
+    def put_cable_states(self, data: mujoco.MjData, x: np.ndarray, length: float) -> None:
         """The point load on the cable at the angles and rates of the 13-state ``x`` (helicopter placed).
 
         ``x``: Padfield's 9 states then ``theta_c, phi_c, theta_c_dot, phi_c_dot``; ``length``: the sling's
@@ -254,7 +261,8 @@ class RigidSling(TendonSling):
         d.qpos[self.qadr:self.qadr + 3] = hook_w + frames.ned_to_world(rel) - m.body_pos[self.load.bid]
         d.qvel[self.vadr:self.vadr + 3] = frames.ned_to_world(v_hook_e + rel_dot)
 
-    def cable_states(self, scratch: mujoco.MjData, qpos, qvel, heli_qvel) -> np.ndarray:
+    def cable_states(self, scratch: mujoco.MjData, qpos: np.ndarray, qvel: np.ndarray,
+                     heli_qvel: np.ndarray) -> np.ndarray:
         """Cable angles (HALAS eqs. 21-23) and their rates, analytic in positions and velocities.
 
         Args:

@@ -1,0 +1,1 @@
+"""Running scenarios: scenario definitions, the run loop, the sampling of the record, and run status."""
