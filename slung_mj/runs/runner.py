@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 import mujoco
 import numpy as np
 
+from ..analysis.trim import TrimPoint
 from ..analysis.trim import trim as trim_flight
 from ..config import Config, ConfigError, make_config, override, to_dict
 from ..control import HoverStabiliser, Reference, control_sensitivity
@@ -140,31 +141,13 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
             raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
     if progress is None:
         progress = sys.stderr.isatty()
-    altitude = scenario.altitude
-    if scenario.load_clearance is not None:
-        altitude = start_altitude_for_clearance(cfg, scenario.load_clearance)
-    sim = Simulator(cfg, altitude=altitude)
-    position = (0.0, 0.0, -altitude)
-    if scenario.airspeed == 0.0 and any(w != 0.0 for w in cfg.wind.velocity):
-        # hover over the ground in wind: the helicopter holds its position and the air blows past it
-        trim = trim_flight(sim, ground_velocity=(0.0, 0.0, 0.0), position=position, psi=scenario.heading)
-    else:
-        trim = trim_flight(sim, airspeed=scenario.airspeed, position=position, psi=scenario.heading)
-    stab = HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
-    v_ground = sim.flight_state().velocity_earth
-    ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta,
-                    velocity=tuple(v_ground), path=scenario.path)
+    sim, trim, stab, ref, altitude = _start(scenario, cfg)
     dt = sim.timestep
-    n_steps = int(round(duration / dt))
-    n_ctrl = max(1, int(round(1.0 / (control_rate * dt))))
-    n_log = max(1, int(round(1.0 / (log_rate * dt))))
-    for name, rate, n in (("log_rate", log_rate, n_log), ("control_rate", control_rate, n_ctrl)):
-        if abs(n * dt * rate - 1.0) > 1e-6:
-            base = cfg.physics.timestep
-            ok = [f"{1 / (k * base):g}" for k in (1, 2, 4, 5, 10, 20) if 1 / (k * base) <= 1000]
-            sim.close()
-            raise ConfigError(f"{name} = {rate:g} Hz: must divide the physics rate {1 / base:g} Hz "
-                              f"(e.g. {', '.join(ok)} Hz)")
+    try:
+        n_steps, n_ctrl, n_log = _ticks(cfg, dt, duration, log_rate, control_rate)
+    except ConfigError:
+        sim.close()
+        raise
 
     folder = new_run_folder(out, scenario.name) if out is not None else None
     files: list[str] = []
@@ -184,14 +167,83 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
             sim.close()
             raise
     record = Record(sinks)
-    env = cfg.envelope
-    floor = cfg.airframe.geometry.skid_height + env.min_skid_clearance
-    status, reason = RunStatus.OK, f"ran {duration:g} s"
     bar_cls = _progress(progress)
     bar = bar_cls(total=n_steps, unit="step", desc=scenario.name, leave=False) if bar_cls else None
     t0 = time.perf_counter()
+    try:
+        status, reason = _fly(sim, scenario, stab, ref, record, (n_steps, n_ctrl, n_log), bar)
+    finally:
+        record.close()
+        if bar is not None:
+            bar.close()
+        sim.close()
+    if status is RunStatus.OK:
+        reason = f"ran {duration:g} s"
+    mj_warnings = sim.warnings()
+    for name, n in mj_warnings.items():
+        _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
+    wall = time.perf_counter() - t0
+    arrays = record.arrays()
+    summary = _summary(scenario, cfg, trim, status, reason, arrays, wall, dt) | {"mujoco_warnings": mj_warnings}
+    if folder is not None:
+        save_npz(folder / "trajectory.npz", arrays, meta)
+        files.append("trajectory.npz")
+        summary["folder"] = str(folder)
+        summary["files"] = [str(folder / f) for f in files + ["summary.json"]]
+        write_atomic(folder / "summary.json", json.dumps(summary, indent=2).encode())
+        files.append("summary.json")
+    else:
+        summary["files"] = []
+    return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
+
+
+def _start(scenario: Scenario, cfg: Config) -> tuple[Simulator, TrimPoint, HoverStabiliser, Reference, float]:
+    """The simulator trimmed at the scenario's start, its stabiliser and the reference it holds, and the
+    start height [m]."""
+    altitude = scenario.altitude
+    if scenario.load_clearance is not None:
+        altitude = start_altitude_for_clearance(cfg, scenario.load_clearance)
+    sim = Simulator(cfg, altitude=altitude)
+    position = (0.0, 0.0, -altitude)
+    try:
+        if scenario.airspeed == 0.0 and any(w != 0.0 for w in cfg.wind.velocity):
+            # hover over the ground in wind: the helicopter holds its position and the air blows past it
+            trim = trim_flight(sim, ground_velocity=(0.0, 0.0, 0.0), position=position, psi=scenario.heading)
+        else:
+            trim = trim_flight(sim, airspeed=scenario.airspeed, position=position, psi=scenario.heading)
+    except BaseException:
+        sim.close()
+        raise
+    stab = HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
+    v_ground = sim.flight_state().velocity_earth
+    ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta,
+                    velocity=tuple(v_ground), path=scenario.path)
+    return sim, trim, stab, ref, altitude
+
+
+def _ticks(cfg: Config, dt: float, duration: float, log_rate: float, control_rate: float) -> tuple[int, int, int]:
+    """(physics steps, steps per control tick, steps per log tick); the rates must divide the physics rate."""
+    n_steps = int(round(duration / dt))
+    n_ctrl = max(1, int(round(1.0 / (control_rate * dt))))
+    n_log = max(1, int(round(1.0 / (log_rate * dt))))
+    for name, rate, n in (("log_rate", log_rate, n_log), ("control_rate", control_rate, n_ctrl)):
+        if abs(n * dt * rate - 1.0) > 1e-6:
+            base = cfg.physics.timestep
+            ok = [f"{1 / (k * base):g}" for k in (1, 2, 4, 5, 10, 20) if 1 / (k * base) <= 1000]
+            raise ConfigError(f"{name} = {rate:g} Hz: must divide the physics rate {1 / base:g} Hz "
+                              f"(e.g. {', '.join(ok)} Hz)")
+    return n_steps, n_ctrl, n_log
+
+
+def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Reference, record: Record,
+         ticks: tuple[int, int, int], bar) -> tuple[RunStatus, str]:
+    """The loop: the stabiliser and the pilot at the control rate, the record at the log rate, the physics at
+    every step, until the duration or an end the envelope calls for.  Returns (status, reason)."""
+    n_steps, n_ctrl, n_log = ticks
+    cfg = sim.config
+    env = cfg.envelope
+    floor = cfg.airframe.geometry.skid_height + env.min_skid_clearance
     d = sim.data
-    k = 0
     ap = dp = (0.0, 0.0, 0.0, 0.0)
     try:
         for k in range(n_steps + 1):
@@ -206,55 +258,40 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
                 record.append(row)
                 ended = _envelope(row, d, env, floor)
                 if ended is not None:
-                    status, reason = ended
-                    break
+                    return ended
                 if bar is not None:
                     bar.update(n_log)
             if k < n_steps:
                 mujoco.mj_step(sim.model, d)
     except KeyboardInterrupt:
-        status, reason = RunStatus.INTERRUPTED, f"interrupted at t = {sim.time:.3f} s"
-    finally:
-        record.close()
-        if bar is not None:
-            bar.close()
-        sim.close()
-    mj_warnings = sim.warnings()
-    for name, n in mj_warnings.items():
-        _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
-    wall = time.perf_counter() - t0
-    arrays = record.arrays()
-    summary = {
+        return RunStatus.INTERRUPTED, f"interrupted at t = {sim.time:.3f} s"
+    return RunStatus.OK, ""
+
+
+def _summary(scenario: Scenario, cfg: Config, trim: TrimPoint, status: RunStatus, reason: str,
+             arrays: dict[str, np.ndarray], wall: float, dt: float) -> dict:
+    """The run's summary (``summary.json``): status, timing, extremes of the cable angles and tension."""
+    rows = len(arrays["t"])
+    return {
         "scenario": scenario.name,
         "status": status.value,
         "exit_code": status.exit_code,
         "reason": reason,
-        "sim_time": float(arrays["t"][-1]) if len(record) else 0.0,
+        "sim_time": float(arrays["t"][-1]) if rows else 0.0,
         "wall_time": wall,
-        "realtime_factor": (float(arrays["t"][-1]) / wall) if len(record) and wall > 0 else None,
+        "realtime_factor": (float(arrays["t"][-1]) / wall) if rows and wall > 0 else None,
         "max_cable_angle_deg": _max_deg(arrays, ("cable_angle_long", "cable_angle_lat")),
         "max_cable_angle_long_deg": _max_deg(arrays, ("cable_angle_long",)),
         "max_cable_angle_lat_deg": _max_deg(arrays, ("cable_angle_lat",)),
-        "max_tension_N": float(np.nanmax(arrays["tension"])) if len(record) else None,
+        "max_tension_N": float(np.nanmax(arrays["tension"])) if rows else None,
         "static_tension_N": cfg.load_mass * cfg.environment.gravity,
         "trim": trim.as_dict(),
         "airframe": cfg.airframe.name,
         "sling": cfg.sling.kind,
         "load": cfg.load.kind,
         "physics_timestep": dt,
-        "rows": len(record),
-        "mujoco_warnings": mj_warnings,
+        "rows": rows,
     }
-    if folder is not None:
-        save_npz(folder / "trajectory.npz", arrays, meta)
-        files.append("trajectory.npz")
-        summary["folder"] = str(folder)
-        summary["files"] = [str(folder / f) for f in files + ["summary.json"]]
-        write_atomic(folder / "summary.json", json.dumps(summary, indent=2).encode())
-        files.append("summary.json")
-    else:
-        summary["files"] = []
-    return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
 
 
 #: MuJoCo's warnings that say the simulation is unstable (NaN, Inf or huge values)
