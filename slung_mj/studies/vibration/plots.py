@@ -17,8 +17,17 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
 
     matplotlib.use("Agg")  # before pyplot: files only, no display
     import matplotlib.pyplot as plt
-    import matplotlib.ticker
 
+    files = _responses(plt, out_dir, runs, chain_segments)
+    files.append(_seed_x0(plt, out_dir, seed_run, seed_lin, p))
+    files.append(_equivalent_mass(plt, out_dir, eq_rows))
+    files.append(_convergence(plt, out_dir, conv_rows, trans_rows))
+    files.append(_two_dof(plt, out_dir, two_runs, p))
+    return files
+
+
+def _responses(plt, out_dir: Path, runs, chain_segments: int) -> list[str]:
+    """The four responses on each sling against its analytic model: ``responses_<kind>.png``."""
     files = []
     titles = {"undamped_free": "undamped free", "damped_free": "damped free (zeta = 0.5)",
               "damped_harmonic": "damped, F0 sin(70 t)", "damped_step": "damped, step F0"}
@@ -47,6 +56,11 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
         plt.close(fig)
         files.append(f"responses_{kind}.png")
 
+    return files
+
+
+def _seed_x0(plt, out_dir: Path, seed_run, seed_lin, p) -> str:
+    """The paper's x0 on the tension-only tendon: ``seed_x0_slack.png``."""
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     a1.plot(seed_run["t"] * 1e3, seed_lin * 1e3, "k-", label="linear SDOF (rope may push)")
     a1.plot(seed_run["t"] * 1e3, seed_run["x"] * 1e3, "C3-", label="MuJoCo tendon (tension only)")
@@ -61,8 +75,11 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     fig.tight_layout()
     fig.savefig(out_dir / "seed_x0_slack.png", dpi=110)
     plt.close(fig)
-    files.append("seed_x0_slack.png")
+    return "seed_x0_slack.png"
 
+
+def _equivalent_mass(plt, out_dir: Path, eq_rows) -> str:
+    """The axial equivalent-mass coefficient: ``equivalent_mass.png``."""
     fig, ax = plt.subplots(figsize=(8, 5))
     mus = np.geomspace(0.01, 1.5, 80)
     ax.semilogx(mus, [1 / rod_tip_mass_roots(u)[0] ** 2 - 1 / u for u in mus], "k-",
@@ -81,7 +98,12 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     fig.tight_layout()
     fig.savefig(out_dir / "equivalent_mass.png", dpi=110)
     plt.close(fig)
-    files.append("equivalent_mass.png")
+    return "equivalent_mass.png"
+
+
+def _convergence(plt, out_dir: Path, conv_rows, trans_rows) -> str:
+    """The chain's axial and transverse modes as N grows: ``chain_convergence.png``."""
+    import matplotlib.ticker
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
     for i, ratio in enumerate(sorted({r["mass_ratio"] for r in conv_rows})):
@@ -113,8 +135,11 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     fig.savefig(out_dir / "chain_convergence.png", dpi=110)
     plt.close(fig)
-    files.append("chain_convergence.png")
+    return "chain_convergence.png"
 
+
+def _two_dof(plt, out_dir: Path, two_runs, p) -> str:
+    """The helicopter-load heave-bounce: ``two_dof.png``."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for ax, D in zip(axes, (0.0, p.damping_ratio), strict=True):
         for i, af in enumerate(("bo105", "puma")):
@@ -130,5 +155,4 @@ def _plots(out_dir: Path, runs, seed_run, seed_lin, eq_rows, conv_rows, trans_ro
     fig.tight_layout()
     fig.savefig(out_dir / "two_dof.png", dpi=110)
     plt.close(fig)
-    files.append("two_dof.png")
-    return files
+    return "two_dof.png"
