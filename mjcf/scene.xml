@@ -16,8 +16,10 @@
 
   <asset>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.45 0.65 0.9" rgb2="0.9 0.95 1" width="512" height="512"/>
-    <texture name="ground" type="2d" builtin="checker" rgb1="0.58 0.68 0.48" rgb2="0.52 0.62 0.43" width="512" height="512" mark="edge" markrgb="0.5 0.6 0.45"/>
-    <material name="ground" texture="ground" texrepeat="200 200" reflectance="0.05"/>
+    <!-- a 10 m checker (texuniform: one texture tile per 20 m, two squares each), so that height and drift
+         show in a video -->
+    <texture name="ground" type="2d" builtin="checker" rgb1="0.60 0.70 0.50" rgb2="0.45 0.55 0.37" width="512" height="512" mark="edge" markrgb="0.35 0.42 0.3"/>
+    <material name="ground" texture="ground" texrepeat="0.05 0.05" texuniform="true" reflectance="0.05"/>
     <material name="body" rgba="0.85 0.25 0.15 1" specular="0.4" shininess="0.5"/>
     <material name="glass" rgba="0.3 0.45 0.6 0.7" specular="0.8" shininess="0.9"/>
     <material name="metal" rgba="0.25 0.25 0.27 1" specular="0.5"/>

@@ -203,3 +203,35 @@ def test_run_streams_to_a_running_rerun_server(tmp_path):
     res = run_scenario(get("hover"), duration=1.0, out=tmp_path, progress=False,
                        outputs=Outputs(mcap=False, rrd=False, rerun_connect=url))
     assert res.status == "ok"
+
+
+@pytest.mark.parametrize("sling", ["elastic", "rigid"])
+def test_video_draws_the_tendon_sling_between_hook_and_load(tmp_path, sling):
+    """The rope is drawn: in a segmentation render of the side camera, the tendon's pixels run from the
+    helicopter's down to the load's (a tendon path exists only after mj_fwdPosition)."""
+    import mujoco
+
+    from slung_mj import Simulator, make_config, override
+    from slung_mj.io.video import VideoWriter
+
+    sim = Simulator(override(make_config("bo105"), [f"sling.kind={sling}", "load.kind=box"]), altitude=30.0)
+    sim.set_state(position=(0.0, 0.0, -30.0))
+    vw = VideoWriter(sim.model, tmp_path / "seg.mp4", size=(320, 480), camera="side")
+    try:
+        vw.scene(sim.data.qpos.copy())
+        vw.renderer.enable_segmentation_rendering()
+        seg = vw.renderer.render()
+    finally:
+        vw.renderer.disable_segmentation_rendering()
+        vw.close()
+    ids, types = seg[..., 0], seg[..., 1]
+    rope = np.argwhere(types == mujoco.mjtObj.mjOBJ_TENDON)
+    heli_geoms = [g for g in range(sim.model.ngeom) if sim.model.geom_bodyid[g] == sim.hid]
+    heli = np.argwhere((types == mujoco.mjtObj.mjOBJ_GEOM) & np.isin(ids, heli_geoms))
+    load = np.argwhere((types == mujoco.mjtObj.mjOBJ_GEOM) & (ids == sim.model.geom("load").id))
+    assert len(rope) > 50 and len(heli) > 50 and len(load) > 50, (len(rope), len(heli), len(load))
+    # image rows grow downwards: the rope spans the gap between the helicopter's lowest and the load's top pixels
+    assert rope[:, 0].min() <= heli[:, 0].max() + 2
+    assert rope[:, 0].max() >= load[:, 0].min() - 2
+    # and it hangs straight: its columns stay within a few pixels of the load's centre column
+    assert np.abs(rope[:, 1] - np.median(load[:, 1])).max() < 8

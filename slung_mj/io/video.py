@@ -141,6 +141,9 @@ class VideoWriter(SinkBase):
         with open(self.path, "xb"):
             pass
         self.renderer = mujoco.Renderer(model, height=h, width=w)
+        self._option = mujoco.MjvOption()
+        # the collision group (3) holds the skids; MuJoCo draws groups 0-2 by default
+        self._option.geomgroup[3] = 1
         self.camera = camera
         self.fps = fps
         self.frames = 0
@@ -183,18 +186,25 @@ class VideoWriter(SinkBase):
         mj.mj_integratePos(self.model, q, v, a)
         return q
 
-    def _frame(self, row, qpos) -> None:
+    def scene(self, qpos) -> None:
+        """Pose the model at ``qpos`` and update the renderer's scene from the camera preset."""
         mj = self.mujoco
         d = self.data
         d.qpos[:] = qpos
-        mj.mj_kinematics(self.model, d)
+        # mj_fwdPosition, not mj_kinematics: the tendon paths (the rigid and elastic slings) are computed
+        # there, and without them the rope is not drawn
+        mj.mj_fwdPosition(self.model, d)
         heli = d.xpos[self._hid].copy()
         load = d.xpos[self._lid].copy() if self._lid >= 0 else None
         if self._target0 is None:
             self._target0 = heli.copy()
         xm = d.xmat[self._hid]
         heading = math.atan2(xm[3], xm[0])
-        self.renderer.update_scene(d, camera=_camera(mj, self.camera, heli, load, heading, self._target0))
+        self.renderer.update_scene(d, camera=_camera(mj, self.camera, heli, load, heading, self._target0),
+                                   scene_option=self._option)
+
+    def _frame(self, row, qpos) -> None:
+        self.scene(qpos)
         img = _overlay(self.renderer.render(), row)
         self._gen.send(np.ascontiguousarray(img))
         self.frames += 1
