@@ -1,9 +1,12 @@
-<!-- A generic single-main-rotor helicopter as one free body.
+<!-- An include fragment of scene.xml: it uses scene.xml's materials and default classes, so it does not
+     load on its own; load scene.xml (or let slung_mj.model.build do it).
+
+     A generic single-main-rotor helicopter as one free body.
      Body frame (MuJoCo): x forward, y left, z up (FLU), origin at the CG.
      Sites main_rotor_hub, tail_rotor_hub and cg are oriented in flight-mechanics axes
      (FRD; the hub site in shaft axes), so that the rotor and airframe force actuators'
      gear vectors are FRD components.  Mass, inertia, site positions and geom sizes here are
-     placeholders for a Bo105-sized aircraft: slung_mj/build.py overwrites them from the
+     placeholders for a Bo105-sized aircraft: slung_mj/model/helicopter.py overwrites them from the
      airframe data (slung_mj/airframes/*.toml). -->
 <mujoco model="helicopter">
   <worldbody>

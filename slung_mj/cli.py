@@ -17,16 +17,23 @@ import contextlib
 import json
 import math
 import os
+import re
 import signal
 import sys
 from pathlib import Path
 
 from .config import ConfigError
-from .runs.status import EXIT_BAD_INPUT, EXIT_FAILED, RunStatus
+from .runs.status import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_TERMINATED, RunStatus
 from .units import UnitError, parse_quantity
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # argparse takes "-2000ft/min" or "-5deg" for an option, since only plain numbers count as negative
+        # numbers; no option of ours starts with a digit, so any "-<digit>..." is a value (a descent, a left turn)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
+
     def error(self, message):  # exit 2 with a one-line message, like every other bad input
         self.print_usage(sys.stderr)
         print(f"slung-mj: error: {message}", file=sys.stderr)
@@ -209,11 +216,22 @@ def _set_gl(args) -> None:
         os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
 
-def _sigterm(signum, frame):  # a terminated run closes its logs like an interrupted one
+_TERMINATED = False
+
+
+def _sigterm(signum, frame):  # a terminated run closes its logs like an interrupted one, then exits 143
+    global _TERMINATED
+    _TERMINATED = True
     raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status (SIGTERM: 143, as 128 + 15, its files closed)."""
+    code = _main(argv)
+    return EXIT_TERMINATED if _TERMINATED else code
+
+
+def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
     if args.command == "render" or (args.command == "run" and args.mp4):
         _set_gl(args)
@@ -231,9 +249,10 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except Exception as exc:  # a readable reason, not a traceback
+        from .io.errors import ViewerError
         from .io.video import VideoError
 
-        if isinstance(exc, VideoError):
+        if isinstance(exc, (VideoError, ViewerError)):
             print(f"slung-mj: error: {exc}", file=sys.stderr)
             return EXIT_BAD_INPUT
         if os.environ.get("SLUNG_MJ_DEBUG"):
@@ -314,7 +333,9 @@ def _cmd_vibration(args) -> int:
     r = run_study(folder, progress=_progress(args))
     if args.json:
         keys = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors", "files")
-        print(json.dumps({k: r[k] for k in keys if k in r} | {"out_dir": str(folder)}, indent=1, default=float))
+        # "folder" as in run and stability; "out_dir", its first name, kept for scripts that read it
+        print(json.dumps({k: r[k] for k in keys if k in r} | {"folder": str(folder), "out_dir": str(folder)},
+                         indent=1, default=float))
     else:
         print(r.get("summary", "vibration study done"))
         print(f"written: {folder}")

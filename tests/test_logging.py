@@ -117,6 +117,17 @@ def test_interrupted_run_finishes_its_files(tmp_path):
     assert s["status"] == "interrupted"
 
 
+def test_sigterm_finishes_the_files_and_exits_143(tmp_path):
+    proc = _start_long_run(tmp_path)
+    path = _wait_for_data(tmp_path)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err  # 128 + SIGTERM, the shell's convention
+    with open(path, "rb") as fh:
+        assert make_reader(fh).get_summary() is not None
+    assert json.loads((path.parent / "summary.json").read_text())["status"] == "interrupted"
+
+
 def test_rrd_verifies_and_loads_with_expected_entities(short_run):
     path = short_run.folder / "trajectory.rrd"
     rerun = Path(sys.executable).with_name("rerun")
@@ -235,3 +246,18 @@ def test_video_draws_the_tendon_sling_between_hook_and_load(tmp_path, sling):
     assert rope[:, 0].max() >= load[:, 0].min() - 2
     # and it hangs straight: its columns stay within a few pixels of the load's centre column
     assert np.abs(rope[:, 1] - np.median(load[:, 1])).max() < 8
+
+
+def test_replay_of_an_mcap_converts_outside_the_run_folder(short_run):
+    """Converting an MCAP for the viewer works every time and writes nothing beside the user's file."""
+    from slung_mj.runs.replay import rerun_recording
+
+    before = sorted(p.name for p in short_run.folder.iterdir())
+    a = rerun_recording(short_run.folder / "trajectory.mcap")
+    b = rerun_recording(short_run.folder / "trajectory.mcap")
+    try:
+        assert a != b and a.exists() and b.exists() and a.parent != short_run.folder
+        assert sorted(p.name for p in short_run.folder.iterdir()) == before
+    finally:
+        a.unlink()
+        b.unlink()

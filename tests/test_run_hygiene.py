@@ -63,3 +63,49 @@ def test_envelope_fields_are_checked():
     assert cfg.envelope.max_pitch == pytest.approx(math.radians(30))
     with pytest.raises(ConfigError, match="envelope.max_roll"):
         override(make_config("bo105"), ["envelope.max_roll=-5deg"])
+
+
+def test_spawn_without_display_and_connect_to_closed_port_end_at_once(tmp_path):
+    """--spawn with no display and --connect to a port where nothing listens: exit 2 within 10 s, one clear
+    line, no run folder (the Rerun SDK would otherwise wait for a viewer for ever)."""
+    import os
+    import socket
+    import time
+
+    with socket.socket() as s:  # a port that was free a moment ago: nothing listens there
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    for extra, word in ((["--spawn"], "display"), (["--connect", f"rerun+http://127.0.0.1:{port}/proxy"], "listens")):
+        t0 = time.monotonic()
+        out = subprocess.run([sys.executable, "-m", "slung_mj", "run", "--duration", "1s", "--out",
+                              str(tmp_path / "runs"), *extra], capture_output=True, text=True, timeout=30, env=env)
+        assert time.monotonic() - t0 < 10
+        assert out.returncode == 2, out.stderr
+        assert word in out.stderr and "Traceback" not in out.stderr
+        assert not (tmp_path / "runs").exists()
+
+
+def test_replay_without_display_says_so(tmp_path):
+    """replay of a run where no viewer can open: exit 2 and the reason, not a silent exit 0."""
+    import os
+
+    run = subprocess.run([sys.executable, "-m", "slung_mj", "run", "--duration", "1s", "--no-mcap",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    (folder,) = tmp_path.iterdir()
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    out = subprocess.run([sys.executable, "-m", "slung_mj", "replay", str(folder)], capture_output=True, text=True,
+                         timeout=60, env=env)
+    assert out.returncode == 2 and "display" in out.stderr, (out.returncode, out.stderr)
+
+
+def test_negative_quantities_with_units_are_values():
+    """A descent, a left sideslip and a left turn typed the natural way (argparse took them for options)."""
+    out = subprocess.run([sys.executable, "-m", "slung_mj", "trim", "--speed", "60kt", "--climb", "-500ft/min",
+                          "--sideslip", "-5deg", "--turn-rate", "-3deg/s", "--json"], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["climb_rate"] == pytest.approx(-500 * 0.3048 / 60)
+    assert d["sideslip"] == pytest.approx(math.radians(-5)) and d["turn_rate"] == pytest.approx(math.radians(-3))

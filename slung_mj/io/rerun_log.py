@@ -24,6 +24,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from ..frames import ned_to_world, wxyz_to_xyzw
+from .errors import ViewerError
 from .record import SinkBase
 from .schema import COLUMNS, TOPICS, VECTORS
 
@@ -193,9 +194,53 @@ def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None =
     return Path(path)
 
 
-def spawn_viewer(path: Path) -> None:
-    """Open an .rrd in the Rerun viewer (the ``rerun`` program shipped with rerun-sdk)."""
+def spawn_viewer(path: Path, *, wait: float = 3.0) -> None:
+    """Open an .rrd in the Rerun viewer (the ``rerun`` program shipped with rerun-sdk).
+
+    Raises ViewerError, with the viewer's own message, when there is no display or the viewer exits within
+    ``wait`` seconds [s]: its failure is never lost.
+    """
     import subprocess
     import sys
 
-    subprocess.Popen([sys.executable, "-m", "rerun", str(path)])
+    no_display_reason = no_display()
+    if no_display_reason:
+        raise ViewerError(f"cannot open the Rerun viewer: {no_display_reason}; write the recording with "
+                          f"--save FILE.rrd and open it where there is a display")
+    proc = subprocess.Popen([sys.executable, "-m", "rerun", str(path)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        proc.wait(timeout=wait)
+    except subprocess.TimeoutExpired:
+        return  # the viewer is up
+    err = (proc.stderr.read() if proc.stderr else "").strip().splitlines()
+    if proc.returncode != 0:
+        raise ViewerError(f"the Rerun viewer exited with status {proc.returncode}: {err[-1] if err else ''}")
+
+
+def no_display() -> str | None:
+    """Why no viewer window can open here (Linux without DISPLAY or WAYLAND_DISPLAY), or None."""
+    import os
+    import sys
+
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        return "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)"
+    return None
+
+
+def check_viewer_url(url: str, timeout: float = 3.0) -> None:
+    """Raise ViewerError unless something accepts a TCP connection at the host and port of ``url`` within
+    ``timeout`` [s] (a ``rerun+http://host:port/proxy`` address)."""
+    import socket
+    from urllib.parse import urlparse
+
+    u = urlparse(url.replace("rerun+http", "http", 1).replace("rerun+https", "https", 1))
+    host, port = u.hostname, u.port or (443 if u.scheme == "https" else 9876)
+    if not host:
+        raise ViewerError(f"--connect {url!r}: no host in the address (e.g. rerun+http://127.0.0.1:9876/proxy)")
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise ViewerError(f"--connect {url}: nothing listens at {host}:{port} ({exc.strerror or exc}); start a "
+                          f"viewer there (rerun) or leave out --connect") from None

@@ -2,7 +2,9 @@
 recording, render the recorded MuJoCo states to MP4 (no re-simulation)."""
 from __future__ import annotations
 
+import os
 import shutil
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -40,8 +42,9 @@ def read_log(path: Path) -> tuple[dict[str, np.ndarray], dict]:
 
 
 def rerun_recording(source: Path, save: Path | None = None) -> Path:
-    """A Rerun recording of run ``source`` (folder, .rrd or .mcap): an MCAP is converted (to ``save``, or
-    next to it as ``.from_mcap.rrd``); an .rrd is copied to ``save`` if given.  Never overwrites a file."""
+    """A Rerun recording of run ``source`` (folder, .rrd or .mcap): an MCAP is converted (to ``save``, or to a
+    new file in the temporary folder, never beside the user's input); an .rrd is copied to ``save`` if given.
+    Never overwrites a file."""
     from ..io import rerun_log
     from ..io.schema import scene_info
 
@@ -50,7 +53,13 @@ def rerun_recording(source: Path, save: Path | None = None) -> Path:
         raise FileExistsError(f"{save} exists: replay never overwrites a file")
     if src.suffix == ".mcap":
         arrays, meta = read_log(src)
-        dst = Path(save) if save is not None else src.with_suffix(".from_mcap.rrd")
+        if save is not None:
+            dst = Path(save)
+        else:
+            fd, name = tempfile.mkstemp(prefix=f"slung-mj-{src.stem}-", suffix=".rrd")
+            os.close(fd)
+            dst = Path(name)
+            dst.unlink()  # the Rerun file sink creates it
         rerun_log.write_rrd(arrays, dst, scene=scene_info(from_dict(meta["config"])), meta=meta)
         return dst
     if save is not None:

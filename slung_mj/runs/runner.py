@@ -141,6 +141,7 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
             raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
     if progress is None:
         progress = sys.stderr.isatty()
+    _check_viewer(outputs)
     sim, trim, stab, ref, altitude = _start(scenario, cfg)
     dt = sim.timestep
     try:
@@ -195,6 +196,23 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     else:
         summary["files"] = []
     return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
+
+
+def _check_viewer(outputs: Outputs) -> None:
+    """Before anything runs: a viewer to spawn needs a display, one to connect to must be listening
+    (otherwise the Rerun SDK waits for it for ever).  Raises ViewerError."""
+    if not (outputs.rerun_spawn or outputs.rerun_connect):
+        return
+    from ..io import rerun_log
+
+    if outputs.rerun_spawn:
+        reason = rerun_log.no_display()
+        if reason:
+            raise rerun_log.ViewerError(f"--spawn: cannot open a Rerun viewer: {reason}; run without --spawn "
+                                        "(trajectory.rrd is written anyway) and open it with slung-mj replay "
+                                        "where there is a display")
+    if outputs.rerun_connect:
+        rerun_log.check_viewer_url(outputs.rerun_connect)
 
 
 def _start(scenario: Scenario, cfg: Config) -> tuple[Simulator, TrimPoint, HoverStabiliser, Reference, float]:

@@ -11,7 +11,7 @@ class RunStatus(StrEnum):
     DIVERGED = "diverged"  #: a non-finite state, or a MuJoCo warning that the simulation is unstable
     CRASHED = "crashed"  #: the helicopter reached the ground (``envelope.min_skid_clearance``)
     UPSET = "upset"  #: attitude or airspeed beyond ``envelope.max_roll``/``max_pitch``/``max_airspeed``
-    INTERRUPTED = "interrupted"  #: Ctrl-C or SIGTERM; the files written so far are closed and kept
+    INTERRUPTED = "interrupted"  #: Ctrl-C (exit 130) or SIGTERM (143); the files written so far are closed and kept
 
     @property
     def exit_code(self) -> int:
@@ -23,5 +23,7 @@ class RunStatus(StrEnum):
 EXIT_FAILED = 1
 #: exit status for bad input (a configuration, unit or option error)
 EXIT_BAD_INPUT = 2
+#: exit status of a command ended by SIGTERM (128 + 15, the shell's convention); its run is ``interrupted``
+EXIT_TERMINATED = 143
 EXIT_CODES = {RunStatus.OK: 0, RunStatus.DIVERGED: EXIT_FAILED, RunStatus.CRASHED: EXIT_FAILED,
               RunStatus.UPSET: EXIT_FAILED, RunStatus.INTERRUPTED: 130}

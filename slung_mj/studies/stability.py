@@ -221,8 +221,9 @@ def write(study: Study, folder: Path) -> list[Path]:
         for s in study.series:
             for v, ms in zip(s.values, s.modes, strict=True):
                 for m in ms:
-                    w.writerow([s.label, s.key, repr(v), m.name, repr(m.eigenvalue.real), repr(m.eigenvalue.imag),
-                                repr(m.damping), repr(m.frequency)])
+                    # repr of a float, not of a numpy scalar (which reads np.float64(...)): full precision numbers
+                    w.writerow([s.label, s.key, repr(float(v)), m.name, repr(float(m.eigenvalue.real)),
+                                repr(float(m.eigenvalue.imag)), repr(float(m.damping)), repr(float(m.frequency))])
     files.append(path)
     data = study.to_dict()
     (folder / "poles.json").write_text(json.dumps(data, indent=1))
