@@ -40,6 +40,18 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_BAD_INPUT)
 
 
+def _folder(text: str) -> Path:
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty folder name (give a path, e.g. runs)")
+    return Path(text)
+
+
+def _nonempty(text: str) -> str:
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty (give a name: bo105, lynx, puma, or a .toml file)")
+    return text
+
+
 def _duration(text: str) -> float:
     try:
         value = parse_quantity(text, "time")
@@ -116,9 +128,9 @@ def build_parser() -> argparse.ArgumentParser:
         "trajectory.csv (streamed), trajectory.npz, config.json and summary.json. "
         "Values take SI or unit suffixes: kt, ft, lb, m, kg, deg, s."))
     r.add_argument("scenario", nargs="?", default="hover", help="scenario name (default: hover); see 'slung-mj list'")
-    r.add_argument("--airframe", default=None, metavar="NAME_OR_TOML",
+    r.add_argument("--airframe", type=_nonempty, default=None, metavar="NAME_OR_TOML",
                    help="bo105, lynx, puma, or the path of an airframe .toml file with the same schema")
-    r.add_argument("--out", type=Path, default=Path("runs"), help="parent folder for the run folder (default: runs)")
+    r.add_argument("--out", type=_folder, default=Path("runs"), help="parent folder for the run folder (default: runs)")
     r.add_argument("--duration", type=_duration, default=None,
                    help="sim time, e.g. 60 or 2min (default: the scenario's)")
     r.add_argument("--set", dest="assignments", action="append", default=[], metavar="KEY=VALUE",
@@ -143,7 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--save", type=_new_file(".rrd"), default=None, metavar="OUT.rrd",
                     help="write the recording here, no viewer")
     def flight(pp, study=False):
-        pp.add_argument("--airframe", default=None, metavar="NAME_OR_TOML",
+        pp.add_argument("--airframe", type=_nonempty, default=None, metavar="NAME_OR_TOML",
                         help="bo105 (default), lynx, puma or a .toml")
         pp.add_argument("--speed", type=_quantity("speed"), default=0.0, help="airspeed, e.g. 60kt (default 0: hover)")
         if not study:
@@ -180,7 +192,7 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--sweep", default=None, metavar="KEY=START:STOP:COUNT",
                     help="ad-hoc sweep, e.g. load.mass=200:1000:9")
     st.add_argument("--model", choices=("slung", "full"), default="slung", help="state set (default slung)")
-    st.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
+    st.add_argument("--out", type=_folder, default=Path("runs"), help="parent folder of the study folder")
     st.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
     flight(st, study=True)
     va = sub.add_parser("validate", help="hover derivatives and modes against Padfield's Bo105, Lynx, Puma",
@@ -196,7 +208,7 @@ def build_parser() -> argparse.ArgumentParser:
         "Reproduce Table 1 and the four responses of 'Mathematical modeling and vibrational analysis of "
         "helicopter sling-load mechanism' analytically and in MuJoCo (tendon and chain slings), with the "
         "equivalent-mass, chain-mode, material and two-DOF extensions."))
-    vb.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of the study folder")
+    vb.add_argument("--out", type=_folder, default=Path("runs"), help="parent folder of the study folder")
     vb.add_argument("--json", action="store_true", help="print the results as JSON")
     vb.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
     rd = sub.add_parser("render", help="render a run's log to MP4 without re-simulating", description=(
@@ -431,14 +443,13 @@ def _cmd_linearize(args) -> int:
         return 0
     np.set_printoptions(precision=4, suppress=True, linewidth=160)
     print(f"linear model '{lm.kind}' ({len(lm.states)} states) at {kt(lm.trim.airspeed):.1f} kt, {cfg.airframe.name}")
-    print(f"{'mode':24s} {'eigenvalue':>22s} {'damping':>8s} {'omega [rad/s]':>13s}")
+    print(f"{'mode':24s} {'eigenvalue [1/s]':>22s} {'damping':>8s} {'omega_n [rad/s]':>15s}  period or time")
     zero = 0
     for m in lm.modes():
         if m.name in ("heading", "position"):
             zero += 1
             continue
-        ev = m.eigenvalue
-        print(f"{m.name:24s} {ev.real:+10.4f} {ev.imag:+10.4f}j {m.damping:8.3f} {m.frequency:13.4f}")
+        print(_mode_row(m))
     if zero:
         print(f"(and {zero} zero eigenvalues: heading and position, which nothing restores)")
     if args.derivatives and lm.kind == "full":
@@ -454,6 +465,18 @@ def _cmd_linearize(args) -> int:
     if args.save is not None:
         print(f"saved {args.save}")
     return 0
+
+
+def _mode_row(m) -> str:
+    """One mode's line: an oscillation with its damping ratio, natural frequency and period; a real root with
+    its time constant (stable) or time to double (unstable), since a damping ratio says nothing of it."""
+    ev = m.eigenvalue
+    head = f"{m.name:24s} {ev.real:+10.4f} {ev.imag:+10.4f}j"
+    if abs(ev.imag) > 1e-9:
+        return f"{head} {m.damping:8.3f} {m.frequency:15.4f}  period {2 * math.pi / abs(ev.imag):.3g} s"
+    if ev.real < 0:
+        return f"{head} {'-':>8s} {'-':>15s}  time constant {-1.0 / ev.real:.3g} s"
+    return f"{head} {'-':>8s} {'-':>15s}  time to double {math.log(2.0) / ev.real:.3g} s"
 
 
 _COMMANDS = {"list": _cmd_list, "run": _cmd_run, "trim": _cmd_trim, "linearize": _cmd_linearize,

@@ -46,10 +46,11 @@ def _f(unit: str = "dimensionless", *, gt: float | None = None, ge: float | None
 class MainRotor:
     """Main-rotor data (Padfield 2007, ch. 3 and the configuration tables, pp. 277-291)."""
 
-    radius: float = _f("length", gt=0, doc="rotor radius R")
-    blades: int = _f("dimensionless", ge=1, doc="number of blades N_b")
-    chord: float = _f("length", gt=0, doc="blade chord c (constant)")
-    omega: float = _f("rate", gt=0, doc="rotor speed Omega")
+    # upper bounds: beyond any helicopter built (the Mi-26: R = 16 m, 8 blades, 56 t), to refuse absurd input
+    radius: float = _f("length", gt=0, le=20, doc="rotor radius R")
+    blades: int = _f("dimensionless", ge=2, le=12, doc="number of blades N_b")
+    chord: float = _f("length", gt=0, le=3, doc="blade chord c (constant)")
+    omega: float = _f("rate", gt=0, le=100, doc="rotor speed Omega")
     lift_slope: float = _f("1/rad", gt=0, doc="blade section lift-curve slope a_0")
     twist: float = _f("angle", ge=-0.6, le=0.6, doc="linear twist theta_tw, root to tip (negative = washout)")
     flap_inertia: float = _f("inertia", gt=0, doc="blade flap moment of inertia I_beta about the hub")
@@ -87,10 +88,10 @@ class MainRotor:
 class TailRotor:
     """Tail-rotor data.  Thrust acts along +y body (to starboard) for positive theta_0T."""
 
-    radius: float = _f("length", gt=0, doc="tail-rotor radius R_T")
-    blades: int = _f(ge=1, doc="number of blades")
-    chord: float = _f("length", gt=0, doc="blade chord")
-    omega: float = _f("rate", gt=0, doc="tail-rotor speed Omega_T")
+    radius: float = _f("length", gt=0, le=5, doc="tail-rotor radius R_T")
+    blades: int = _f(ge=2, le=20, doc="number of blades (a fenestron has up to 18)")
+    chord: float = _f("length", gt=0, le=1, doc="blade chord")
+    omega: float = _f("rate", gt=0, le=1000, doc="tail-rotor speed Omega_T")
     lift_slope: float = _f("1/rad", gt=0, doc="lift-curve slope a_0T")
     twist: float = _f("angle", ge=-0.6, le=0.6, doc="linear twist")
     delta0: float = _f(gt=0, doc="profile drag coefficient")
@@ -165,11 +166,11 @@ class Airframe:
 
     name: str = _f(doc="short name")
     description: str = _f(doc="what this aircraft is, and the source of its data")
-    mass: float = _f("mass", gt=0, doc="aircraft mass")
-    Ixx: float = _f("inertia", gt=0, doc="roll inertia about CG")
-    Iyy: float = _f("inertia", gt=0, doc="pitch inertia about CG")
-    Izz: float = _f("inertia", gt=0, doc="yaw inertia about CG")
-    Ixz: float = _f("inertia", doc="roll-yaw product of inertia (Padfield sign)")
+    mass: float = _f("mass", gt=0, le=1e5, doc="aircraft mass")
+    Ixx: float = _f("inertia", gt=0, le=1e7, doc="roll inertia about CG")
+    Iyy: float = _f("inertia", gt=0, le=1e7, doc="pitch inertia about CG")
+    Izz: float = _f("inertia", gt=0, le=1e7, doc="yaw inertia about CG")
+    Ixz: float = _f("inertia", ge=-1e7, le=1e7, doc="roll-yaw product of inertia (Padfield sign)")
     hook_position: tuple[float, float, float] = _f("length", length=3, doc="cargo hook relative to CG, body FRD")
     main_rotor: MainRotor = _f(doc="main rotor")
     tail_rotor: TailRotor = _f(doc="tail rotor")
@@ -334,6 +335,35 @@ def _check_number(path: str, value: Any, meta: dict) -> None:
             raise ConfigError(f"{path} = {value:g} {unit}: out of range, allowed {_range_text(meta)} {unit}")
 
 
+def _check_inertia(af: Airframe, path: str) -> None:
+    """The inertia tensor of a rigid body: positive definite, and each principal-axis moment at most the sum
+    of the other two (the triangle inequality every real mass distribution satisfies)."""
+    ixx, iyy, izz, ixz = af.Ixx, af.Iyy, af.Izz, af.Ixz
+    for a, b, c, names in ((ixx, iyy, izz, "Izz <= Ixx + Iyy"), (iyy, izz, ixx, "Ixx <= Iyy + Izz"),
+                           (ixx, izz, iyy, "Iyy <= Ixx + Izz")):
+        if c > a + b:
+            raise ConfigError(f"{path}Ixx, Iyy, Izz = {ixx:g}, {iyy:g}, {izz:g} kg m^2: not a rigid body's "
+                              f"inertia (needs {names})")
+    if ixx * izz <= ixz * ixz:
+        raise ConfigError(f"{path}Ixz = {ixz:g} kg m^2: the inertia tensor is not positive definite "
+                          f"(needs Ixz^2 < Ixx Izz = {ixx * izz:g})")
+
+
+def field_unit(cfg: Config, key: str) -> str:
+    """The unit dimension (``mass``, ``length``, ...) of the configuration field with dotted name ``key``."""
+    obj: Any = cfg
+    meta: Any = {}
+    for part in key.split("."):
+        name, _, idx = part.partition("[")
+        if not is_dataclass(obj) or name not in {f.name for f in fields(obj)}:
+            raise ConfigError(f"{key}: unknown configuration field")
+        meta = {f.name: f for f in fields(obj)}[name].metadata
+        obj = getattr(obj, name)
+        if idx:
+            obj = obj[int(idx.rstrip("]"))]
+    return meta.get("unit", "dimensionless")
+
+
 def _range_text(meta: dict) -> str:
     lo = f"> {meta['gt']:g}" if meta["gt"] is not None else (f">= {meta['ge']:g}" if meta["ge"] is not None else "")
     hi = f"< {meta['lt']:g}" if meta["lt"] is not None else (f"<= {meta['le']:g}" if meta["le"] is not None else "")
@@ -357,6 +387,13 @@ def validate(obj: Any, path: str = "") -> None:
             continue
         if not meta:
             continue
+        # the declared type first: a TOML file may give "false" (a string, which is truthy) or 3.5 blades
+        if f.type == "bool" and not isinstance(value, bool):
+            raise ConfigError(f"{name} = {value!r}: expected true or false")
+        if f.type == "int" and (isinstance(value, bool) or not isinstance(value, int)):
+            raise ConfigError(f"{name} = {value!r}: expected a whole number")
+        if f.type == "str" and not isinstance(value, str):
+            raise ConfigError(f"{name} = {value!r}: expected text")
         if meta.get("choices"):
             if value not in meta["choices"]:
                 raise ConfigError(f"{name} = {value!r}: unknown; allowed: {', '.join(meta['choices'])}")
@@ -372,6 +409,8 @@ def validate(obj: Any, path: str = "") -> None:
                 _check_number(f"{name}[{i}]", v, meta)
             continue
         _check_number(name, value, meta)
+    if isinstance(obj, Airframe):
+        _check_inertia(obj, path)
     if isinstance(obj, ControlLimits):
         for f in fields(obj):
             lo, hi = getattr(obj, f.name)
@@ -494,7 +533,7 @@ def _parse_value(path: str, text: str, f: dataclasses.Field, current: Any) -> An
             return text
         value = _quantity(text, dim)
         if isinstance(current, int) and not isinstance(current, bool):
-            if value != int(value):
+            if not math.isfinite(value) or value != int(value):
                 raise ConfigError(f"{path} = {text!r}: expected a whole number")
             return int(value)
         return value

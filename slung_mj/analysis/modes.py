@@ -89,7 +89,8 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
     if abs(lam) < 1e-4:
         return "heading" if top.get("psi", 0) + top.get("yaw", 0) >= max(top.values()) - 1e-9 else "position"
     if g["bounce"] > 0.4:
-        return "bounce"
+        # an oscillation of the sling's stretch; a real root there is an overdamped axial mode (chain links)
+        return "bounce" if osc else "axial subsidence"
     if g["twist"] > 0.4:
         return "sling mode"
     if g["load_yaw"] > 0.4:

@@ -39,6 +39,8 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
 
 G_MAX_SPEED = 140 * 1852 / 3600 * 1.05  # the data cover 0-140 kt
+#: the fastest steady turn trimmed [rad/s] (20 deg/s; a rate-one turn is 3 deg/s)
+MAX_TURN_RATE = math.radians(20.0)
 #: height of the CG [m] at which the trim, linearize and validate commands trim: the load clears the ground
 FLIGHT_ALTITUDE = 400.0
 
@@ -179,6 +181,11 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
             raise ValueError(f"{name} = {v}: must be finite")
     if airspeed < 0 or airspeed > G_MAX_SPEED:
         raise ValueError(f"airspeed = {airspeed:g} m/s: allowed 0 to {G_MAX_SPEED:.1f} m/s (140 kt, the data's range)")
+    if abs(climb_rate) > G_MAX_SPEED:
+        raise ValueError(f"climb_rate = {climb_rate:g} m/s: allowed -{G_MAX_SPEED:.1f} to {G_MAX_SPEED:.1f} m/s")
+    if abs(turn_rate) > MAX_TURN_RATE:
+        raise ValueError(f"turn_rate = {math.degrees(turn_rate):g} deg/s: allowed -{math.degrees(MAX_TURN_RATE):.0f} "
+                         f"to {math.degrees(MAX_TURN_RATE):.0f} deg/s")
     if abs(sideslip) > math.radians(45) and not free_track:
         raise ValueError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
     speed = max(airspeed, abs(climb_rate))

@@ -20,18 +20,22 @@ file); ``close()`` (also on Ctrl-C) writes the summary and footer.
 from __future__ import annotations
 
 import json
+import logging
 import math
+import struct
 from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
+from mcap.exceptions import EndOfFile, InvalidMagic
 from mcap.reader import StreamReader
 from mcap.writer import CompressionType, Writer
 from mcap_protobuf.schema import build_file_descriptor_set
 
 from .. import __version__
+from ..config import ConfigError
 from ..frames import ned_to_world
 from .record import SinkBase
 from .schema import COLUMNS, TOPICS, VECTORS
@@ -61,6 +65,9 @@ def _clean(v):
 
 def _time(ns: int):
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+
+
+_log = logging.getLogger("slung_mj.io")
 
 
 class McapSink(SinkBase):
@@ -177,14 +184,28 @@ class McapSink(SinkBase):
 # ----------------------------------------------------------------------------- reading back
 
 
+class McapError(ConfigError):
+    """The file is not an MCAP (or holds no record): the message names the file and why."""
+
+
 def _records(path: Path):
     """Every record of the file in order, read as a stream: a finished file and one cut short by a crash
-    (no summary or footer) read the same way, the latter up to its last complete chunk."""
+    (no summary or footer) read the same way, the latter up to its last complete record, with a warning.
+
+    Raises McapError for an empty file or one that is not an MCAP; any other error propagates.
+    """
     with open(path, "rb") as fh:
+        n = 0
         try:
-            yield from StreamReader(fh, skip_magic=False, emit_chunks=False).records
-        except Exception:
-            return  # the incomplete tail of a crashed run
+            for rec in StreamReader(fh, skip_magic=False, emit_chunks=False).records:
+                n += 1
+                yield rec
+        except InvalidMagic as exc:
+            raise McapError(f"{path}: not an MCAP file ({exc})") from None
+        except (EndOfFile, struct.error):  # what the reader raises on a file that ends inside a record
+            if n == 0:
+                raise McapError(f"{path}: empty, or not an MCAP file") from None
+            _log.warning("%s ends inside a record (a run that was killed): read its %d complete records", path, n)
 
 
 def _iter_messages(path: Path):

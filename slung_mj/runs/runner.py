@@ -38,6 +38,9 @@ if TYPE_CHECKING:
 
 _log = logging.getLogger("slung_mj.runs")
 
+#: the longest run [s] (11.6 days of sim time): beyond it the step count is not a sensible request
+MAX_DURATION = 1e6
+
 
 @dataclass
 class RunResult:
@@ -134,8 +137,9 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     """
     cfg = scenario_config(scenario, assignments)
     duration = scenario.duration if duration is None else float(duration)
-    if not (duration > 0 and math.isfinite(duration)):
-        raise ConfigError(f"duration = {duration}: must be a positive number of seconds")
+    if not (0 < duration <= MAX_DURATION):
+        raise ConfigError(f"duration = {duration:g} s: must be a positive time up to {MAX_DURATION:g} s "
+                          f"({MAX_DURATION / 86400:.1f} days)")
     for name, rate in (("log_rate", log_rate), ("control_rate", control_rate)):
         if not (rate > 0 and math.isfinite(rate)):
             raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
@@ -263,6 +267,7 @@ def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Referen
     floor = cfg.airframe.geometry.skid_height + env.min_skid_clearance
     d = sim.data
     ap = dp = (0.0, 0.0, 0.0, 0.0)
+    shown = 0  # steps the progress bar has counted
     try:
         for k in range(n_steps + 1):
             if k % n_ctrl == 0:
@@ -278,7 +283,8 @@ def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Referen
                 if ended is not None:
                     return ended
                 if bar is not None:
-                    bar.update(n_log)
+                    bar.update(k - shown)
+                    shown = k
             if k < n_steps:
                 mujoco.mj_step(sim.model, d)
     except KeyboardInterrupt:

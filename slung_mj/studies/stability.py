@@ -323,7 +323,8 @@ def run_study(name: str, *, airspeed: float = 0.0, model: str = "slung", progres
 def run_adhoc(base: Config, spec: str, *, airspeed: float = 0.0, model: str = "slung", progress: bool = False) -> Study:
     """``--sweep key=start:stop:count`` (SI numbers or unit suffixes); a ``base`` without a load gets
     :data:`DEFAULT_LOAD`."""
-    from ..units import parse_quantity
+    from ..config import field_unit
+    from ..units import UnitError, parse_quantity
 
     if base.load.kind == "none":
         base = override(base, list(DEFAULT_LOAD))
@@ -337,17 +338,14 @@ def run_adhoc(base: Config, spec: str, *, airspeed: float = 0.0, model: str = "s
     if count < 2 or count > 200:
         raise ConfigError(f"--sweep {spec!r}: count = {count}, allowed 2..200")
 
+    unit = "speed" if key.strip() == "airspeed" else field_unit(base, key.strip())
+    dim = None if unit in ("dimensionless", "1/rad") else unit
+
     def num(t):
         try:
-            return float(t)
-        except ValueError:
-            pass
-        for dim in ("mass", "length", "speed", "force", "angle"):
-            try:
-                return parse_quantity(t, dim)
-            except Exception:
-                continue
-        raise ConfigError(f"--sweep {spec!r}: {t!r} is not a number with a unit")
+            return parse_quantity(t, dim) if dim else float(t)
+        except (UnitError, ValueError) as exc:
+            raise ConfigError(f"--sweep {spec!r}: {t!r}: {exc}") from None
 
     values = np.linspace(num(start), num(stop), count)
     if key.strip() == "airspeed":
