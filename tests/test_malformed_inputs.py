@@ -25,6 +25,7 @@ CASES = [
     (["run", "--set", "nosuchsection.x=1"], "nosuchsection"),
     (["run", "--set", "load.nosuchfield=1"], "nosuchfield"),
     (["run", "--set", "load.mass"], "load.mass"),
+    (["run", "--set", "sling.kind=chain", "--set", "sling.axial_stiffness=1e12"], "sling.axial_stiffness"),
     (["run", "--duration", "-1s"], "--duration"),
     (["run", "--duration", "1e308"], "duration"),
     (["run", "--duration", "5kg"], "--duration"),
@@ -78,3 +79,10 @@ def test_airframe_file_with_a_string_for_a_boolean(tmp_path, capsys):
     code = main(["trim", "--airframe", str(bad)])
     err = capsys.readouterr().err
     assert code == 2 and "shaft_rate_coupling" in err, err
+
+
+def test_long_chain_trim_failure_says_why(capsys):
+    """A 32-link chain does not trim in hover: the failure says so and what to use instead (exit 1)."""
+    code = main(["trim", "--set", "sling.kind=chain", "--set", "load.kind=point", "--set", "sling.segments=32"])
+    err = capsys.readouterr().err
+    assert code == 1 and "sling.segments <= 24" in err, err

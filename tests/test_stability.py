@@ -255,3 +255,37 @@ def test_scenario_hover_in_wind_holds_its_ground_position(tmp_path):
     res = run_scenario(get("hover"), duration=4.0, out=None, progress=False, assignments=["wind.velocity=10kt,0,0"])
     a = res.arrays
     assert np.max(np.abs(a["x"])) < 0.05 and np.min(a["airspeed"]) > 5.0
+
+
+@pytest.mark.parametrize(("re0", "re1", "says"), [
+    (+0.2450, +0.2409, "stays unstable"),  # the hover phugoid with load mass: no claim of movement
+    (-0.0345, -0.1221, "moves away from"),
+    (-0.1221, -0.0345, "moves towards"),
+    (-0.0300, -0.0310, "stays stable"),
+    (-0.0100, +0.0050, "crosses into"),
+    (+0.0050, -0.0100, "crosses out of"),
+])
+def test_pole_movement_sentences_only_when_true(re0, re1, says):
+    from slung_mj.studies.stability import MOVE_THRESHOLD, describe_move
+
+    text = describe_move(re0, re1)
+    assert text.startswith(says), text
+    if says.startswith(("moves", "stays")):  # no sign change: movement claimed only beyond the threshold
+        assert (abs(re1 - re0) > MOVE_THRESHOLD) == says.startswith("moves")
+
+
+def test_study_files_and_table_carry_units_and_numbers(tmp_path):
+    """poles.csv holds plain numbers; the table gives the swept value with its unit (and lb for a mass)."""
+    import csv
+
+    from slung_mj.studies import stability
+
+    base = override(make_config("bo105"), ["sling.kind=rigid", "load.kind=point"])
+    study = stability.run_adhoc(base, "load.mass=500lb:1000lb:2")
+    files = stability.write(study, tmp_path)
+    with open(next(f for f in files if f.name == "poles.csv")) as fh:
+        rows = list(csv.DictReader(fh))
+    assert rows and all(float(r["re [1/s]"]) == float(r["re [1/s]"]) for r in rows)  # parses as a number
+    assert not any("np." in v for r in rows for v in r.values())
+    table = stability.table(study)
+    assert "226.8 kg (500 lb)" in table and "longitudinal pendulum" in table

@@ -227,7 +227,9 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
         res = fun(sol.x)
     err = float(np.max(np.abs(res))) if np.all(np.isfinite(res)) else float("inf")
     if not np.all(np.isfinite(sol.x)) or not converged(res):
-        raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}")
+        hint = sim.sling.trim_hint() if sim.sling is not None else None
+        raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}"
+                        + (f"; {hint}" if hint else ""))
     for name, v, a, b in zip(CONTROL_NAMES, sol.x[:4], lo, hi, strict=True):
         if v < a or v > b:
             raise TrimError(f"trim at V = {speed:.1f} m/s needs {name} = {math.degrees(v):.2f} deg, outside its "

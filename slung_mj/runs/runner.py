@@ -365,6 +365,9 @@ def _open_sinks(sinks: list, folder: Path, outputs: Outputs, meta: dict, cfg: Co
     if outputs.mp4:
         from ..io.video import VideoWriter
 
+        _log.warning("--mp4: video.mp4 is drawn while the run goes, in software OpenGL where there is no GPU, so "
+                     "the run takes many times longer; 'slung-mj render RUN' draws it afterwards from the log")
+
         sinks.append(VideoWriter(sim.model, folder / "video.mp4", size=outputs.mp4_size, camera=outputs.mp4_camera,
                                  progress=progress, total_time=duration))
         files.append("video.mp4")

@@ -112,8 +112,53 @@ def _frozen_pendulum_damping(base: Config, key: str, value: float, airspeed: flo
         return math.nan
     finally:
         sim.close()
-    pend = [m for m in lm.modes() if "pendulum" in m.name]
+    # an oscillatory pendulum only: a real root (damping 1 or -1) is no pendulum, whatever its name
+    pend = [m for m in lm.modes() if "pendulum" in m.name and abs(m.eigenvalue.imag) > 1e-6]
     return min(m.damping for m in pend) if pend else math.nan
+
+
+#: a pole "moves" only when its real part changes by more than this [1/s], or changes sign
+MOVE_THRESHOLD = 0.01
+
+
+def describe_move(re0: float, re1: float, threshold: float = MOVE_THRESHOLD) -> str:
+    """The movement of a pole's real part from ``re0`` to ``re1`` [1/s], stated only as far as it is true.
+
+    ``crosses into / out of the right half-plane`` when the sign changes; ``moves towards / away from the right
+    half-plane`` when |dRe| > ``threshold``; otherwise ``stays`` (stable or unstable) with the bound.
+    """
+    d = re1 - re0
+    nums = f"Re {re0:+.4f} -> {re1:+.4f} 1/s"
+    if re0 < 0 <= re1:
+        return f"crosses into the right half-plane (unstable): {nums}"
+    if re1 < 0 <= re0:
+        return f"crosses out of the right half-plane (stable): {nums}"
+    if abs(d) <= threshold:
+        side = "unstable, in the right half-plane" if re0 >= 0 else "stable"
+        return f"stays {side}: {nums} (|dRe| = {abs(d):.4f} <= {threshold:g} 1/s)"
+    return f"moves {'towards' if d > 0 else 'away from'} the right half-plane: {nums}"
+
+
+def _unit_symbol(key: str) -> str:
+    from ..config import field_unit
+    from ..units import SI_UNIT
+
+    try:
+        unit = "speed" if key == "airspeed" else field_unit(make_config("bo105"), key)
+    except ConfigError:
+        return "SI"
+    return SI_UNIT.get(unit, unit)
+
+
+def quantity(key: str, value: float) -> str:
+    """A swept value with its SI unit, and the pounds or feet the named studies are defined in."""
+    sym = _unit_symbol(key)
+    text = f"{value:.4g} {sym}"
+    if sym == "kg":
+        text += f" ({value / POUND:.0f} lb)"
+    elif sym == "m":
+        text += f" ({value / FOOT:.1f} ft)"
+    return text
 
 
 def conclude(study: Study) -> str:
@@ -128,23 +173,31 @@ def conclude(study: Study) -> str:
                    for ms in s.modes]
         pend_zeta = [min(m.damping for m in _pendulum_and_heli(ms)[0]) if _pendulum_and_heli(ms)[0] else math.nan
                      for ms in s.modes]
-        direction = "towards the right half-plane" if re[-1] > re[0] + 1e-4 else (
-            "away from the right half-plane" if re[-1] < re[0] - 1e-4 else "hardly at all")
         lines.append(
-            f"{s.label}: as {s.key} grows from {s.values[0]:.4g} to {s.values[-1]:.4g}, the least-stable pole "
-            f"({ls[0].name} -> {ls[-1].name}) moves {direction}: Re {re[0]:+.4f} -> {re[-1]:+.4f} 1/s. "
+            f"{s.label}: as {s.key} grows from {quantity(s.key, s.values[0])} to {quantity(s.key, s.values[-1])}, "
+            f"the least-stable pole ({ls[0].name} -> {ls[-1].name}) {describe_move(re[0], re[-1])}. "
             f"The least-stable pendulum pole: Re {pend_re[0]:+.4f} -> {pend_re[-1]:+.4f} 1/s, damping ratio "
             f"{pend_zeta[0]:.3f} -> {pend_zeta[-1]:.3f}.")
         base = getattr(s, "base", None)
         if base is not None:
             z0 = _frozen_pendulum_damping(base, s.key, s.values[0], s.airspeed, s.extra)
             z1 = _frozen_pendulum_damping(base, s.key, s.values[-1], s.airspeed, s.extra)
-            if math.isfinite(z0) and math.isfinite(z1):
-                source = ("so the pendulum is damped by the helicopter's rotor and airframe aerodynamics acting "
-                          "through the hook" if max(abs(z0), abs(z1)) < 0.5 * max(abs(pend_zeta[0]), abs(pend_zeta[-1]))
-                          else "so most of the pendulum's damping is the load's own drag")
+            if not (math.isfinite(z0) and math.isfinite(z1)):
+                lines.append("  why: with the rotor and airframe loads frozen no oscillatory pendulum mode is "
+                             "identified, so the aerodynamic share of its damping is not measured here.")
+            else:
+                aero = max(abs(z0), abs(z1)) < 0.5 * max(abs(pend_zeta[0]), abs(pend_zeta[-1]))
+                if aero and min(pend_zeta[0], pend_zeta[-1]) < 0:
+                    source = ("so it is the helicopter's rotor and airframe aerodynamics, acting through the hook, "
+                              "that destabilise the pendulum")
+                elif aero:
+                    source = ("so the pendulum is damped by the helicopter's rotor and airframe aerodynamics acting "
+                              "through the hook")
+                else:
+                    source = "so most of the pendulum's damping does not come from the rotor and airframe aerodynamics"
+                z0, z1 = round(z0, 3) + 0.0, round(z1, 3) + 0.0  # printed to 3 places: no "-0.000"
                 why = {"load.mass": "; a heavier load (larger load/helicopter mass ratio) moves the helicopter more, "
-                                    "so more of the swing's energy goes into that damping",
+                                    "so the swing couples more strongly to those aerodynamic loads",
                        "sling.length": "; a longer sling lowers the pendulum frequency (about sqrt(g/L)) towards the "
                                        "helicopter's own slow modes"}.get(s.key, "")
                 lines.append(f"  why: with the rotor and airframe loads frozen the pendulum damping ratio is "
@@ -161,7 +214,7 @@ def plot(study: Study, folder: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     files = []
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
+    fig, axes = plt.subplots(1, 2, figsize=(14, 5.5), layout="constrained")
     markers = "os^vD<>p"
     for k, s in enumerate(study.series):
         for ax in axes:
@@ -186,7 +239,17 @@ def plot(study: Study, folder: Path) -> list[Path]:
         else:
             ax.set_title(f"{study.name}: root locus")
             ax.legend(fontsize=8)
-    fig.tight_layout()
+    # the colour runs from the first swept value (dark) to the last: a colour bar says which value is which
+    key = study.series[0].key
+    lo = min(min(s_.values) for s_ in study.series)
+    hi = max(max(s_.values) for s_ in study.series)
+    if len(study.series) == 1 or all(list(s_.values) == list(study.series[0].values) for s_ in study.series):
+        mappable = plt.cm.ScalarMappable(norm=plt.Normalize(lo, hi), cmap=plt.get_cmap("viridis"))
+        fig.colorbar(mappable, ax=list(axes), label=f"{key} [{_unit_symbol(key)}]", fraction=0.03, pad=0.02)
+    else:  # the series sweep different values (e.g. scaled loads): the colour is the position in each sweep
+        mappable = plt.cm.ScalarMappable(norm=plt.Normalize(0, 1), cmap=plt.get_cmap("viridis"))
+        fig.colorbar(mappable, ax=list(axes), label=f"{key}: first (0) to last (1) value of each series",
+                     fraction=0.03, pad=0.02)
     path = folder / "root_locus.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -198,7 +261,7 @@ def plot(study: Study, folder: Path) -> list[Path]:
                            for ms in s.modes],
                 "s--", label=f"{s.label}: pendulum")
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xlabel(f"{study.series[0].key} [SI]")
+    ax.set_xlabel(f"{study.series[0].key} [{_unit_symbol(study.series[0].key)}]")
     ax.set_ylabel("max Re [1/s]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
@@ -240,9 +303,9 @@ def table(study: Study) -> str:
         for v, ms in zip(s.values, s.modes, strict=True):
             pend, _ = _pendulum_and_heli(ms)
             ls = least_stable(ms)
-            ptxt = ", ".join(f"{m.name.split()[0][:4]} {m.eigenvalue.real:+.3f}{m.eigenvalue.imag:+.3f}j" for m in pend)
-            out.append(f"    {s.key} = {v:10.4g}: least stable {ls.name} {ls.eigenvalue.real:+.4f}"
-                       f"{ls.eigenvalue.imag:+.4f}j | {ptxt}")
+            ptxt = ", ".join(f"{m.name} {m.eigenvalue.real:+.3f}{m.eigenvalue.imag:+.3f}j" for m in pend)
+            out.append(f"    {s.key} = {quantity(s.key, v):>18s}: least stable {ls.name} {ls.eigenvalue.real:+.4f}"
+                       f"{ls.eigenvalue.imag:+.4f}j [1/s] | {ptxt}")
     out.append(study.conclusion)
     return "\n".join(out)
 
@@ -264,7 +327,7 @@ def _thanapalan_mass(n=7):
     for ft in (10.0, 15.0):
         series.append(("lynx", lynx, "load.mass", loads, [f"sling.length={ft * FOOT}"], f"Lynx, sling {ft:g} ft"))
         series.append(("bo105", bo, "load.mass", loads * ratio, [f"sling.length={ft * FOOT}"],
-                       f"Bo105 (loads x {ratio:.3f}), sling {ft:g} ft"))
+                       f"Bo105, sling {ft:g} ft (loads scaled by the Bo105/Lynx mass ratio {ratio:.3f})"))
     return series
 
 

@@ -130,6 +130,10 @@ class SlingBase:
     def points(self, data: mujoco.MjData) -> list:
         return []
 
+    def trim_hint(self) -> str | None:
+        """Why this sling may not trim, said when the trim fails (None: nothing known)."""
+        return None
+
     def check_linear_model(self, model: str) -> None:
         """Raise ValueError, naming what is allowed, if this sling has no state set ``model``."""
         if model == "slung" and model not in self.linear_models:

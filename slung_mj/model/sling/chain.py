@@ -25,6 +25,12 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
 
 
+#: the smallest physics step a chain may ask for [s]
+MIN_TIMESTEP = 1e-5
+#: the longest chain the trim converges for in hover (measured: 24 links trim, 32 do not)
+MAX_TRIM_SEGMENTS = 24
+
+
 def chain_timestep(config: Config) -> float:
     """Stable step for the chain's axial springs (explicit in MuJoCo): base / ceil(base omega_max) [s].
 
@@ -58,7 +64,21 @@ class ChainSling(SlingBase):
         self.k_seg = self.d_seg = 0.0
 
     def timestep(self, base: float) -> float:
-        return chain_timestep(self.config)
+        dt = chain_timestep(self.config)
+        if dt < MIN_TIMESTEP:
+            sl = self.sling
+            raise ConfigError(f"sling.axial_stiffness = {sl.axial_stiffness:g} N with sling.segments = {sl.segments} "
+                              f"needs a physics step of {dt:.2g} s, below {MIN_TIMESTEP:g} s (a 60 s run would take "
+                              f"{60 / dt * 2e-5 / 60:.0f} min or more): use fewer links, a softer rope or the elastic "
+                              f"sling")
+        return dt
+
+    def trim_hint(self) -> str | None:
+        if self.n > MAX_TRIM_SEGMENTS:
+            return (f"a chain of more than {MAX_TRIM_SEGMENTS} links does not trim reliably (its light, stiff links "
+                    f"make the equations ill-conditioned): use sling.segments <= {MAX_TRIM_SEGMENTS} or the elastic "
+                    f"sling")
+        return None
 
     # ------------------------------------------------------------------ MJCF
 
