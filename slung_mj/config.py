@@ -292,6 +292,9 @@ class Envelope:
                              doc="true airspeed beyond this: upset (the airframe data cover 0-140 kt = 72 m/s)")
     min_skid_clearance: float = _f("length", ge=-5, le=100, default=0.0,
                                    doc="skids this high above the ground or lower (CG height - skid height): crashed")
+    max_rate: float = _f("rate", gt=0, le=50, default=2.0, doc="|p|, |q| or |r| beyond this: upset")
+    max_saturation: float = _f("time", gt=0, default=5.0,
+                               doc="a pilot control held at its travel limit longer than this: saturated")
 
 
 @dataclass(frozen=True)

@@ -43,7 +43,7 @@ def test_python_m_is_the_cli():
 
 def test_statuses_map_to_the_documented_exit_codes():
     assert {s.value: s.exit_code for s in RunStatus} == {"ok": 0, "diverged": 1, "crashed": 1, "upset": 1,
-                                                          "interrupted": 130}
+                                                          "saturated": 1, "interrupted": 130}
     assert set(EXIT_CODES) == set(RunStatus)
     assert RunStatus("upset") is RunStatus.UPSET and RunStatus.UPSET == "upset"
 
@@ -109,3 +109,51 @@ def test_negative_quantities_with_units_are_values():
     d = json.loads(out.stdout)
     assert d["climb_rate"] == pytest.approx(-500 * 0.3048 / 60)
     assert d["sideslip"] == pytest.approx(math.radians(-5)) and d["turn_rate"] == pytest.approx(math.radians(-3))
+
+
+def _run(scenario, sets, duration=12.0):
+    from slung_mj.runs.runner import run_scenario
+
+    return run_scenario(scenario, assignments=sets, duration=duration, out=None)
+
+
+def test_rate_limit_ends_the_run_with_its_quantity():
+    from slung_mj.runs.scenario import get
+
+    res = _run(get("hover"), ["envelope.max_rate=0.05"])
+    assert res.status is RunStatus.UPSET and res.summary["end"]["quantity"] in ("p", "q", "r"), res.reason
+    assert abs(res.summary["end"]["value"]) > 0.05 and res.summary["end"]["limit"] == 0.05
+    assert res.summary["end"]["t"] == pytest.approx(res.sim_time)
+
+
+def test_sustained_control_saturation_ends_the_run():
+    """Full collective held (a pilot input far past the stop): after envelope.max_saturation, 'saturated'."""
+    from dataclasses import replace
+
+    from slung_mj.runs.scenario import get
+
+    sc = replace(get("hover"), pilot=lambda t: (1.0, 0.0, 0.0, 0.0))
+    res = _run(sc, ["envelope.max_saturation=1s"], duration=5.0)
+    assert res.status is RunStatus.SATURATED and res.summary["end"]["quantity"] == "theta_0", res.reason
+    assert 1.0 < res.sim_time < 1.2
+    assert RunStatus.SATURATED.exit_code == 1
+
+
+def test_load_striking_the_helicopter_is_a_crash():
+    """A 3 m wide crate hung 0.3 m under a hook 0.5 m below the CG reaches the skids: a contact between load and
+    helicopter, which the envelope ends as 'crashed' (the run's trim would not even converge with it)."""
+    from slung_mj import Simulator
+    from slung_mj.runs.runner import _Envelope
+    from slung_mj.runs.sampling import sample
+
+    cfg = override(make_config("bo105"), ["load.kind=box", "load.size=3,3,1", "sling.kind=rigid",
+                                          "sling.length=0.3m", "hook.position=0,0,0.5"])
+    sim = Simulator(cfg, altitude=30.0)
+    sim.set_state(position=(0.0, 0.0, -30.0))
+    assert sim.load_touches_helicopter()
+    env = _Envelope(sim)
+    status, reason = env.check(sample(sim))
+    assert status is RunStatus.CRASHED and env.end["quantity"] == "load_contact", reason
+    far = Simulator(override(cfg, ["sling.length=15m"]), altitude=30.0)
+    far.set_state(position=(0.0, 0.0, -30.0))
+    assert not far.load_touches_helicopter()

@@ -383,6 +383,19 @@ class Simulator:
         pts = [d.site_xpos[self.hook_sid], *self.sling.points(d), d.site_xpos[self.sling.attach_sid]]
         return frames.world_to_ned(np.array(pts))
 
+    def load_touches_helicopter(self) -> bool:
+        """Whether the load is in contact with the helicopter now (a load strike), from MuJoCo's contacts."""
+        if self.load is None:
+            return False
+        m, d = self.model, self.data
+        lb, hb = self.load.bid, self.hid
+        for i in range(d.ncon):
+            c = d.contact[i]
+            bodies = {int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])}
+            if bodies == {lb, hb}:
+                return True
+        return False
+
     def load_quaternion(self) -> np.ndarray:
         """The load's attitude, MuJoCo world, quaternion w-x-y-z (identity without a load)."""
         if self.load is None:

@@ -29,6 +29,7 @@ from ..io.record import CsvSink, Record, save_npz, write_atomic
 from ..model.load import make_load
 from ..model.sim import Simulator
 from ..model.sling import make_sling
+from ..model.state import CONTROL_NAMES
 from .sampling import sample
 from .scenario import Scenario
 from .status import RunStatus
@@ -176,7 +177,7 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     bar = bar_cls(total=n_steps, unit="step", desc=scenario.name, leave=False) if bar_cls else None
     t0 = time.perf_counter()
     try:
-        status, reason = _fly(sim, scenario, stab, ref, record, (n_steps, n_ctrl, n_log), bar)
+        status, reason, end = _fly(sim, scenario, stab, ref, record, (n_steps, n_ctrl, n_log), bar)
     finally:
         record.close()
         if bar is not None:
@@ -189,7 +190,8 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
         _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
     wall = time.perf_counter() - t0
     arrays = record.arrays()
-    summary = _summary(scenario, cfg, trim, status, reason, arrays, wall, dt) | {"mujoco_warnings": mj_warnings}
+    summary = _summary(scenario, cfg, trim, status, reason, arrays, wall, dt) | {"end": end,
+                                                                                 "mujoco_warnings": mj_warnings}
     if folder is not None:
         save_npz(folder / "trajectory.npz", arrays, meta)
         files.append("trajectory.npz")
@@ -258,13 +260,12 @@ def _ticks(cfg: Config, dt: float, duration: float, log_rate: float, control_rat
 
 
 def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Reference, record: Record,
-         ticks: tuple[int, int, int], bar) -> tuple[RunStatus, str]:
+         ticks: tuple[int, int, int], bar) -> tuple[RunStatus, str, dict | None]:
     """The loop: the stabiliser and the pilot at the control rate, the record at the log rate, the physics at
-    every step, until the duration or an end the envelope calls for.  Returns (status, reason)."""
+    every step, until the duration or an end the envelope calls for.  Returns (status, reason, end): ``end``
+    names the quantity that ended the run, its value, the limit and the time (None for ok or interrupted)."""
     n_steps, n_ctrl, n_log = ticks
-    cfg = sim.config
-    env = cfg.envelope
-    floor = cfg.airframe.geometry.skid_height + env.min_skid_clearance
+    envelope = _Envelope(sim)
     d = sim.data
     ap = dp = (0.0, 0.0, 0.0, 0.0)
     shown = 0  # steps the progress bar has counted
@@ -279,17 +280,17 @@ def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Referen
                 sim.forward()
                 row = sample(sim, ap, dp)
                 record.append(row)
-                ended = _envelope(row, d, env, floor)
+                ended = envelope.check(row)
                 if ended is not None:
-                    return ended
+                    return (*ended, envelope.end)
                 if bar is not None:
                     bar.update(k - shown)
                     shown = k
             if k < n_steps:
                 mujoco.mj_step(sim.model, d)
     except KeyboardInterrupt:
-        return RunStatus.INTERRUPTED, f"interrupted at t = {sim.time:.3f} s"
-    return RunStatus.OK, ""
+        return RunStatus.INTERRUPTED, f"interrupted at t = {sim.time:.3f} s", None
+    return RunStatus.OK, "", None
 
 
 def _summary(scenario: Scenario, cfg: Config, trim: TrimPoint, status: RunStatus, reason: str,
@@ -323,22 +324,59 @@ _UNSTABLE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
              mujoco.mjtWarning.mjWARN_BADCTRL)
 
 
-def _envelope(row: dict, data: mujoco.MjData, env, floor: float) -> tuple[RunStatus, str] | None:
-    """The end of the run that this record row calls for, if any (``cfg.envelope``)."""
-    t = row["t"]
-    if not all(math.isfinite(v) for v in (row["x"], row["z"], row["u"], row["p"], row["tension"])):
-        return RunStatus.DIVERGED, f"non-finite state at t = {t:.3f} s"
-    bad = [w.name.removeprefix("mjWARN_") for w in _UNSTABLE if data.warning[w].number > 0]
-    if bad:
-        return RunStatus.DIVERGED, f"MuJoCo found the simulation unstable ({', '.join(bad)}) at t = {t:.3f} s"
-    if -row["z"] < floor:
-        return RunStatus.CRASHED, f"helicopter reached the ground at t = {t:.3f} s"
-    if abs(row["phi"]) > env.max_roll or abs(row["theta"]) > env.max_pitch:
-        return RunStatus.UPSET, (f"attitude beyond {math.degrees(env.max_roll):g} deg roll or "
-                                 f"{math.degrees(env.max_pitch):g} deg pitch (envelope) at t = {t:.3f} s")
-    if row["airspeed"] > env.max_airspeed:
-        return RunStatus.UPSET, f"airspeed beyond {env.max_airspeed:g} m/s (envelope.max_airspeed) at t = {t:.3f} s"
-    return None
+class _Envelope:
+    """The limits that end a run (``cfg.envelope``), checked at every log tick; :attr:`end` says which
+    quantity ended it, when, and its value against the limit (for ``summary.json``)."""
+
+    def __init__(self, sim: Simulator):
+        cfg = sim.config
+        self.sim = sim
+        self.env = cfg.envelope
+        self.floor = cfg.airframe.geometry.skid_height + self.env.min_skid_clearance
+        self._stop_since: dict[str, float] = {}
+        self.end: dict | None = None
+
+    def _ended(self, status: RunStatus, t: float, quantity: str, value, limit, text: str) -> tuple[RunStatus, str]:
+        self.end = {"t": t, "quantity": quantity, "value": value, "limit": limit}
+        return status, f"{text} at t = {t:.3f} s"
+
+    def check(self, row: dict) -> tuple[RunStatus, str] | None:
+        """The end of the run that this record row calls for, if any: (status, reason)."""
+        t, env, data = row["t"], self.env, self.sim.data
+        for q in ("x", "z", "u", "p", "tension"):
+            if not math.isfinite(row[q]):
+                return self._ended(RunStatus.DIVERGED, t, q, repr(row[q]), "finite", f"non-finite {q}")
+        bad = [w.name.removeprefix("mjWARN_") for w in _UNSTABLE if data.warning[w].number > 0]
+        if bad:
+            return self._ended(RunStatus.DIVERGED, t, "mujoco_warning", bad, "none",
+                               f"MuJoCo found the simulation unstable ({', '.join(bad)})")
+        if -row["z"] < self.floor:
+            return self._ended(RunStatus.CRASHED, t, "height", -row["z"], self.floor,
+                               "the helicopter reached the ground")
+        if self.sim.load_touches_helicopter():
+            return self._ended(RunStatus.CRASHED, t, "load_contact", True, False, "the load struck the helicopter")
+        for q, lim in (("phi", env.max_roll), ("theta", env.max_pitch)):
+            if abs(row[q]) > lim:
+                return self._ended(RunStatus.UPSET, t, q, row[q], lim, f"|{q}| = {math.degrees(abs(row[q])):.1f} deg "
+                                   f"beyond {math.degrees(lim):g} deg (envelope)")
+        for q in ("p", "q", "r"):
+            if abs(row[q]) > env.max_rate:
+                return self._ended(RunStatus.UPSET, t, q, row[q], env.max_rate,
+                                   f"|{q}| = {abs(row[q]):.2f} rad/s beyond {env.max_rate:g} rad/s (envelope.max_rate)")
+        if row["airspeed"] > env.max_airspeed:
+            return self._ended(RunStatus.UPSET, t, "airspeed", row["airspeed"], env.max_airspeed,
+                               f"airspeed beyond {env.max_airspeed:g} m/s (envelope.max_airspeed)")
+        lo, hi = self.sim.control_min, self.sim.control_max
+        for name, v, a, b in zip(CONTROL_NAMES, self.sim.controls.as_tuple(), lo, hi, strict=True):
+            if v <= a or v >= b:
+                since = self._stop_since.setdefault(name, t)
+                if t - since > env.max_saturation:
+                    return self._ended(RunStatus.SATURATED, t, name, v, (a, b),
+                                       f"{name} held at its travel limit for {t - since:.1f} s "
+                                       f"(envelope.max_saturation = {env.max_saturation:g} s)")
+            else:
+                self._stop_since.pop(name, None)
+        return None
 
 
 def _open_sinks(sinks: list, folder: Path, outputs: Outputs, meta: dict, cfg: Config, sim: Simulator, duration: float,

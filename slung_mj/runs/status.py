@@ -10,7 +10,8 @@ class RunStatus(StrEnum):
     OK = "ok"  #: ran its duration
     DIVERGED = "diverged"  #: a non-finite state, or a MuJoCo warning that the simulation is unstable
     CRASHED = "crashed"  #: the helicopter reached the ground (``envelope.min_skid_clearance``)
-    UPSET = "upset"  #: attitude or airspeed beyond ``envelope.max_roll``/``max_pitch``/``max_airspeed``
+    UPSET = "upset"  #: attitude, rates or airspeed beyond the envelope (``envelope.max_roll``, ...)
+    SATURATED = "saturated"  #: a pilot control at its travel limit for longer than ``envelope.max_saturation``
     INTERRUPTED = "interrupted"  #: Ctrl-C (exit 130) or SIGTERM (143); the files written so far are closed and kept
 
     @property
@@ -26,4 +27,4 @@ EXIT_BAD_INPUT = 2
 #: exit status of a command ended by SIGTERM (128 + 15, the shell's convention); its run is ``interrupted``
 EXIT_TERMINATED = 143
 EXIT_CODES = {RunStatus.OK: 0, RunStatus.DIVERGED: EXIT_FAILED, RunStatus.CRASHED: EXIT_FAILED,
-              RunStatus.UPSET: EXIT_FAILED, RunStatus.INTERRUPTED: 130}
+              RunStatus.UPSET: EXIT_FAILED, RunStatus.SATURATED: EXIT_FAILED, RunStatus.INTERRUPTED: 130}
