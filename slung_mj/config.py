@@ -47,9 +47,9 @@ class MainRotor:
     """Main-rotor data (Padfield 2007, ch. 3 and the configuration tables, pp. 277-291)."""
 
     # upper bounds: beyond any helicopter built (the Mi-26: R = 16 m, 8 blades, 56 t), to refuse absurd input
-    radius: float = _f("length", gt=0, le=20, doc="rotor radius R")
+    radius: float = _f("length", ge=0.5, le=20, doc="rotor radius R")
     blades: int = _f("dimensionless", ge=2, le=12, doc="number of blades N_b")
-    chord: float = _f("length", gt=0, le=3, doc="blade chord c (constant)")
+    chord: float = _f("length", ge=0.01, le=3, doc="blade chord c (constant)")
     omega: float = _f("rate", gt=0, le=100, doc="rotor speed Omega")
     lift_slope: float = _f("1/rad", gt=0, doc="blade section lift-curve slope a_0")
     twist: float = _f("angle", ge=-0.6, le=0.6, doc="linear twist theta_tw, root to tip (negative = washout)")
@@ -88,9 +88,9 @@ class MainRotor:
 class TailRotor:
     """Tail-rotor data.  Thrust acts along +y body (to starboard) for positive theta_0T."""
 
-    radius: float = _f("length", gt=0, le=5, doc="tail-rotor radius R_T")
+    radius: float = _f("length", ge=0.1, le=5, doc="tail-rotor radius R_T")
     blades: int = _f(ge=2, le=20, doc="number of blades (a fenestron has up to 18)")
-    chord: float = _f("length", gt=0, le=1, doc="blade chord")
+    chord: float = _f("length", ge=0.01, le=1, doc="blade chord")
     omega: float = _f("rate", gt=0, le=1000, doc="tail-rotor speed Omega_T")
     lift_slope: float = _f("1/rad", gt=0, doc="lift-curve slope a_0T")
     twist: float = _f("angle", ge=-0.6, le=0.6, doc="linear twist")
@@ -148,12 +148,13 @@ class ControlLimits:
 class Geometry:
     """Dimensions for the visual and collision geoms (not used by the flight model)."""
 
-    fuselage_length: float = _f("length", gt=0, doc="cabin length")
-    fuselage_width: float = _f("length", gt=0, doc="cabin width")
-    fuselage_height: float = _f("length", gt=0, doc="cabin height")
-    skid_height: float = _f("length", gt=0, doc="skid bottom below the CG")
-    skid_track: float = _f("length", gt=0, doc="lateral distance between skids")
-    skid_length: float = _f("length", gt=0, doc="skid tube length")
+    # bounds: geoms MuJoCo can build (it refuses near-zero sizes), at most the size of any helicopter
+    fuselage_length: float = _f("length", ge=0.1, le=50, doc="cabin length")
+    fuselage_width: float = _f("length", ge=0.1, le=20, doc="cabin width")
+    fuselage_height: float = _f("length", ge=0.1, le=20, doc="cabin height")
+    skid_height: float = _f("length", ge=0.1, le=10, doc="skid bottom below the CG")
+    skid_track: float = _f("length", ge=0.1, le=20, doc="lateral distance between skids")
+    skid_length: float = _f("length", ge=0.1, le=50, doc="skid tube length")
 
 
 @dataclass(frozen=True)
@@ -166,10 +167,11 @@ class Airframe:
 
     name: str = _f(doc="short name")
     description: str = _f(doc="what this aircraft is, and the source of its data")
-    mass: float = _f("mass", gt=0, le=1e5, doc="aircraft mass")
-    Ixx: float = _f("inertia", gt=0, le=1e7, doc="roll inertia about CG")
-    Iyy: float = _f("inertia", gt=0, le=1e7, doc="pitch inertia about CG")
-    Izz: float = _f("inertia", gt=0, le=1e7, doc="yaw inertia about CG")
+    # lower bounds: a small unmanned helicopter (10 kg); MuJoCo refuses bodies of almost no mass or inertia
+    mass: float = _f("mass", ge=10, le=1e5, doc="aircraft mass")
+    Ixx: float = _f("inertia", ge=0.01, le=1e7, doc="roll inertia about CG")
+    Iyy: float = _f("inertia", ge=0.01, le=1e7, doc="pitch inertia about CG")
+    Izz: float = _f("inertia", ge=0.01, le=1e7, doc="yaw inertia about CG")
     Ixz: float = _f("inertia", ge=-1e7, le=1e7, doc="roll-yaw product of inertia (Padfield sign)")
     hook_position: tuple[float, float, float] = _f("length", length=3, doc="cargo hook relative to CG, body FRD")
     main_rotor: MainRotor = _f(doc="main rotor")
@@ -203,15 +205,16 @@ class Sling:
     """
 
     kind: str = _f(choices=("rigid", "elastic", "chain"), default="elastic", doc="sling model")
-    length: float = _f("length", gt=0, le=200, default=DEFAULT_SLING_LENGTH, doc="unstretched length L_0")
+    length: float = _f("length", ge=0.1, le=200, default=DEFAULT_SLING_LENGTH, doc="unstretched length L_0")
     mass_per_length: float = _f("linear_density", ge=0, le=50, default=DEFAULT_SLING_MASS_PER_LENGTH,
                                 doc="linear density (chain: distributed; rigid/elastic: massless)")
-    axial_stiffness: float = _f("force", gt=0, default=DEFAULT_SLING_EA, doc="EA; spring constant c = EA / L_0")
+    axial_stiffness: float = _f("force", ge=1e3, le=1e12, default=DEFAULT_SLING_EA,
+                                doc="EA; spring constant c = EA / L_0")
     damping_ratio: float = _f(ge=0, le=2, default=0.05, doc="D in d = 2 D sqrt(c m_L) (HALAS eq. 18)")
     segments: int = _f(ge=2, le=200, default=8, doc="chain: number of capsule links N")
     bend_damping_ratio: float = _f(ge=0, le=2, default=0.1,
                                    doc="chain: bending damping as a damping ratio of one free link's own swing")
-    diameter: float = _f("length", gt=0, le=0.5, default=0.016, doc="rope diameter (capsule radius = d/2)")
+    diameter: float = _f("length", ge=1e-3, le=0.5, default=0.016, doc="rope diameter (capsule radius = d/2)")
 
     @property
     def stiffness(self) -> float:
@@ -233,8 +236,8 @@ class Load:
     """
 
     kind: str = _f(choices=("none", "point", "box"), default="point", doc="load model")
-    mass: float = _f("mass", gt=0, le=50000, default=500.0, doc="load mass m_L")
-    size: tuple[float, float, float] = _f("length", length=3, default=CONTAINER_SIZE,
+    mass: float = _f("mass", ge=0.1, le=50000, default=500.0, doc="load mass m_L")
+    size: tuple[float, float, float] = _f("length", ge=0.01, le=50, length=3, default=CONTAINER_SIZE,
                                           doc="box length, width, height (point: sphere diameter = size[0] / 2)")
     drag_area: float | None = _f("area", ge=0, default=None,
                                  doc="reference area S_L; None = the load's frontal area (box: width x height; "
@@ -272,13 +275,13 @@ class Wind:
 
 @dataclass(frozen=True)
 class Environment:
-    air_density: float = _f("density", gt=0, le=2, default=1.225, doc="rho (ISA sea level)")
+    air_density: float = _f("density", ge=0.05, le=2, default=1.225, doc="rho (ISA sea level)")
     gravity: float = _f("acceleration", gt=0, le=30, default=G0, doc="g (standard gravity by default)")
 
 
 @dataclass(frozen=True)
 class Physics:
-    timestep: float = _f("time", gt=0, le=0.02, default=0.002, doc="physics step (chain slings may use less)")
+    timestep: float = _f("time", ge=1e-5, le=0.02, default=0.002, doc="physics step (chain slings may use less)")
     integrator: str = _f(choices=("euler", "implicitfast", "rk4"), default="implicitfast", doc="MuJoCo integrator")
 
 
@@ -352,6 +355,20 @@ def _check_inertia(af: Airframe, path: str) -> None:
                           f"(needs Ixz^2 < Ixx Izz = {ixx * izz:g})")
 
 
+def _check_hook(cfg: Config) -> None:
+    """The hook within the airframe: inside the fuselage's length and width, and from the top of the cabin
+    down to 1.5 m below the skids (a hook on a short strop)."""
+    g = cfg.airframe.geometry
+    x, y, z = cfg.hook_position
+    name = "hook.position" if cfg.hook.position is not None else "airframe.hook_position"
+    for i, v, lo, hi in ((0, x, -g.fuselage_length / 2, g.fuselage_length / 2),
+                         (1, y, -g.fuselage_width / 2, g.fuselage_width / 2),
+                         (2, z, -g.fuselage_height, g.skid_height + 1.5)):
+        if not lo <= v <= hi:
+            raise ConfigError(f"{name}[{i}] = {v:g} m: outside the airframe, allowed {lo:g} to {hi:g} m "
+                              f"(body FRD from the CG)")
+
+
 def field_unit(cfg: Config, key: str) -> str:
     """The unit dimension (``mass``, ``length``, ...) of the configuration field with dotted name ``key``."""
     obj: Any = cfg
@@ -420,6 +437,7 @@ def validate(obj: Any, path: str = "") -> None:
             if not lo < hi:
                 raise ConfigError(f"{path}{f.name} = ({lo:g}, {hi:g}): the minimum must be below the maximum")
     if isinstance(obj, Config):
+        _check_hook(obj)
         if obj.load.kind == "box" and min(obj.load.size) <= 0:
             raise ConfigError(f"load.size = {obj.load.size}: all three dimensions must be > 0 m")
         if obj.load.kind == "point" and obj.load.size[0] <= 0:

@@ -18,9 +18,9 @@ def _cli(*args, cwd=None):
 
 
 @pytest.mark.parametrize("assignment,words", [
-    ("load.mass=-5", ["load.mass", "-5", "> 0"]),
+    ("load.mass=-5", ["load.mass", "-5", ">= 0.1"]),
     ("load.mass=nan", ["load.mass", "finite"]),
-    ("sling.length=0", ["sling.length", "> 0"]),
+    ("sling.length=0", ["sling.length", ">= 0.1"]),
     ("sling.kind=string", ["sling.kind", "rigid, elastic, chain"]),
     ("load.kind=piano", ["load.kind", "none, point, box"]),
     ("airframe=concorde", ["airframe", "bo105, lynx, puma"]),

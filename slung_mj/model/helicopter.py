@@ -94,13 +94,13 @@ def _size_geoms(spec: mujoco.MjSpec, cfg: Config) -> None:
     if fin is not None:
         geom("fin").pos = frd_to_flu(fin.position)
         h = max(0.3, math.sqrt(fin.area))
-        geom("fin").size = [0.5 * fin.area / h, 0.03, 0.5 * h]
+        geom("fin").size = [max(0.5 * fin.area / h, 0.01), 0.03, 0.5 * h]  # drawn even when its area is 0
     tps = [s for s in af.surfaces if abs(s.roll_angle) <= 0.7]
     if tps:
         span = 2 * max(abs(s.position[1]) for s in tps) + 0.4
         area = sum(s.area for s in tps)
         geom("tailplane").pos = [tps[0].position[0], 0.0, -tps[0].position[2]]
-        geom("tailplane").size = [0.5 * area / span * (2 if len(tps) == 1 else 1), span / 2, 0.02]
+        geom("tailplane").size = [max(0.5 * area / span * (2 if len(tps) == 1 else 1), 0.01), span / 2, 0.02]
     mast_h = hub[2] - 0.35 * g.fuselage_height
     geom("mast").pos = [hub[0], 0.0, 0.35 * g.fuselage_height + mast_h / 2]
     geom("mast").size = [0.12, max(mast_h / 2, 0.05), 0]
