@@ -300,7 +300,7 @@ def _cmd_run(args) -> int:
                       mp4_camera=args.camera, rerun_spawn=args.spawn, rerun_connect=args.connect)
     res = run_scenario(sc, assignments=_assignments(args), duration=args.duration, out=args.out,
                        log_rate=args.log_rate, control_rate=args.control_rate, progress=args.progress,
-                       outputs=outputs)
+                       outputs=outputs, keep_arrays=False)  # streamed to the files: memory stays flat
     s = res.summary
     if args.json:
         keys = ("scenario", "status", "exit_code", "reason", "sim_time", "wall_time", "realtime_factor",

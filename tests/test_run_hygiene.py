@@ -7,6 +7,7 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from slung_mj import make_config, override
@@ -157,3 +158,39 @@ def test_load_striking_the_helicopter_is_a_crash():
     far = Simulator(override(cfg, ["sling.length=15m"]), altitude=30.0)
     far.set_state(position=(0.0, 0.0, -30.0))
     assert not far.load_touches_helicopter()
+
+
+def test_memory_stays_flat_over_a_long_run(tmp_path):
+    """A run that streams to its files (the command line's way) holds no growing record: the peak memory of a
+    200 s hover is within 5 MB of a 20 s one (it held about 12 MB per sim-minute when every row stayed)."""
+    code = ("import resource, sys\n"
+            "from slung_mj.runs.runner import Outputs, run_scenario\n"
+            "from slung_mj.runs.scenario import get\n"
+            "run_scenario(get('hover'), duration=float(sys.argv[1]), out=sys.argv[2], keep_arrays=False,\n"
+            "             outputs=Outputs(mcap=False, rrd=False))\n"
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+    peaks = []
+    for duration in (20, 200):
+        out = subprocess.run([sys.executable, "-c", code, str(duration), str(tmp_path / str(duration))],
+                             capture_output=True, text=True, timeout=300)
+        assert out.returncode == 0, out.stderr
+        peaks.append(int(out.stdout.split()[-1]))  # kB on Linux
+    assert peaks[1] - peaks[0] < 5 * 1024, peaks
+
+
+def test_streamed_npz_equals_the_in_memory_record(tmp_path):
+    from slung_mj.io.record import load_npz
+    from slung_mj.runs.runner import Outputs, run_scenario
+    from slung_mj.runs.scenario import get
+
+    kept = run_scenario(get("hover"), duration=4.0, out=tmp_path / "a", outputs=Outputs(mcap=False, rrd=False))
+    streamed = run_scenario(get("hover"), duration=4.0, out=tmp_path / "b", keep_arrays=False,
+                            outputs=Outputs(mcap=False, rrd=False))
+    assert streamed.arrays == {}
+    on_disk, _ = load_npz(streamed.folder / "trajectory.npz")
+    assert set(on_disk) == set(kept.arrays)
+    for k, v in kept.arrays.items():
+        np.testing.assert_array_equal(on_disk[k], v)
+    np.testing.assert_array_equal(streamed.load_arrays()["qpos"], kept.arrays["qpos"])
+    assert streamed.summary["max_tension_N"] == kept.summary["max_tension_N"]
+    assert not any(p.name.endswith((".parts", ".part")) for p in streamed.folder.iterdir())

@@ -8,7 +8,10 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
+import shutil
+import zipfile
 from pathlib import Path
 from typing import Protocol
 
@@ -50,27 +53,58 @@ class SinkBase:
 
 
 class Record(SinkBase):
-    """Columns of floats, one row per log tick; :meth:`arrays` gives numpy arrays.
+    """Columns of floats, one row per log tick, passed on to the ``sinks``; closing it closes them.
 
-    It passes each row on to its ``sinks``, and closing it closes them.
+    ``keep=True`` also holds every row in memory for :meth:`arrays`; with ``keep=False`` it holds only the
+    running extremes the summary needs (:meth:`max_abs`, :meth:`nanmax`), so its memory does not grow with
+    the run, and the sinks (the NPZ among them) have the data.
     """
 
-    def __init__(self, sinks: list[Sink] | None = None):
-        self._rows: dict[str, list] = {name: [] for name in (*COLUMNS, *VECTORS)}
+    def __init__(self, sinks: list[Sink] | None = None, *, keep: bool = True):
+        self.keep = keep
+        self._rows: dict[str, list] | None = {name: [] for name in (*COLUMNS, *VECTORS)} if keep else None
         self.sinks = list(sinks or [])
+        self._n = 0
+        self._last: dict[str, float] = {}
+        self._max: dict[str, float] = {}
+        self._max_abs: dict[str, float] = {}
 
     def __len__(self) -> int:
-        return len(self._rows["t"])
+        return self._n
 
     def append(self, row: dict[str, float]) -> None:
         """Add one row (every column and vector channel of :mod:`slung_mj.io.schema`) and pass it to the sinks."""
-        for name, col in self._rows.items():
-            col.append(row[name])
+        if self._rows is not None:
+            for name, col in self._rows.items():
+                col.append(row[name])
+        for name in COLUMNS:
+            v = row[name]
+            self._last[name] = v
+            if v == v:  # not NaN
+                if not v <= self._max.get(name, -math.inf):
+                    self._max[name] = v
+                if not abs(v) <= self._max_abs.get(name, -math.inf):
+                    self._max_abs[name] = abs(v)
+        self._n += 1
         for s in self.sinks:
             s.write(row)
 
+    def last(self, name: str) -> float | None:
+        """The latest value of scalar column ``name`` (None before the first row)."""
+        return self._last.get(name)
+
+    def nanmax(self, name: str) -> float | None:
+        """The largest value of scalar column ``name`` so far, NaN ignored (None if there is none)."""
+        return self._max.get(name)
+
+    def max_abs(self, name: str) -> float | None:
+        """The largest magnitude of scalar column ``name`` so far, NaN ignored (None if there is none)."""
+        return self._max_abs.get(name)
+
     def arrays(self) -> dict[str, np.ndarray]:
-        """Scalar columns as shape (T,), array channels as (T, k)."""
+        """Scalar columns as shape (T,), array channels as (T, k) (``keep=True`` only)."""
+        if self._rows is None:
+            raise RuntimeError("this Record keeps no rows (keep=False): read them from its files")
         out = {}
         for name, col in self._rows.items():
             if name in VECTORS:
@@ -83,6 +117,62 @@ class Record(SinkBase):
         """Close the sinks."""
         for s in self.sinks:
             s.close()
+
+
+class NpzSink(SinkBase):
+    """Streams the rows to ``trajectory.npz``: each channel is appended to a raw float64 file in a folder
+    beside it as the run goes; :meth:`close` assembles the .npz (compressed, as :func:`save_npz` writes it)
+    one channel at a time, atomically, and removes the folder.  Memory does not grow with the run."""
+
+    def __init__(self, path: Path, meta: dict):
+        self.path = Path(path)
+        if self.path.exists():
+            raise FileExistsError(f"{self.path} exists: a run never overwrites a file")
+        self.meta = meta
+        self._dir = self.path.with_name(self.path.name + ".parts")
+        self._dir.mkdir()
+        self._names = (*COLUMNS, *VECTORS)
+        self._fh = {n: open(self._dir / f"{n}.f64", "wb") for n in self._names}  # noqa: SIM115 - closed in close()
+        self._width: dict[str, int] = {}
+        self._n = 0
+        self._closed = False
+
+    def write(self, row: dict) -> None:
+        blobs = {}
+        for n in self._names:
+            a = np.asarray(row[n], dtype=float)
+            if n in VECTORS and self._width.setdefault(n, a.size) != a.size:
+                raise ValueError(f"{n}: {a.size} values in this row, {self._width[n]} before")
+            blobs[n] = a.tobytes()
+        for n, b in blobs.items():  # every channel or none: a row is never half written
+            self._fh[n].write(b)
+        self._n += 1
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        for fh in self._fh.values():
+            fh.close()
+        tmp = self.path.with_name(self.path.name + ".part")
+        units = json.dumps({n: (COLUMNS.get(n) or VECTORS[n])[0] for n in self._names})
+        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+            for n in self._names:
+                data = np.fromfile(self._dir / f"{n}.f64", dtype=float)
+                if n in VECTORS:
+                    data = data.reshape(self._n, self._width.get(n, 0)) if self._n else np.zeros((0, 0))
+                _zip_array(zf, n, data)
+            _zip_array(zf, "__units__", np.array(units))
+            _zip_array(zf, "__meta__", np.array(json.dumps(self.meta)))
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, self.path)
+        shutil.rmtree(self._dir)
+
+
+def _zip_array(zf: zipfile.ZipFile, name: str, data: np.ndarray) -> None:
+    with zf.open(f"{name}.npy", "w", force_zip64=True) as fh:
+        np.lib.format.write_array(fh, np.asanyarray(data), allow_pickle=False)
 
 
 class CsvSink(SinkBase):

@@ -25,7 +25,7 @@ from ..analysis.trim import TrimPoint
 from ..analysis.trim import trim as trim_flight
 from ..config import Config, ConfigError, make_config, override, to_dict
 from ..control import HoverStabiliser, Reference, control_sensitivity
-from ..io.record import CsvSink, Record, save_npz, write_atomic
+from ..io.record import CsvSink, NpzSink, Record, load_npz, write_atomic
 from ..model.load import make_load
 from ..model.sim import Simulator
 from ..model.sling import make_sling
@@ -55,6 +55,12 @@ class RunResult:
     files: list[str]
     arrays: dict[str, np.ndarray]
     summary: dict = field(default_factory=dict)
+
+    def load_arrays(self) -> dict[str, np.ndarray]:
+        """The trajectory: :attr:`arrays` if the run kept them in memory, else read from its trajectory.npz."""
+        if self.arrays or self.folder is None:
+            return self.arrays
+        return load_npz(self.folder / "trajectory.npz")[0]
 
 
 def versions() -> dict[str, str]:
@@ -125,7 +131,7 @@ class Outputs:
 
 def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duration: float | None = None,
                  out: Path | None = Path("runs"), log_rate: float = 50.0, control_rate: float = 100.0,
-                 progress: bool | None = None, outputs: Outputs = Outputs()) -> RunResult:
+                 progress: bool | None = None, outputs: Outputs = Outputs(), keep_arrays: bool = True) -> RunResult:
     """Run ``scenario`` headless.
 
     Args:
@@ -135,6 +141,9 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
         log_rate, control_rate: [Hz].
         progress: show a progress bar; default when stderr is a terminal.
         outputs: the sinks (CSV, MCAP, Rerun .rrd, MP4, live Rerun viewer).
+        keep_arrays: also hold the trajectory in memory for :attr:`RunResult.arrays`; ``False`` (the command
+            line) streams it to the files only, so memory does not grow with the run's length
+            (:meth:`RunResult.load_arrays` reads it back).  Without ``out`` it is always kept.
     """
     cfg = scenario_config(scenario, assignments)
     duration = scenario.duration if duration is None else float(duration)
@@ -167,12 +176,14 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
         files.append("config.json")
         try:
             _open_sinks(sinks, folder, outputs, meta, cfg, sim, duration, progress, files)
+            sinks.append(NpzSink(folder / "trajectory.npz", meta))
+            files.append("trajectory.npz")
         except BaseException:  # close the sinks already opened, so their files end properly
             for s_ in sinks:
                 s_.close()
             sim.close()
             raise
-    record = Record(sinks)
+    record = Record(sinks, keep=keep_arrays or folder is None)
     bar_cls = _progress(progress)
     bar = bar_cls(total=n_steps, unit="step", desc=scenario.name, leave=False) if bar_cls else None
     t0 = time.perf_counter()
@@ -189,12 +200,10 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     for name, n in mj_warnings.items():
         _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
     wall = time.perf_counter() - t0
-    arrays = record.arrays()
-    summary = _summary(scenario, cfg, trim, status, reason, arrays, wall, dt) | {"end": end,
+    arrays = record.arrays() if record.keep else {}
+    summary = _summary(scenario, cfg, trim, status, reason, record, wall, dt) | {"end": end,
                                                                                  "mujoco_warnings": mj_warnings}
     if folder is not None:
-        save_npz(folder / "trajectory.npz", arrays, meta)
-        files.append("trajectory.npz")
         summary["folder"] = str(folder)
         summary["files"] = [str(folder / f) for f in files + ["summary.json"]]
         write_atomic(folder / "summary.json", json.dumps(summary, indent=2).encode())
@@ -294,21 +303,22 @@ def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Referen
 
 
 def _summary(scenario: Scenario, cfg: Config, trim: TrimPoint, status: RunStatus, reason: str,
-             arrays: dict[str, np.ndarray], wall: float, dt: float) -> dict:
+             record: Record, wall: float, dt: float) -> dict:
     """The run's summary (``summary.json``): status, timing, extremes of the cable angles and tension."""
-    rows = len(arrays["t"])
+    rows = len(record)
+    t_end = record.last("t") if rows else 0.0
     return {
         "scenario": scenario.name,
         "status": status.value,
         "exit_code": status.exit_code,
         "reason": reason,
-        "sim_time": float(arrays["t"][-1]) if rows else 0.0,
+        "sim_time": float(t_end),
         "wall_time": wall,
-        "realtime_factor": (float(arrays["t"][-1]) / wall) if rows and wall > 0 else None,
-        "max_cable_angle_deg": _max_deg(arrays, ("cable_angle_long", "cable_angle_lat")),
-        "max_cable_angle_long_deg": _max_deg(arrays, ("cable_angle_long",)),
-        "max_cable_angle_lat_deg": _max_deg(arrays, ("cable_angle_lat",)),
-        "max_tension_N": float(np.nanmax(arrays["tension"])) if rows else None,
+        "realtime_factor": (float(t_end) / wall) if rows and wall > 0 else None,
+        "max_cable_angle_deg": _max_deg(record, ("cable_angle_long", "cable_angle_lat")),
+        "max_cable_angle_long_deg": _max_deg(record, ("cable_angle_long",)),
+        "max_cable_angle_lat_deg": _max_deg(record, ("cable_angle_lat",)),
+        "max_tension_N": record.nanmax("tension"),
         "static_tension_N": cfg.load_mass * cfg.environment.gravity,
         "trim": trim.as_dict(),
         "airframe": cfg.airframe.name,
@@ -411,8 +421,9 @@ def _open_sinks(sinks: list, folder: Path, outputs: Outputs, meta: dict, cfg: Co
         files.append("video.mp4")
 
 
-def _max_deg(arrays, names) -> float | None:
-    vals = [np.nanmax(np.abs(arrays[n])) for n in names if len(arrays[n]) and np.any(np.isfinite(arrays[n]))]
+def _max_deg(record: Record, names) -> float | None:
+    """The largest magnitude of the angle columns ``names`` [deg] (None when all are NaN: no load)."""
+    vals = [v for v in (record.max_abs(n) for n in names) if v is not None]
     return float(np.degrees(max(vals))) if vals else None
 
 
