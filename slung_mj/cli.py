@@ -316,6 +316,8 @@ def _cmd_run(args) -> int:
         if s["mujoco_warnings"]:
             print("  MuJoCo warnings: " + ", ".join(f"{k} x {n}" for k, n in s["mujoco_warnings"].items()))
         print(f"  written: {s.get('folder')}")
+    if s.get("signal") == "SIGTERM":
+        return EXIT_TERMINATED
     return res.status.exit_code
 
 

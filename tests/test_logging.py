@@ -261,3 +261,37 @@ def test_replay_of_an_mcap_converts_outside_the_run_folder(short_run):
     finally:
         a.unlink()
         b.unlink()
+
+
+def test_interrupt_leaves_files_that_agree_row_for_row(tmp_path):
+    """One Ctrl-C: the loop stops between steps, so the CSV, the NPZ and the MCAP hold the same rows."""
+    import csv
+
+    from slung_mj.io.record import load_npz
+
+    proc = _start_long_run(tmp_path)
+    path = _wait_for_data(tmp_path)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    with open(path.parent / "trajectory.csv") as fh:
+        n_csv = sum(1 for _ in csv.reader(fh)) - 1
+    arrays, _ = load_npz(path.parent / "trajectory.npz")
+    n_mcap = len(read_mcap(path)["/helicopter/state"]["t"])
+    assert n_csv == len(arrays["t"]) == n_mcap > 100, (n_csv, len(arrays["t"]), n_mcap)
+    assert json.loads((path.parent / "summary.json").read_text())["signal"] == "SIGINT"
+
+
+def test_second_interrupt_aborts_at_once_and_what_is_written_reads(tmp_path):
+    import csv
+
+    proc = _start_long_run(tmp_path)
+    path = _wait_for_data(tmp_path)
+    proc.send_signal(signal.SIGINT)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=30)
+    assert proc.returncode == 130
+    assert len(read_mcap(path)["/helicopter/state"]["t"]) > 100  # readable to its last complete record
+    with open(path.parent / "trajectory.csv") as fh:
+        rows = list(csv.reader(fh))
+    assert len({len(r) for r in rows}) == 1  # no half-written row

@@ -11,7 +11,9 @@ import json
 import logging
 import math
 import platform
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -187,13 +189,14 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     bar_cls = _progress(progress)
     bar = bar_cls(total=n_steps, unit="step", desc=scenario.name, leave=False) if bar_cls else None
     t0 = time.perf_counter()
-    try:
-        status, reason, end = _fly(sim, scenario, stab, ref, record, (n_steps, n_ctrl, n_log), bar)
-    finally:
-        record.close()
-        if bar is not None:
-            bar.close()
-        sim.close()
+    with _Interrupts() as stop:
+        try:
+            status, reason, end = _fly(sim, scenario, stab, ref, record, (n_steps, n_ctrl, n_log), bar, stop)
+        finally:
+            record.close()  # a second signal while the files are closed aborts (KeyboardInterrupt)
+            if bar is not None:
+                bar.close()
+            sim.close()
     if status is RunStatus.OK:
         reason = f"ran {duration:g} s"
     mj_warnings = sim.warnings()
@@ -203,6 +206,8 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     arrays = record.arrays() if record.keep else {}
     summary = _summary(scenario, cfg, trim, status, reason, record, wall, dt) | {"end": end,
                                                                                  "mujoco_warnings": mj_warnings}
+    if stop.signal is not None:
+        summary["signal"] = stop.signal
     if folder is not None:
         summary["folder"] = str(folder)
         summary["files"] = [str(folder / f) for f in files + ["summary.json"]]
@@ -268,8 +273,33 @@ def _ticks(cfg: Config, dt: float, duration: float, log_rate: float, control_rat
     return n_steps, n_ctrl, n_log
 
 
+class _Interrupts:
+    """SIGINT and SIGTERM during a run: the first asks the loop to stop before its next step, so that no row
+    reaches some sinks and not others; a second aborts at once (KeyboardInterrupt), leaving what is written
+    readable up to its last complete record.  Outside the main thread signals are left alone."""
+
+    def __init__(self):
+        self.signal: str | None = None
+        self._previous: dict = {}
+
+    def _handle(self, signum, frame) -> None:
+        if self.signal is not None:
+            raise KeyboardInterrupt
+        self.signal = signal.Signals(signum).name
+
+    def __enter__(self) -> _Interrupts:
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+
+
 def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Reference, record: Record,
-         ticks: tuple[int, int, int], bar) -> tuple[RunStatus, str, dict | None]:
+         ticks: tuple[int, int, int], bar, stop: _Interrupts) -> tuple[RunStatus, str, dict | None]:
     """The loop: the stabiliser and the pilot at the control rate, the record at the log rate, the physics at
     every step, until the duration or an end the envelope calls for.  Returns (status, reason, end): ``end``
     names the quantity that ended the run, its value, the limit and the time (None for ok or interrupted)."""
@@ -280,6 +310,8 @@ def _fly(sim: Simulator, scenario: Scenario, stab: HoverStabiliser, ref: Referen
     shown = 0  # steps the progress bar has counted
     try:
         for k in range(n_steps + 1):
+            if stop.signal is not None:
+                return RunStatus.INTERRUPTED, f"interrupted ({stop.signal}) at t = {sim.time:.3f} s", None
             if k % n_ctrl == 0:
                 st = sim.flight_state()
                 ap = stab.update(st.t, st, ref).as_tuple()
