@@ -414,6 +414,9 @@ def validate(obj: Any, path: str = "") -> None:
             raise ConfigError(f"{name} = {value!r}: expected a whole number")
         if f.type == "str" and not isinstance(value, str):
             raise ConfigError(f"{name} = {value!r}: expected text")
+        if f.type in ("float", "float | None") and (isinstance(value, bool) or not isinstance(value, (int, float))):
+            unit = SI_UNIT.get(meta.get("unit", ""), meta.get("unit", ""))
+            raise ConfigError(f"{name} = {value!r}: expected a number in {unit}")
         if meta.get("choices"):
             if value not in meta["choices"]:
                 raise ConfigError(f"{name} = {value!r}: unknown; allowed: {', '.join(meta['choices'])}")
@@ -449,6 +452,7 @@ def validate(obj: Any, path: str = "") -> None:
 
 AIRFRAME_DIR = Path(__file__).parent / "airframes"
 BUILTIN_AIRFRAMES = ("bo105", "lynx", "puma")
+MAX_AIRFRAME_BYTES = 1_000_000
 
 
 def _from_dict(cls, data: dict, path: str):
@@ -497,13 +501,23 @@ def load_airframe(name_or_path: str | Path) -> Airframe:
         if not path.suffix == ".toml" or not path.exists():
             raise ConfigError(f"airframe = {text!r}: unknown; allowed: {', '.join(BUILTIN_AIRFRAMES)} "
                               f"or the path of an airframe .toml file")
+    # a FIFO or a device (/dev/zero) would hang or fill memory: only a regular file of sensible size is read
+    if not path.is_file() or path.stat().st_size > MAX_AIRFRAME_BYTES:
+        raise ConfigError(f"airframe file {path}: not a regular file of at most {MAX_AIRFRAME_BYTES // 1000} kB")
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"airframe file {path}: not valid TOML ({exc})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"airframe file {path}: not a text (UTF-8) file") from None
     data.pop("source", None)
-    af = _from_dict(Airframe, data.get("airframe", data), "airframe.")
-    validate(af, "airframe.")
+    try:
+        af = _from_dict(Airframe, data.get("airframe", data), "airframe.")
+        validate(af, "airframe.")
+    except ConfigError as exc:
+        if path.parent == AIRFRAME_DIR:
+            raise
+        raise ConfigError(f"airframe file {path}: {exc}") from None
     return af
 
 

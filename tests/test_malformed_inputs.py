@@ -86,3 +86,33 @@ def test_long_chain_trim_failure_says_why(capsys):
     code = main(["trim", "--set", "sling.kind=chain", "--set", "load.kind=point", "--set", "sling.segments=32"])
     err = capsys.readouterr().err
     assert code == 1 and "sling.segments <= 24" in err, err
+
+
+@pytest.mark.parametrize(("kind", "word"), [("fifo", "regular file"), ("dev_zero", "regular file"),
+                                            ("binary", "UTF-8"), ("not_toml", "TOML"), ("missing", "description"),
+                                            ("wrong_type", "airframe.mass")])
+def test_bad_airframe_files_name_the_file_and_field(kind, word, tmp_path, capsys):
+    import os
+
+    from slung_mj.config import AIRFRAME_DIR
+
+    path = tmp_path / "heli.toml"
+    good = (AIRFRAME_DIR / "bo105.toml").read_text()
+    if kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "dev_zero":
+        path.symlink_to("/dev/zero")
+    elif kind == "binary":
+        path.write_bytes(b"\xff\xfe\x00\x01")
+    elif kind == "not_toml":
+        path.write_text("mass = [1,\n")
+    elif kind == "missing":
+        path.write_text('name = "x"\n')
+    else:
+        lines = [ln for ln in good.splitlines() if not ln.startswith("mass ")]
+        i = next(k for k, ln in enumerate(lines) if ln.startswith("["))
+        path.write_text("\n".join([*lines[:i], 'mass = "heavy"', *lines[i:]]))
+    code = main(["trim", "--airframe", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert word in err and str(path) in err, err

@@ -194,3 +194,30 @@ def test_streamed_npz_equals_the_in_memory_record(tmp_path):
     np.testing.assert_array_equal(streamed.load_arrays()["qpos"], kept.arrays["qpos"])
     assert streamed.summary["max_tension_N"] == kept.summary["max_tension_N"]
     assert not any(p.name.endswith((".parts", ".part")) for p in streamed.folder.iterdir())
+
+
+def test_spawned_viewer_listens_on_loopback_only(monkeypatch):
+    """--spawn starts the viewer bound to 127.0.0.1 (Rerun's own spawn listens on every interface)."""
+    from slung_mj.io import rerun_log
+
+    calls = []
+
+    class _Proc:
+        stderr = None
+
+        def poll(self):
+            return None
+
+    checks = iter([rerun_log.ViewerError("no viewer yet"), None])
+
+    def check(url, timeout=3.0):
+        err = next(checks)
+        if err is not None:
+            raise err
+
+    monkeypatch.setenv("DISPLAY", ":0")
+    monkeypatch.setattr(subprocess, "Popen", lambda args, **kw: calls.append(args) or _Proc())
+    monkeypatch.setattr(rerun_log, "check_viewer_url", check)
+    assert rerun_log.spawn_local_viewer(port=9999) == "rerun+http://127.0.0.1:9999/proxy"
+    (args,) = calls
+    assert args[args.index("--bind") + 1] == "127.0.0.1" and args[args.index("--port") + 1] == "9999"

@@ -16,6 +16,7 @@ Contents
 """
 from __future__ import annotations
 
+import logging
 import math
 from pathlib import Path
 
@@ -31,6 +32,8 @@ from .schema import COLUMNS, TOPICS, VECTORS
 TIMELINE = "sim_time"
 APP_ID = "slung_mj"
 KEY_PLOTS = ("/plots/sling/state/cable_angle_long", "/plots/sling/state/cable_angle_lat")
+
+_log = logging.getLogger("slung_mj.io")
 
 
 def _plot_path(topic: str, field: str) -> str:
@@ -144,8 +147,8 @@ class RerunSink(SinkBase):
         if connect:
             sinks.append(rr.GrpcSink(connect))
         if spawn:
-            rr.spawn(connect=False)
-            sinks.append(rr.GrpcSink())
+            sinks.append(rr.GrpcSink(spawn_local_viewer()))
+        self._live = bool(connect or spawn)
         if sinks:
             self.rec.set_sinks(*sinks)
         self.path = path
@@ -176,7 +179,15 @@ class RerunSink(SinkBase):
         if not self._closed:
             self._closed = True
             self._flush()
-            self.rec.flush()
+            if self._live:
+                # a viewer that has gone (or never took data) must not hold the run's end for ever
+                try:
+                    self.rec.flush(timeout_sec=VIEWER_FLUSH_TIMEOUT)
+                except Exception as exc:  # the SDK raises its own error type on the timeout
+                    _log.warning("Rerun viewer: not all data delivered within %g s (%s); trajectory.rrd has it",
+                                 VIEWER_FLUSH_TIMEOUT, exc)
+            else:
+                self.rec.flush()
             self.rec.disconnect()
 
 
@@ -216,6 +227,43 @@ def spawn_viewer(path: Path, *, wait: float = 3.0) -> None:
     err = (proc.stderr.read() if proc.stderr else "").strip().splitlines()
     if proc.returncode != 0:
         raise ViewerError(f"the Rerun viewer exited with status {proc.returncode}: {err[-1] if err else ''}")
+
+
+#: how long the end of a run waits for a live viewer to take the last data [s]
+VIEWER_FLUSH_TIMEOUT = 5.0
+
+
+def spawn_local_viewer(port: int = 9876, timeout: float = 15.0) -> str:
+    """A Rerun viewer listening on loopback only (127.0.0.1, not every interface), started unless one already
+    listens on ``port``; returns its ``rerun+http`` address.  Raises ViewerError when there is no display or it
+    is not up within ``timeout`` [s]."""
+    import subprocess
+    import sys
+    import time
+
+    url = f"rerun+http://127.0.0.1:{port}/proxy"
+    try:
+        check_viewer_url(url, timeout=0.5)
+        return url  # a viewer is already there
+    except ViewerError:
+        pass
+    reason = no_display()
+    if reason:
+        raise ViewerError(f"cannot open the Rerun viewer: {reason}")
+    proc = subprocess.Popen([sys.executable, "-m", "rerun", "--bind", "127.0.0.1", "--port", str(port)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            err = (proc.stderr.read() if proc.stderr else "").strip().splitlines()
+            raise ViewerError(f"the Rerun viewer exited with status {proc.returncode}: {err[-1] if err else ''}")
+        try:
+            check_viewer_url(url, timeout=0.5)
+            return url
+        except ViewerError:
+            time.sleep(0.2)
+    proc.kill()
+    raise ViewerError(f"the Rerun viewer did not listen on 127.0.0.1:{port} within {timeout:g} s")
 
 
 def no_display() -> str | None:
