@@ -95,9 +95,11 @@ def _overlay(img: np.ndarray, row: dict) -> np.ndarray:
                   f"tension {row['tension'] / 1000.0:6.2f} kN"]
     pad = size // 2
     box_h = (size + 4) * len(lines) + pad
-    draw.rectangle([0, 0, int(size * 16), box_h], fill=(0, 0, 0))
+    # bottom left: the cameras keep the helicopter in the upper half and the load near the centre
+    y0 = h - box_h
+    draw.rectangle([0, y0, int(size * 16), h], fill=(0, 0, 0))
     for i, line in enumerate(lines):
-        draw.text((pad, pad // 2 + i * (size + 4)), line, fill=(255, 255, 255), font=font)
+        draw.text((pad, y0 + pad // 2 + i * (size + 4)), line, fill=(255, 255, 255), font=font)
     return np.asarray(pil)
 
 
