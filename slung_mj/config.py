@@ -369,6 +369,14 @@ def _check_hook(cfg: Config) -> None:
                               f"(body FRD from the CG)")
 
 
+def _did_you_mean(name: str, allowed) -> str:
+    """`` (did you mean 'x'?)`` for the closest allowed name, or nothing."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(allowed), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def field_unit(cfg: Config, key: str) -> str:
     """The unit dimension (``mass``, ``length``, ...) of the configuration field with dotted name ``key``."""
     obj: Any = cfg
@@ -460,7 +468,8 @@ def _from_dict(cls, data: dict, path: str):
     names = {f.name: f for f in fields(cls)}
     unknown = set(data) - set(names)
     if unknown:
-        raise ConfigError(f"{path}{sorted(unknown)[0]}: unknown key; allowed: {', '.join(names)}")
+        key = sorted(unknown)[0]
+        raise ConfigError(f"{path}{key}: unknown key{_did_you_mean(key, names)}; allowed: {', '.join(names)}")
     kwargs = {}
     for name, f in names.items():
         if name not in data:
@@ -531,7 +540,8 @@ def make_config(airframe: str | Path | Airframe = "bo105", **sections) -> Config
         if key == "seed":
             kwargs[key] = value
         elif key not in types:
-            raise ConfigError(f"{key}: unknown section; allowed: airframe, {', '.join(types)}, seed")
+            hint = _did_you_mean(key.split(".")[0], [*types, "airframe", "seed"])
+            raise ConfigError(f"{key}: unknown section{hint}; allowed: airframe, {', '.join(types)}, seed")
         elif isinstance(value, dict):
             kwargs[key] = _from_dict(types[key], {k: tuple(v) if isinstance(v, list) else v for k, v in value.items()},
                                      key + ".")
@@ -620,7 +630,8 @@ def _set_path(obj: Any, parts: list[str], text: str, full: str, prefix: str) -> 
         index = int(idx)
     names = {f.name: f for f in fields(obj)}
     if name not in names:
-        raise ConfigError(f"--set {full}: unknown key {prefix}{name}; allowed here: {', '.join(names)}")
+        raise ConfigError(f"--set {full}: unknown key {prefix}{name}{_did_you_mean(name, names)}; "
+                          f"allowed here: {', '.join(names)}")
     f = names[name]
     current = getattr(obj, name)
     if index is not None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from slung_mj.cli import main
+from slung_mj.config import ConfigError
 
 #: (arguments, a word the message must contain)
 CASES = [
@@ -116,3 +117,19 @@ def test_bad_airframe_files_name_the_file_and_field(kind, word, tmp_path, capsys
     err = capsys.readouterr().err
     assert code == 2, err
     assert word in err and str(path) in err, err
+
+
+def test_unknown_keys_suggest_the_closest(capsys):
+    assert main(["trim", "--set", "load.mas=5"]) == 2
+    assert "did you mean 'mass'" in capsys.readouterr().err
+    assert main(["trim", "--set", "lod.mass=5"]) == 2
+    assert "did you mean 'load'" in capsys.readouterr().err
+
+
+def test_api_raises_a_typed_config_error():
+    from slung_mj import Simulator, make_config
+    from slung_mj.analysis.trim import trim
+
+    sim = Simulator(make_config("bo105"))
+    with pytest.raises(ConfigError, match="airspeed"):
+        trim(sim, airspeed=500.0)

@@ -30,7 +30,7 @@ import numpy as np
 from scipy.optimize import root
 
 from .. import frames
-from ..config import Config, make_config, override
+from ..config import Config, ConfigError, make_config, override
 from ..model import names
 from ..model.sim import Simulator
 from ..model.state import CONTROL_NAMES, PilotControls
@@ -178,16 +178,16 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
     for name, v in (("airspeed", airspeed), ("climb_rate", climb_rate), ("sideslip", sideslip),
                     ("turn_rate", turn_rate), ("psi", psi)):
         if not math.isfinite(v):
-            raise ValueError(f"{name} = {v}: must be finite")
+            raise ConfigError(f"{name} = {v}: must be finite")
     if airspeed < 0 or airspeed > G_MAX_SPEED:
-        raise ValueError(f"airspeed = {airspeed:g} m/s: allowed 0 to {G_MAX_SPEED:.1f} m/s (140 kt, the data's range)")
+        raise ConfigError(f"airspeed = {airspeed:g} m/s: allowed 0 to {G_MAX_SPEED:.1f} m/s (140 kt, the data's range)")
     if abs(climb_rate) > G_MAX_SPEED:
-        raise ValueError(f"climb_rate = {climb_rate:g} m/s: allowed -{G_MAX_SPEED:.1f} to {G_MAX_SPEED:.1f} m/s")
+        raise ConfigError(f"climb_rate = {climb_rate:g} m/s: allowed -{G_MAX_SPEED:.1f} to {G_MAX_SPEED:.1f} m/s")
     if abs(turn_rate) > MAX_TURN_RATE:
-        raise ValueError(f"turn_rate = {math.degrees(turn_rate):g} deg/s: allowed -{math.degrees(MAX_TURN_RATE):.0f} "
+        raise ConfigError(f"turn_rate = {math.degrees(turn_rate):g} deg/s: allowed -{math.degrees(MAX_TURN_RATE):.0f} "
                          f"to {math.degrees(MAX_TURN_RATE):.0f} deg/s")
     if abs(sideslip) > math.radians(45) and not free_track:
-        raise ValueError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
+        raise ConfigError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
     speed = max(airspeed, abs(climb_rate))
     sling = sim.sling
     v_e0 = steady_kinematics(0.0, 0.0, psi, speed, climb_rate, sideslip, turn_rate)[2]
@@ -243,8 +243,10 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
     r = sim.rotor_state()
     available = sim.config.airframe.installed_power
     if r.power + r.tail_power > available:
-        raise TrimError(f"trim at V = {speed:.1f} m/s needs {(r.power + r.tail_power) / 1e3:.0f} kW, more than the "
-                        f"{available / 1e3:.0f} kW installed (airframe.installed_power): power limit")
+        need = r.power + r.tail_power
+        raise TrimError(f"trim at V = {speed:.1f} m/s needs {need / 1e3:.0f} kW, more than the "
+                        f"{available / 1e3:.0f} kW installed (airframe.installed_power), short by "
+                        f"{(need - available) / 1e3:.0f} kW: power limit")
     ss = sim.sling_state()
     c = PilotControls(*(float(v) for v in sol.x[:4]))
     return TrimPoint(controls=c, phi=float(sol.x[4]), theta=float(sol.x[5]), psi=psi, airspeed=speed,
