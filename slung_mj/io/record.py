@@ -61,7 +61,6 @@ class Record(SinkBase):
     """
 
     def __init__(self, sinks: list[Sink] | None = None, *, keep: bool = True):
-        self.keep = keep
         self._rows: dict[str, list] | None = {name: [] for name in (*COLUMNS, *VECTORS)} if keep else None
         self.sinks = list(sinks or [])
         self._n = 0
@@ -71,6 +70,11 @@ class Record(SinkBase):
 
     def __len__(self) -> int:
         return self._n
+
+    @property
+    def keep(self) -> bool:
+        """Whether every row is held in memory (for :meth:`arrays`)."""
+        return self._rows is not None
 
     def append(self, row: dict[str, float]) -> None:
         """Add one row (every column and vector channel of :mod:`slung_mj.io.schema`) and pass it to the sinks."""
@@ -121,7 +125,7 @@ class Record(SinkBase):
 
 class NpzSink(SinkBase):
     """Streams the rows to ``trajectory.npz``: each channel is appended to a raw float64 file in a folder
-    beside it as the run goes; :meth:`close` assembles the .npz (compressed, as :func:`save_npz` writes it)
+    beside it as the run goes; :meth:`close` assembles the .npz (compressed, as ``np.savez_compressed`` writes it)
     one channel at a time, atomically, and removes the folder.  Memory does not grow with the run."""
 
     def __init__(self, path: Path, meta: dict):
@@ -212,18 +216,8 @@ def write_atomic(path: Path, data: bytes) -> None:
     os.replace(tmp, path)
 
 
-def save_npz(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> None:
-    """Trajectory arrays plus units and metadata (JSON in ``__meta__``) as .npz, atomically."""
-    import io
-
-    buf = io.BytesIO()
-    units = json.dumps({n: (COLUMNS.get(n) or VECTORS[n])[0] for n in arrays})
-    np.savez_compressed(buf, **arrays, __units__=np.array(units), __meta__=np.array(json.dumps(meta)))
-    write_atomic(path, buf.getvalue())
-
-
 def load_npz(path: Path) -> tuple[dict[str, np.ndarray], dict]:
-    """Read a trajectory written by :func:`save_npz`: (arrays, metadata)."""
+    """Read a trajectory written by :class:`NpzSink`: (arrays, metadata)."""
     with np.load(path) as z:
         meta = json.loads(str(z["__meta__"]))
         arrays = {k: z[k] for k in z.files if not k.startswith("__")}

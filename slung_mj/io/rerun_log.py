@@ -212,21 +212,15 @@ def spawn_viewer(path: Path, *, wait: float = 3.0) -> None:
     ``wait`` seconds [s]: its failure is never lost.
     """
     import subprocess
-    import sys
 
-    no_display_reason = no_display()
-    if no_display_reason:
-        raise ViewerError(f"cannot open the Rerun viewer: {no_display_reason}; write the recording with "
-                          f"--save FILE.rrd and open it where there is a display")
-    proc = subprocess.Popen([sys.executable, "-m", "rerun", str(path)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
+    _require_display("; write the recording with --save FILE.rrd and open it where there is a display")
+    proc, log = _start_viewer([str(path)])
     try:
         proc.wait(timeout=wait)
     except subprocess.TimeoutExpired:
         return  # the viewer is up
-    err = (proc.stderr.read() if proc.stderr else "").strip().splitlines()
     if proc.returncode != 0:
-        raise ViewerError(f"the Rerun viewer exited with status {proc.returncode}: {err[-1] if err else ''}")
+        raise _exited(proc, log)
 
 
 #: how long the end of a run waits for a live viewer to take the last data [s]
@@ -237,8 +231,6 @@ def spawn_local_viewer(port: int = 9876, timeout: float = 15.0) -> str:
     """A Rerun viewer listening on loopback only (127.0.0.1, not every interface), started unless one already
     listens on ``port``; returns its ``rerun+http`` address.  Raises ViewerError when there is no display or it
     is not up within ``timeout`` [s]."""
-    import subprocess
-    import sys
     import time
 
     url = f"rerun+http://127.0.0.1:{port}/proxy"
@@ -247,16 +239,12 @@ def spawn_local_viewer(port: int = 9876, timeout: float = 15.0) -> str:
         return url  # a viewer is already there
     except ViewerError:
         pass
-    reason = no_display()
-    if reason:
-        raise ViewerError(f"cannot open the Rerun viewer: {reason}")
-    proc = subprocess.Popen([sys.executable, "-m", "rerun", "--bind", "127.0.0.1", "--port", str(port)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    _require_display("")
+    proc, log = _start_viewer(["--bind", "127.0.0.1", "--port", str(port)], start_new_session=True)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if proc.poll() is not None:
-            err = (proc.stderr.read() if proc.stderr else "").strip().splitlines()
-            raise ViewerError(f"the Rerun viewer exited with status {proc.returncode}: {err[-1] if err else ''}")
+            raise _exited(proc, log)
         try:
             check_viewer_url(url, timeout=0.5)
             return url
@@ -264,6 +252,32 @@ def spawn_local_viewer(port: int = 9876, timeout: float = 15.0) -> str:
             time.sleep(0.2)
     proc.kill()
     raise ViewerError(f"the Rerun viewer did not listen on 127.0.0.1:{port} within {timeout:g} s")
+
+
+def _require_display(advice: str) -> None:
+    reason = no_display()
+    if reason:
+        raise ViewerError(f"cannot open the Rerun viewer: {reason}{advice}")
+
+
+def _start_viewer(args: list[str], **popen):
+    """The ``rerun`` viewer process with ``args``, its stderr in a temporary file (a pipe nobody reads would
+    fill and stop a long-lived viewer); returns (process, that file)."""
+    import subprocess
+    import sys
+    import tempfile
+
+    log = tempfile.TemporaryFile(mode="w+")  # noqa: SIM115 - lives as long as the viewer process
+    proc = subprocess.Popen([sys.executable, "-m", "rerun", *args], stdout=subprocess.DEVNULL, stderr=log,
+                            text=True, **popen)
+    return proc, log
+
+
+def _exited(proc, log) -> ViewerError:
+    """The error of a viewer that exited, with the last line it wrote."""
+    log.seek(0)
+    lines = log.read().strip().splitlines()
+    return ViewerError(f"the Rerun viewer exited with status {proc.returncode}: {lines[-1] if lines else ''}")
 
 
 def no_display() -> str | None:

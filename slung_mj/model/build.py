@@ -71,6 +71,7 @@ def build_model(cfg: Config, *, mount: str = "free", position_world: Sequence[fl
     The keyframe (``names.KEY_HOVER``) is the helicopter level at ``position_world``, heading north, at rest,
     and the load hanging still below the hook with the sling stretched by its weight (the analytic hang);
     its ``ctrl`` is zero, since the force callback writes the helicopter's actuators at every step.
+    The sling (``sling``, or the one made here) is left bound to the returned model.
     """
     if sling is None:
         sling = make_sling(cfg, make_load(cfg))
@@ -82,13 +83,13 @@ def build_model(cfg: Config, *, mount: str = "free", position_world: Sequence[fl
     try:
         model = spec.compile()
         if sling is not None:
+            # the hang needs the compiled model; its result goes straight into the compiled keyframe
             data = mujoco.MjData(model)
             mujoco.mj_kinematics(model, data)
             sling.bind(model)
             hook_w = data.site_xpos[model.site(names.HOOK).id].copy()
             sling.hang(data, hook_w, np.zeros(3), np.eye(3), np.zeros(3), exact=False)
-            spec.key(names.KEY_HOVER).qpos = data.qpos.tolist()
-            model = spec.compile()
+            model.key_qpos[model.key(names.KEY_HOVER).id] = data.qpos
         return model
     finally:
         mujoco.set_mjcb_control(callback)

@@ -19,7 +19,9 @@ from ..config import Config
 from . import names
 
 if TYPE_CHECKING:
-    from collections.abc import Callable, Sequence
+    from collections.abc import Sequence
+
+    from .sling.base import SlingModel
 
 _FRICTION = [0.8, 0.01, 0.001]
 
@@ -79,7 +81,7 @@ class LoadModel:
         return self._cd0
 
     def apply(self, data: mujoco.MjData, air_velocity: Sequence[float] | None, heli_xmat: Sequence[float],
-              heli_omega: Sequence[float], yaw_rate: Callable[[Sequence[float]], float]) -> None:
+              heli_omega: Sequence[float], sling: SlingModel) -> None:
         """Write the load's aerodynamic (and swivel) loads into ``xfrc_applied``.
 
         Args:
@@ -87,8 +89,7 @@ class LoadModel:
                 when the load has no drag (:attr:`has_drag`).
             heli_xmat: the helicopter's rotation matrix, row-major (9 floats).
             heli_omega: the helicopter's angular velocity, body FLU [rad/s] (3 floats).
-            yaw_rate: callable ``(load_xmat) -> `` the load's world yaw rate [rad/s], ``load_xmat`` the load's
-                rotation matrix, row-major (9 floats).
+            sling: the sling carrying the load; its ``load_yaw_rate`` gives the load's world yaw rate [rad/s].
         """
         # drag (HALAS eq. 10; Heli-Dyn+ eqs. 8-9) on the load's airspeed, world frame
         if air_velocity is not None:
@@ -186,8 +187,8 @@ class BoxLoad(LoadModel):
         return cd
 
     def apply(self, data: mujoco.MjData, air_velocity: Sequence[float] | None, heli_xmat: Sequence[float],
-              heli_omega: Sequence[float], yaw_rate: Callable[[Sequence[float]], float]) -> None:
-        super().apply(data, air_velocity, heli_xmat, heli_omega, yaw_rate)
+              heli_omega: Sequence[float], sling: SlingModel) -> None:
+        super().apply(data, air_velocity, heli_xmat, heli_omega, sling)
         if self._swivel:
             # Heli-Dyn+ eq. 14: yaw spring-damper between helicopter and load headings (about world z)
             xm, (o0, o1, o2) = heli_xmat, heli_omega
@@ -197,7 +198,7 @@ class BoxLoad(LoadModel):
             dpsi = (yaw_h - yaw_l + math.pi) % (2.0 * math.pi) - math.pi
             # world-frame yaw rates: z component of R omega_local
             wz_h = xm[6] * o0 + xm[7] * o1 + xm[8] * o2
-            wz_l = yaw_rate(lm)
+            wz_l = sling.load_yaw_rate(data, lm)
             tau = self._kyaw * dpsi + self._cyaw * (wz_h - wz_l)
             data.xfrc_applied[self.bid, 5] = tau
             data.xfrc_applied[self.heli_bid, 5] = -tau

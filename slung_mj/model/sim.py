@@ -117,9 +117,7 @@ class Simulator:
         self.model = build_model(config, mount=mount, position_world=(0.0, 0.0, altitude), sling=self.sling)
         self.data = mujoco.MjData(self.model)
         self.named = Named(self.model, self.data)
-        self.helicopter = Helicopter(config)
-        if self.sling is not None:
-            self.sling.bind(self.model)
+        self.helicopter = Helicopter(config)  # the sling is bound to the model by build_model
         self._controls = PilotControls()
         self.applied_wrench = (0.0,) * 6
         self.hid = self.model.body(names.HELICOPTER).id
@@ -291,7 +289,7 @@ class Simulator:
         if self.load.has_drag:
             lv = sling.load_velocity(d)
             air = (lv[0] - ww0, lv[1] - ww1, lv[2] - ww2)
-        self.load.apply(d, air, xm, (o0, o1, o2), lambda lm: sling.load_yaw_rate(d, lm))
+        self.load.apply(d, air, xm, (o0, o1, o2), sling)
 
     # ------------------------------------------------------------------ state accessors
 

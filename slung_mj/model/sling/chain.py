@@ -18,6 +18,7 @@ import numpy as np
 from ... import frames
 from ...config import Config, ConfigError
 from .. import names
+from ..helicopter import frd_to_flu
 from ..load import LoadModel
 from .base import SlingBase
 
@@ -89,8 +90,7 @@ class ChainSling(SlingBase):
         k_s = n * sl.axial_stiffness / sl.length
         d_s = n * 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * (load.mass + sl.mass_per_length * sl.length))
         parent = spec.body(names.HELICOPTER)
-        hook = cfg.hook_position
-        pos = [float(hook[0]), -float(hook[1]), -float(hook[2])]  # body FRD -> FLU
+        pos = frd_to_flu(cfg.hook_position)
         # Bending is a ball joint (a pair of hinges would lock at a 90 deg bend, where a whipped slack chain
         # goes).  Its third DOF, spin about the link's own axis, has almost no inertia (m r^2 / 2); a small
         # armature, 1e-3 of the link's swing inertia, keeps the mass matrix well conditioned and moves the
@@ -138,7 +138,6 @@ class ChainSling(SlingBase):
         self._chain_dofs = np.arange(model.body_dofadr[self._segment_bids[0]], model.nv)
         self.k_seg = float(model.tendon_stiffness[model.tendon(names.SEGMENT_AXIAL.format(i=0)).id])
         self.d_seg = float(model.dof_damping[self._stretch_dofs[0]])
-        self._vel = np.zeros(6)
 
     # ------------------------------------------------------------------ state
 
