@@ -170,6 +170,55 @@ def vibration_time() -> dict:
         return {"vibration_s": time.perf_counter() - t}
 
 
+def task_rates(seconds: float) -> dict:
+    """Environment steps per wall second of ``hover_swing_damping`` at its control rate (50 Hz), with the trim
+    held (the environment's own cost) and with the autopilot policy, and the sim time per wall time."""
+    import os
+
+    from .tasks import policies, suite
+
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        old = os.environ.get("SLUNG_MJ_CACHE")
+        os.environ["SLUNG_MJ_CACHE"] = tmp
+        try:
+            for name, cls in (("trim", policies.TrimPolicy), ("autopilot", policies.AutopilotPolicy)):
+                env = suite.load("hover_swing_damping", task_kwargs={"random": 0},
+                                 environment_kwargs={"time_limit": seconds})
+                policy = cls(env)
+                policy(env.reset())  # the first episode's build, trim and (cached) design are not timed
+                t0 = time.perf_counter()
+                _, n, _ = policies.episode_return(env, policy)
+                wall = time.perf_counter() - t0
+                env.close()
+                out[f"steps_per_s_{name}"] = n / wall
+                out[f"realtime_{name}"] = n * env.control_timestep() / wall
+        finally:
+            if old is None:
+                os.environ.pop("SLUNG_MJ_CACHE", None)
+            else:
+                os.environ["SLUNG_MJ_CACHE"] = old
+    out["control_rate_hz"] = 1.0 / suite.CONTROL_TIMESTEP
+    return out
+
+
+def sweep_speedup(cases: int, duration: float) -> dict:
+    """A sweep of ``cases`` hover runs, serial and on a local pool of 2 worker processes: the speed-up (the
+    pool's start-up, a fresh interpreter importing the package in each worker, included)."""
+    from .runs.sweep import Case, run_sweep
+
+    masses = [300.0 + 400.0 * i / max(cases - 1, 1) for i in range(cases)]
+    todo = [Case(i, {"load.mass": m}) for i, m in enumerate(masses)]
+    times = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            run_sweep("hover", todo, Path(tmp) / f"w{workers}", duration=duration, workers=workers)
+            times[workers] = time.perf_counter() - t0
+    return {"cases": cases, "duration_s": duration, "serial_s": times[1], "two_workers_s": times[2],
+            "speedup_2_workers": times[1] / times[2]}
+
+
 def plot_chain(rows: list[dict], path: Path) -> Path:
     import matplotlib
 
@@ -204,6 +253,8 @@ def run(quick: bool = False, plot_dir: Path | None = None) -> dict:
     out["chain"] = chain_scaling(0.2 if quick else 1.0)
     out["startup"] = startup()
     out["analysis"] = analysis_times(repeats)
+    out["tasks"] = task_rates(5.0 if quick else 20.0)
+    out["sweep"] = sweep_speedup(4 if quick else 8, 10.0 if quick else 30.0)
     if not quick:
         out["vibration"] = vibration_time()
     if plot_dir is not None:
@@ -230,4 +281,11 @@ def table(res: dict) -> str:
     lines.append(f"start-up to first step {res['startup']['cli_start_to_first_step_s']:.2f} s; trim "
                  f"{res['analysis']['trim_ms']:.1f} ms, linearisation {res['analysis']['linearize_ms']:.1f} ms"
                  + (f"; slung-mj vibration {res['vibration']['vibration_s']:.1f} s" if "vibration" in res else ""))
+    t = res["tasks"]
+    lines.append(f"task hover_swing_damping at {t['control_rate_hz']:g} Hz: {t['steps_per_s_trim']:.0f} env steps/s "
+                 f"with the trim held ({t['realtime_trim']:.1f}x real time), {t['steps_per_s_autopilot']:.0f} with "
+                 f"the autopilot policy ({t['realtime_autopilot']:.1f}x)")
+    w = res["sweep"]
+    lines.append(f"sweep of {w['cases']} runs of {w['duration_s']:g} s: serial {w['serial_s']:.1f} s, 2 workers "
+                 f"{w['two_workers_s']:.1f} s (speed-up {w['speedup_2_workers']:.2f})")
     return "\n".join(lines)

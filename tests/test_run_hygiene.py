@@ -144,7 +144,7 @@ def test_load_striking_the_helicopter_is_a_crash():
     """A 3 m wide crate hung 0.3 m under a hook 0.5 m below the CG reaches the skids: a contact between load and
     helicopter, which the envelope ends as 'crashed' (the run's trim would not even converge with it)."""
     from slung_mj import Simulator
-    from slung_mj.runs.runner import _Envelope
+    from slung_mj.runs.runner import Envelope
     from slung_mj.runs.sampling import sample
 
     cfg = override(make_config("bo105"), ["load.kind=box", "load.size=3,3,1", "sling.kind=rigid",
@@ -152,7 +152,7 @@ def test_load_striking_the_helicopter_is_a_crash():
     sim = Simulator(cfg, altitude=30.0)
     sim.set_state(position=(0.0, 0.0, -30.0))
     assert sim.load_touches_helicopter()
-    env = _Envelope(sim)
+    env = Envelope(sim)
     status, reason = env.check(sample(sim))
     assert status is RunStatus.CRASHED and env.end["quantity"] == "load_contact", reason
     far = Simulator(override(cfg, ["sling.length=15m"]), altitude=30.0)

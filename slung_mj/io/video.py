@@ -103,6 +103,73 @@ def _overlay(img: np.ndarray, row: dict) -> np.ndarray:
     return np.asarray(pil)
 
 
+class SceneRenderer:
+    """Offscreen frames of the model posed at a ``qpos``, from a camera preset (the MP4 writer's and the task
+    suite's ``Physics.render``).
+
+    Args:
+        model: the MjModel (a copy is drawn, with a rope thick enough to see; the caller's is not touched).
+        size: (width, height), up to the model's offscreen buffer.
+        camera: ``chase``, ``side`` or ``ground``.
+    """
+
+    def __init__(self, model, size=(1280, 720), camera: str = "chase"):
+        check_gl()
+        import copy
+
+        import mujoco
+
+        if camera not in CAMERAS:
+            raise VideoError(f"--camera {camera!r}: allowed {', '.join(CAMERAS)}")
+        w, h = size
+        if w > model.vis.global_.offwidth or h > model.vis.global_.offheight:
+            raise VideoError(f"--size {w}x{h}: above the model's offscreen buffer "
+                             f"{model.vis.global_.offwidth}x{model.vis.global_.offheight}")
+        self.mujoco = mujoco
+        # a copy, drawn with a thicker rope (a 16 mm rope is under a pixel wide at 30 m)
+        model = copy.copy(model)
+        model.tendon_width[:] = np.maximum(model.tendon_width, 0.1)
+        for g in range(model.ngeom):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+            if name.startswith("sling_"):
+                model.geom_size[g, 0] = max(model.geom_size[g, 0], 0.06)
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.renderer = mujoco.Renderer(model, height=h, width=w)
+        self._option = mujoco.MjvOption()
+        # the collision group (3) holds the skids; MuJoCo draws groups 0-2 by default
+        self._option.geomgroup[3] = 1
+        self.camera = camera
+        self._target0 = None
+        self._hid = model.body("helicopter").id
+        self._lid = model.body("load").id if _has_body(model, "load") else -1
+
+    def scene(self, qpos) -> None:
+        """Pose the model at ``qpos`` and update the renderer's scene from the camera preset."""
+        mj = self.mujoco
+        d = self.data
+        d.qpos[:] = qpos
+        # mj_fwdPosition, not mj_kinematics: the tendon paths (the rigid and elastic slings) are computed
+        # there, and without them the rope is not drawn
+        mj.mj_fwdPosition(self.model, d)
+        heli = d.xpos[self._hid].copy()
+        load = d.xpos[self._lid].copy() if self._lid >= 0 else None
+        if self._target0 is None:
+            self._target0 = heli.copy()
+        xm = d.xmat[self._hid]
+        heading = math.atan2(xm[3], xm[0])
+        self.renderer.update_scene(d, camera=_camera(mj, self.camera, heli, load, heading, self._target0),
+                                   scene_option=self._option)
+
+    def render(self, qpos) -> np.ndarray:
+        """The frame at ``qpos``: RGB, uint8, shape (height, width, 3)."""
+        self.scene(qpos)
+        return self.renderer.render()
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
 class VideoWriter(SinkBase):
     """Renders rows of a run into an MP4 as they come (the ``run --mp4`` sink) or from a whole log.
 
@@ -115,48 +182,27 @@ class VideoWriter(SinkBase):
 
     def __init__(self, model, path: Path, *, size=(1280, 720), camera: str = "chase", fps: int = FPS,
                  progress: bool = False, total_time: float | None = None):
-        check_gl()
         import imageio_ffmpeg
-        import mujoco
 
-        if camera not in CAMERAS:
-            raise VideoError(f"--camera {camera!r}: allowed {', '.join(CAMERAS)}")
-        w, h = size
-        if w > model.vis.global_.offwidth or h > model.vis.global_.offheight:
-            raise VideoError(f"--size {w}x{h}: above the model's offscreen buffer "
-                             f"{model.vis.global_.offwidth}x{model.vis.global_.offheight}")
-        import copy
-
-        self.mujoco = mujoco
-        # a copy, drawn with a thicker rope (a 16 mm rope is under a pixel wide at 30 m); the simulation's
-        # own model is not touched
-        model = copy.copy(model)
-        model.tendon_width[:] = np.maximum(model.tendon_width, 0.1)
-        for g in range(model.ngeom):
-            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
-            if name.startswith("sling_"):
-                model.geom_size[g, 0] = max(model.geom_size[g, 0], 0.06)
-        self.model = model
-        self.data = mujoco.MjData(model)
+        self.frames_source = SceneRenderer(model, size, camera)
+        self.model = self.frames_source.model
         self.path = Path(path)
         # claim the name first (exclusive create): ffmpeg then writes into our own new file
-        with open(self.path, "xb"):
-            pass
-        self.renderer = mujoco.Renderer(model, height=h, width=w)
-        self._option = mujoco.MjvOption()
-        # the collision group (3) holds the skids; MuJoCo draws groups 0-2 by default
-        self._option.geomgroup[3] = 1
+        try:
+            with open(self.path, "xb"):
+                pass
+        except BaseException:
+            self.frames_source.close()
+            raise
+        w, h = size
         self.camera = camera
         self.fps = fps
         self.frames = 0
         self._next = 0.0
         self._prev = None
-        self._target0 = None
         self._gen = imageio_ffmpeg.write_frames(str(self.path), (w, h), fps=fps, codec="libx264",
                                                 pix_fmt_out="yuv420p", quality=7, macro_block_size=2)
         self._gen.send(None)
-        self._hid = model.body("helicopter").id
-        self._lid = model.body("load").id if _has_body(model, "load") else -1
         self._bar = None
         if progress and total_time:
             try:
@@ -181,7 +227,7 @@ class VideoWriter(SinkBase):
             self._frame(row if a > 0.5 else prev, self._interp(prev["qpos"], row["qpos"], min(max(a, 0.0), 1.0)))
 
     def _interp(self, q0, q1, a):
-        mj = self.mujoco
+        mj = self.frames_source.mujoco
         v = np.zeros(self.model.nv)
         mj.mj_differentiatePos(self.model, v, 1.0, np.asarray(q0, float), np.asarray(q1, float))
         q = np.array(q0, dtype=float)
@@ -190,24 +236,15 @@ class VideoWriter(SinkBase):
 
     def scene(self, qpos) -> None:
         """Pose the model at ``qpos`` and update the renderer's scene from the camera preset."""
-        mj = self.mujoco
-        d = self.data
-        d.qpos[:] = qpos
-        # mj_fwdPosition, not mj_kinematics: the tendon paths (the rigid and elastic slings) are computed
-        # there, and without them the rope is not drawn
-        mj.mj_fwdPosition(self.model, d)
-        heli = d.xpos[self._hid].copy()
-        load = d.xpos[self._lid].copy() if self._lid >= 0 else None
-        if self._target0 is None:
-            self._target0 = heli.copy()
-        xm = d.xmat[self._hid]
-        heading = math.atan2(xm[3], xm[0])
-        self.renderer.update_scene(d, camera=_camera(mj, self.camera, heli, load, heading, self._target0),
-                                   scene_option=self._option)
+        self.frames_source.scene(qpos)
+
+    @property
+    def renderer(self):
+        """The ``mujoco.Renderer`` drawing the frames."""
+        return self.frames_source.renderer
 
     def _frame(self, row, qpos) -> None:
-        self.scene(qpos)
-        img = _overlay(self.renderer.render(), row)
+        img = _overlay(self.frames_source.render(qpos), row)
         self._gen.send(np.ascontiguousarray(img))
         self.frames += 1
         self._next = self.frames / self.fps
@@ -218,7 +255,7 @@ class VideoWriter(SinkBase):
         if not self._closed:
             self._closed = True
             self._gen.close()
-            self.renderer.close()
+            self.frames_source.close()
             if self._bar is not None:
                 self._bar.close()
 

@@ -385,7 +385,7 @@ def _fly(sim: Simulator, scenario: Scenario, stab: Controller, ref: Reference, r
     every step, until the duration or an end the envelope calls for.  Returns (status, reason, end): ``end``
     names the quantity that ended the run, its value, the limit and the time (None for ok or interrupted)."""
     n_steps, n_ctrl, n_log = ticks
-    envelope = _Envelope(sim)
+    envelope = Envelope(sim)
     d = sim.data
     ap = dp = (0.0, 0.0, 0.0, 0.0)
     shown = 0  # steps the progress bar has counted
@@ -475,7 +475,7 @@ _UNSTABLE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
              mujoco.mjtWarning.mjWARN_BADCTRL)
 
 
-class _Envelope:
+class Envelope:
     """The limits that end a run (``cfg.envelope``), checked at every log tick; :attr:`end` says which
     quantity ended it, when, and its value against the limit (for ``summary.json``)."""
 

@@ -1,0 +1,110 @@
+"""The dm_control ``Physics`` of the task suite: a :class:`~slung_mj.model.sim.Simulator`, stepped with its rotor
+callback, and the gusts and turbulence of the episode.
+
+dm_control's own ``mujoco.Physics`` owns its ``MjData``; slung-mj's force callback finds its simulator by the
+``MjData`` (see :mod:`slung_mj.model.sim`), so the suite wraps the simulator in the abstract
+``dm_control.rl.control.Physics`` instead.  Each episode builds a new simulator from that episode's configuration
+(:meth:`SlungPhysics.rebuild`, about 20 ms): the load's mass, the sling's length and the wind are parts of the
+model, and a rebuilt model keeps every derived quantity (the sling's stiffness and damping, the static stretch,
+the trim) consistent with them.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+from dm_control.rl import control
+
+from ..config import Config
+from ..model.sim import Simulator
+
+
+class SlungPhysics(control.Physics):
+    """The simulator as a dm_control ``Physics``.
+
+    Args:
+        config: the first episode's configuration (each episode may :meth:`rebuild` it).
+        altitude: CG height above the ground at the start [m].
+
+    Attributes:
+        sim: the :class:`~slung_mj.model.sim.Simulator` of the current episode.
+        field: the episode's gusts and turbulence (:class:`~slung_mj.model.atmosphere.AirField`), or None in
+            steady air.
+    """
+
+    def __init__(self, config: Config, altitude: float = 50.0):
+        self.sim: Simulator | None = None
+        self.field = None
+        self._renderers: dict = {}
+        self.rebuild(config, altitude)
+
+    def rebuild(self, config: Config, altitude: float) -> Simulator:
+        """Replace the simulator by one built from ``config``, the CG ``altitude`` m above the ground."""
+        self.close()
+        self.sim = Simulator(config, altitude=altitude)
+        self.field = None
+        self._parts = list(self.sim.helicopter.part_positions())
+        return self.sim
+
+    # ------------------------------------------------------------------ dm_control's Physics interface
+    def step(self, n_sub_steps: int = 1) -> None:
+        """``n_sub_steps`` physics steps; the air field (if any) moves on before each, as in ``slung-mj run``."""
+        sim = self.sim
+        m, d = sim.model, sim.data
+        field = self.field
+        load = sim.sling is not None
+        for _ in range(n_sub_steps):
+            if field is not None:
+                field.advance(d.time)
+                sim.set_wind(field.at("cg"), [field.at(n) for n in self._parts], field.at("load") if load else None)
+            mujoco.mj_step(m, d)
+
+    def time(self) -> float:
+        """Sim time [s] since the episode's trimmed start."""
+        return float(self.sim.data.time)
+
+    def timestep(self) -> float:
+        """Physics step [s]."""
+        return self.sim.timestep
+
+    def set_control(self, control_: np.ndarray) -> None:
+        """The pilot controls (theta_0, theta_1s, theta_1c, theta_0t) [rad], clipped to the control travel."""
+        self.sim.set_controls(control_)
+
+    def reset(self) -> None:
+        mujoco.mj_resetData(self.sim.model, self.sim.data)
+
+    def after_reset(self) -> None:
+        mujoco.mj_forward(self.sim.model, self.sim.data)
+
+    def check_divergence(self) -> None:
+        """Raise ``PhysicsError`` if the state holds NaN or Inf."""
+        d = self.sim.data
+        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+            raise control.PhysicsError(f"the state is not finite at t = {d.time:.3f} s")
+
+    # ------------------------------------------------------------------ pictures
+    def render(self, height: int = 240, width: int = 320, camera_id: str = "chase") -> np.ndarray:
+        """An RGB frame, uint8, shape (height, width, 3), from the camera preset ``chase``, ``side`` or
+        ``ground`` (those of ``slung-mj render``), the rope drawn thick enough to see."""
+        from ..io.video import SceneRenderer
+
+        key = (height, width, camera_id)
+        r = self._renderers.get(key)
+        if r is None:
+            r = self._renderers[key] = SceneRenderer(self.sim.model, (width, height), camera_id)
+        return r.render(self.sim.data.qpos)
+
+    def close(self) -> None:
+        """Release the simulator's callback registration and the renderers."""
+        for r in self._renderers.values():
+            r.close()
+        self._renderers = {}
+        if self.sim is not None:
+            self.sim.close()
+
+    def speed(self) -> float:
+        """The helicopter's ground speed [m/s]."""
+        v = self.sim.flight_state().velocity_earth
+        return math.hypot(v[0], v[1])
