@@ -241,8 +241,9 @@ def build_parser() -> argparse.ArgumentParser:
     sw = sub.add_parser("sweep", help="run a scenario over a grid, Latin-hypercube samples or seeds",
                         description="Run SCENARIO once per case (grid points crossed with samples), serially, on "
                                     "a local process pool (--workers) or a Dask cluster (--scheduler); each case "
-                                    "writes OUT/case-NNNN/, and OUT/sweep.csv collects every case in input order "
-                                    "with its status, reason and metrics. --resume keeps the finished cases.")
+                                    "writes OUT/case-NNNN/, and OUT/sweep.csv and OUT/sweep.parquet collect every "
+                                    "case in input order with its status, reason and metrics. --resume keeps the "
+                                    "finished cases.")
     sw.add_argument("scenario", help="a scenario name (slung-mj list)")
     sw.add_argument("--grid", action="append", default=[], metavar="KEY=START:STOP:COUNT",
                     help="a grid axis (repeatable; all combinations), e.g. load.mass=200kg:800kg:4, seed=0:9")

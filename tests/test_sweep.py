@@ -79,3 +79,52 @@ def test_a_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path):
     rows = run_sweep("hover", cases, tmp_path, duration=0.5)
     assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
     assert "load.mass" in rows[1]["reason"]
+
+
+def test_the_parquet_table_equals_the_csv_table(serial, tmp_path):
+    pq = pytest.importorskip("pyarrow.parquet")
+    folder = __import__("pathlib").Path(serial[0]["run"]).parents[1]
+    table = pq.read_table(folder / "sweep.parquet").to_pylist()
+    assert [r["case"] for r in table] == list(range(6))
+    for row, want in zip(table, serial, strict=True):
+        assert row["status"] == want["status"] and row["load.mass"] == want["load.mass"]
+        assert row["max_cable_angle_deg"] == pytest.approx(want["max_cable_angle_deg"], rel=1e-12, nan_ok=True)
+
+
+def test_a_killed_sweep_resumes_without_redoing_finished_cases(tmp_path):
+    """SIGKILL to ``slung-mj sweep`` after two cases, then ``--resume``: the two finished cases keep their run
+    folders, the one cut off is run again, the rest are run, every case ends ok."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    out = tmp_path / "sw"
+    cmd = [sys.executable, "-m", "slung_mj", "sweep", "hover", "--grid", "load.mass=200kg:700kg:6", "--duration",
+           "8", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(out.glob("case-*/*/summary.json"))) < 2:
+            assert proc.poll() is None, "the sweep ended before it could be killed"
+            assert time.monotonic() < deadline
+            time.sleep(0.02)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(30)
+    finished = {p.parent.parent.name: p.parent for p in out.glob("case-*/*/summary.json")}
+    assert 2 <= len(finished) < 6 and not (out / "sweep.csv").exists()
+    done = subprocess.run([*cmd, "--resume", "--json"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    import json
+
+    rows = json.loads(done.stdout)
+    assert [r["status"] for r in rows] == ["ok"] * 6
+    for r in rows:
+        case = f"case-{r['case']:04d}"
+        runs = [p for p in (out / case).iterdir() if (p / "summary.json").exists()]
+        if case in finished:
+            assert Path(r["run"]) == finished[case] and runs == [finished[case]]  # not run again
+        else:
+            assert len(runs) == 1

@@ -194,6 +194,7 @@ def run_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: floa
         rows[c.index] = r
     table = [{"case": c.index, **c.inputs, **rows[c.index]} for c in cases]
     _write_table(out / "sweep.csv", table)
+    _write_parquet(out / "sweep.parquet", table)
     return table
 
 
@@ -208,4 +209,24 @@ def _write_table(path: Path, table: list[dict]) -> None:
         for row in table:
             w.writerow({k: ("" if row.get(k) is None or (isinstance(row.get(k), float) and math.isnan(row[k]))
                             else row.get(k)) for k in keys})
+    tmp.replace(path)
+
+
+def _write_parquet(path: Path, table: list[dict]) -> None:
+    """The same table as Parquet (pyarrow, which rerun-sdk brings), written whole then renamed into place."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    keys: list[str] = []
+    for row in table:
+        keys += [k for k in row if k not in keys]
+    columns = {}
+    for k in keys:
+        values = [row.get(k) for row in table]
+        values = [None if isinstance(v, float) and math.isnan(v) else v for v in values]
+        if any(isinstance(v, str) for v in values):
+            values = [None if v is None else str(v) for v in values]
+        columns[k] = values
+    tmp = path.with_suffix(".parquet.part")
+    pq.write_table(pa.table(columns), tmp)
     tmp.replace(path)
