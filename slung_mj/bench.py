@@ -100,19 +100,25 @@ def step_ratios(steps: int, repeats: int) -> list[dict]:
     return out
 
 
-def default_run(duration: float) -> dict:
-    """The default scenario with every log and with none: real-time factors, their ratio, MCAP size/s."""
+def default_run(duration: float, repeats: int = 3) -> dict:
+    """The default scenario with every log and with none, alternately ``repeats`` times: median real-time
+    factors, the median of the paired ratios, and the MCAP's size per sim second."""
     from .runs.runner import Outputs, run_scenario
     from .runs.scenario import get
 
+    on, off, ratio = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
-        on = run_scenario(get("hover"), out=Path(tmp), duration=duration, keep_arrays=False,
-                          outputs=Outputs(csv=True, mcap=True, rrd=True))
-        size = (Path(on.folder) / "trajectory.mcap").stat().st_size
-        off = run_scenario(get("hover"), out=None, duration=duration, keep_arrays=False)
-    rtf_on, rtf_off = on.sim_time / on.wall_time, off.sim_time / off.wall_time
-    return {"duration_s": duration, "realtime_all_logs": rtf_on, "realtime_no_logs": rtf_off,
-            "logs_off_over_on": rtf_off / rtf_on, "mcap_bytes_per_sim_s": size / on.sim_time}
+        for _ in range(repeats):
+            a = run_scenario(get("hover"), out=Path(tmp), duration=duration, keep_arrays=False,
+                             outputs=Outputs(csv=True, mcap=True, rrd=True))
+            size = (Path(a.folder) / "trajectory.mcap").stat().st_size
+            b = run_scenario(get("hover"), out=None, duration=duration, keep_arrays=False)
+            on.append(a.sim_time / a.wall_time)
+            off.append(b.sim_time / b.wall_time)
+            ratio.append(off[-1] / on[-1])
+    return {"duration_s": duration, "repeats": repeats, "realtime_all_logs": float(np.median(on)),
+            "realtime_no_logs": float(np.median(off)), "logs_off_over_on": float(np.median(ratio)),
+            "mcap_bytes_per_sim_s": size / a.sim_time}
 
 
 def chain_scaling(seconds: float) -> list[dict]:
@@ -249,7 +255,7 @@ def run(quick: bool = False, plot_dir: Path | None = None) -> dict:
     steps, repeats = (1000, 3) if quick else (4000, 7)
     out = {"machine": machine(), "quick": quick}
     out["step"] = step_ratios(steps, repeats)
-    out["default_run"] = default_run(10.0 if quick else 60.0)
+    out["default_run"] = default_run(10.0 if quick else 60.0, 2 if quick else 3)
     out["chain"] = chain_scaling(0.2 if quick else 1.0)
     out["startup"] = startup()
     out["analysis"] = analysis_times(repeats)

@@ -50,7 +50,7 @@ def test_mcap_messages_validate_against_their_schemas(short_run):
                 decode = decoder.decoder_for(channel.message_encoding, schema)
                 msg = decode(message.data)
                 assert msg.SerializeToString() == message.data
-    assert seen["/tf"] == "foxglove.FrameTransform"
+    assert seen["/tf"] == "foxglove.FrameTransforms"
     assert seen["/scene"] == "foxglove.SceneUpdate"
     assert set(TOPICS) <= set(seen)
 

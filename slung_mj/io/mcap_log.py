@@ -1,15 +1,22 @@
-"""MCAP logs: schema-described JSON channels for every record field, plus Foxglove 3D messages.
+"""MCAP logs: a protobuf channel for every topic of the record, plus Foxglove 3D messages.
 
 Layout
 ------
-* One JSON channel per topic of :data:`slung_mj.io.schema.TOPICS` (``/helicopter/state``, ``/load/state``,
-  ``/sling/state``, ``/controls/pilot``, ``/controls/autopilot``, ``/controls/applied``, ``/rotor/main``,
-  ``/rotor/tail``, ``/hook/reaction``, ``/wind``, ``/mujoco/qpos``), each with a JSON Schema (encoding
-  ``jsonschema``) that lists its fields with units.  NaN is written as ``null``.
-* ``/tf``: ``foxglove.FrameTransform`` (protobuf, from ``foxglove-schemas-protobuf``), world ->
-  helicopter and world -> load.  ``/scene``: ``foxglove.SceneUpdate`` with the helicopter, sling and load.
+* One protobuf channel per topic of :data:`slung_mj.io.schema.TOPICS` (``/helicopter/state``,
+  ``/load/state``, ``/sling/state``, ``/controls/pilot``, ``/controls/autopilot``, ``/controls/applied``,
+  ``/rotor/main``, ``/rotor/tail``, ``/hook/reaction``, ``/wind``, ``/mujoco/qpos``).  Each message type
+  (``slung_mj.helicopter.State``, ...) is described by its own ``.proto`` (proto2: ``optional double`` per
+  field, ``repeated double [packed]`` per array, in the topic's field order), stored in the file as the
+  schema; :func:`proto_source` prints it with each field's unit.  Values are IEEE doubles, NaN included.
+  The messages are encoded directly in protobuf's wire format (a tag and 8 bytes per field), which is what
+  the protobuf library itself writes for these types (``tests/test_logging.py`` checks it).  Logs of
+  earlier versions, one JSON channel per topic, read the same.
+* ``/tf``: ``foxglove.FrameTransforms`` (protobuf, from ``foxglove-schemas-protobuf``), world ->
+  helicopter and world -> load.  ``/scene``: ``foxglove.SceneUpdate``: the helicopter and the load once,
+  locked to their frames (they move with ``/tf``), and the sling's polyline at every row.
   Frame ``world`` is MuJoCo's: x north, y west, z up (as Foxglove expects, z up).
-* Metadata ``slung_mj``: the full configuration, package and dependency versions, seed, time epoch.
+* Metadata ``slung_mj``: the full configuration, package and dependency versions, seed, time epoch;
+  ``slung_mj.units``: the unit and meaning of every field.
 * Log and publish time: sim time in nanoseconds since the start of the run (t = 0 at the trimmed start;
   the epoch is the run's start, not 1970).  The wall-clock start is in the metadata.
 
@@ -27,7 +34,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
+from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from mcap.exceptions import EndOfFile, InvalidMagic
 from mcap.reader import StreamReader
@@ -36,31 +43,95 @@ from mcap_protobuf.schema import build_file_descriptor_set
 
 from .. import __version__
 from ..config import ConfigError
-from ..frames import ned_to_world
 from .record import SinkBase
 from .schema import COLUMNS, TOPICS, VECTORS
 
 CHUNK_SIZE = 256 * 1024
 
 
-def _schema(topic: str) -> dict:
-    props = {}
-    for name in TOPICS[topic]:
-        if name in VECTORS:
-            unit, doc = VECTORS[name]
-            props[name] = {"type": "array", "items": {"type": ["number", "null"]}, "description": f"{doc} [{unit}]"}
+def _message_name(topic: str) -> str:
+    """``/helicopter/state`` -> ``slung_mj.helicopter.State``."""
+    *pkg, last = topic.strip("/").split("/")
+    return ".".join(["slung_mj", *pkg, last[:1].upper() + last[1:]])
+
+
+def _unit_doc(name: str) -> tuple[str, str]:
+    return VECTORS[name] if name in VECTORS else COLUMNS[name]
+
+
+def file_descriptor_set(topic: str) -> bytes:
+    """The serialised ``FileDescriptorSet`` of ``topic``'s message type (the MCAP schema's data)."""
+    from google.protobuf import descriptor_pb2 as dp
+
+    full = _message_name(topic)
+    package, name = full.rsplit(".", 1)
+    f = dp.FileDescriptorProto(name=full.replace(".", "/") + ".proto", package=package, syntax="proto2")
+    msg = f.message_type.add(name=name)
+    for i, field in enumerate(TOPICS[topic], 1):
+        vector = field in VECTORS
+        fd = msg.field.add(name=field, number=i, type=dp.FieldDescriptorProto.TYPE_DOUBLE,
+                           label=dp.FieldDescriptorProto.LABEL_REPEATED if vector
+                           else dp.FieldDescriptorProto.LABEL_OPTIONAL)
+        if vector:
+            fd.options.packed = True
+    return dp.FileDescriptorSet(file=[f]).SerializeToString()
+
+
+def proto_source(topic: str) -> str:
+    """The ``.proto`` text of ``topic``'s message type, each field with its unit and meaning."""
+    full = _message_name(topic)
+    package, name = full.rsplit(".", 1)
+    lines = ['syntax = "proto2";', f"package {package};", "", f"message {name} {{"]
+    for i, field in enumerate(TOPICS[topic], 1):
+        unit, doc = _unit_doc(field)
+        kind = "repeated double" if field in VECTORS else "optional double"
+        opt = " [packed = true]" if field in VECTORS else ""
+        lines.append(f"  {kind} {field} = {i}{opt};  // [{unit}] {doc}".rstrip())
+    return "\n".join([*lines, "}", ""])
+
+
+def _varint(n: int) -> bytes:
+    out = bytearray()
+    while True:
+        b = n & 0x7F
+        n >>= 7
+        if n:
+            out.append(b | 0x80)
         else:
-            unit, doc = COLUMNS[name]
-            props[name] = {"type": ["number", "null"], "description": f"{doc} [{unit}]".strip()}
-    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": f"slung_mj{topic.replace('/', '.')}",
-            "type": "object", "properties": props, "required": list(TOPICS[topic]), "additionalProperties": False}
+            out.append(b)
+            return bytes(out)
 
 
-def _clean(v):
-    if isinstance(v, np.ndarray):
-        return [None if not math.isfinite(x) else x for x in v.tolist()]
-    v = float(v)
-    return v if math.isfinite(v) else None
+class _Encoder:
+    """Protobuf wire format of one topic's message: the scalar fields in one ``struct.pack`` (tag, double,
+    tag, double, ...), then each array as a packed field (tag, length, doubles)."""
+
+    def __init__(self, topic: str):
+        fields = TOPICS[topic]
+        self.scalars = [f for f in fields if f not in VECTORS]
+        nums = {f: i for i, f in enumerate(fields, 1)}
+        fmt, self._tags = "<", []
+        for f in self.scalars:
+            tag = _varint((nums[f] << 3) | 1)  # wire type 1: 64-bit
+            fmt += f"{len(tag)}sd"
+            self._tags.append(tag)
+        self._struct = struct.Struct(fmt)
+        self.vectors = [(f, _varint((nums[f] << 3) | 2)) for f in fields if f in VECTORS]  # 2: length-delimited
+        # the protobuf library writes fields in field-number order; this encoding writes the scalars first,
+        # so a topic's arrays must be its last fields for the two to agree
+        if self.vectors and min(nums[f] for f, _ in self.vectors) < max(nums[f] for f in self.scalars):
+            raise ValueError(f"{topic}: the array fields must come after the scalar fields")
+
+    def encode(self, row: dict) -> bytes:
+        args = []
+        for tag, name in zip(self._tags, self.scalars, strict=True):
+            args.append(tag)
+            args.append(row[name])
+        out = self._struct.pack(*args)
+        for name, tag in self.vectors:
+            data = np.ascontiguousarray(row[name], dtype="<f8").tobytes()
+            out += tag + _varint(len(data)) + data
+        return out
 
 
 def _time(ns: int):
@@ -87,11 +158,15 @@ class McapSink(SinkBase):
         self._w.start(profile="", library=f"slung-mj {__version__}")
         self._scene = scene or {}
         self._channels = {}
+        self._encoders = {}
         for topic in TOPICS:
-            sid = self._w.register_schema(name=f"slung_mj{topic.replace('/', '.')}", encoding="jsonschema",
-                                          data=json.dumps(_schema(topic)).encode())
-            self._channels[topic] = self._w.register_channel(topic=topic, message_encoding="json", schema_id=sid)
-        for topic, cls in (("/tf", FrameTransform), ("/scene", SceneUpdate)):
+            sid = self._w.register_schema(name=_message_name(topic), encoding="protobuf",
+                                          data=file_descriptor_set(topic))
+            self._channels[topic] = self._w.register_channel(topic=topic, message_encoding="protobuf",
+                                                             schema_id=sid)
+            self._encoders[topic] = _Encoder(topic)
+        self._static_scene_sent = False
+        for topic, cls in (("/tf", FrameTransforms), ("/scene", SceneUpdate)):
             sid = self._w.register_schema(name=cls.DESCRIPTOR.full_name, encoding="protobuf",
                                           data=build_file_descriptor_set(cls).SerializeToString())
             self._channels[topic] = self._w.register_channel(topic=topic, message_encoding="protobuf", schema_id=sid)
@@ -99,44 +174,49 @@ class McapSink(SinkBase):
         info["time_epoch"] = "log_time = sim time in ns since the run's start (t = 0 at the trimmed start)"
         info["wall_clock_start"] = datetime.now(UTC).isoformat()
         self._w.add_metadata("slung_mj", info)
+        units = {}
+        for topic in TOPICS:
+            for name in TOPICS[topic]:
+                unit, doc = _unit_doc(name)
+                units[name] = f"[{unit}] {doc}".strip()
+        self._w.add_metadata("slung_mj.units", units)
         self._closed = False
 
     def write(self, row: dict) -> None:
         ns = int(round(row["t"] * 1e9))
         has_load = math.isfinite(row["tension"]) and math.isfinite(row["load_x"])
-        for topic, fields in TOPICS.items():
-            if topic in ("/load/state",) and not has_load:
+        add, channels = self._w.add_message, self._channels
+        for topic, enc in self._encoders.items():
+            if topic == "/load/state" and not has_load:
                 continue
-            msg = {name: _clean(row[name]) for name in fields}
-            self._w.add_message(self._channels[topic], log_time=ns, publish_time=ns,
-                                data=json.dumps(msg, allow_nan=False).encode())
-        for tf in self._transforms(row, ns, has_load):
-            self._w.add_message(self._channels["/tf"], log_time=ns, publish_time=ns, data=tf.SerializeToString())
-        self._w.add_message(self._channels["/scene"], log_time=ns, publish_time=ns,
-                            data=self._scene_update(row, ns, has_load).SerializeToString())
+            add(channels[topic], log_time=ns, publish_time=ns, data=enc.encode(row))
+        add(channels["/tf"], log_time=ns, publish_time=ns, data=self._transforms(row, ns, has_load))
+        if not self._static_scene_sent:
+            self._static_scene_sent = True
+            add(channels["/scene"], log_time=ns, publish_time=ns,
+                data=self._static_scene(ns, has_load).SerializeToString())
+        if has_load:
+            add(channels["/scene"], log_time=ns, publish_time=ns, data=self._sling(row, ns))
         # the writer emits a whole chunk at a time; pushing it to the OS at once keeps a crash from
         # losing any completed chunk (a no-op between chunks)
         self._fh.flush()
 
-    def _transforms(self, row, ns, has_load):
+    def _transforms(self, row, ns, has_load) -> bytes:
         q = row["qpos"]
-        out = []
-        tf = FrameTransform(parent_frame_id="world", child_frame_id="helicopter")
+        msg = FrameTransforms()
+        tf = msg.transforms.add(parent_frame_id="world", child_frame_id="helicopter")
         tf.timestamp.FromNanoseconds(ns)
-        x, y, z = ned_to_world([row["x"], row["y"], row["z"]])
-        tf.translation.x, tf.translation.y, tf.translation.z = float(x), float(y), float(z)
+        tf.translation.x, tf.translation.y, tf.translation.z = row["x"], -row["y"], -row["z"]  # NED -> world
         tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z = (float(v) for v in q[3:7])
-        out.append(tf)
         if has_load:
-            tl = FrameTransform(parent_frame_id="world", child_frame_id="load")
+            tl = msg.transforms.add(parent_frame_id="world", child_frame_id="load")
             tl.timestamp.FromNanoseconds(ns)
-            lx, ly, lz = ned_to_world([row["load_x"], row["load_y"], row["load_z"]])
-            tl.translation.x, tl.translation.y, tl.translation.z = float(lx), float(ly), float(lz)
+            tl.translation.x, tl.translation.y, tl.translation.z = row["load_x"], -row["load_y"], -row["load_z"]
             tl.rotation.w, tl.rotation.x, tl.rotation.y, tl.rotation.z = (float(v) for v in row["load_quat"])
-            out.append(tl)
-        return out
+        return msg.SerializeToString()
 
-    def _scene_update(self, row, ns, has_load) -> SceneUpdate:
+    def _static_scene(self, ns, has_load) -> SceneUpdate:
+        """The helicopter and the load, sent once: locked to their frames, they move with ``/tf``."""
         su = SceneUpdate()
         sc = self._scene
         heli = su.entities.add(frame_id="helicopter", id="helicopter", frame_locked=True)
@@ -154,14 +234,6 @@ class McapSink(SinkBase):
         disc.size.x, disc.size.y, disc.size.z = 2 * r, 2 * r, 0.05
         disc.color.r, disc.color.g, disc.color.b, disc.color.a = 0.1, 0.1, 0.1, 0.35
         if has_load:
-            sling = su.entities.add(frame_id="world", id="sling")
-            sling.timestamp.FromNanoseconds(ns)
-            line = sling.lines.add(type=0, thickness=0.05, scale_invariant=False)
-            line.pose.orientation.w = 1.0
-            line.color.r, line.color.g, line.color.b, line.color.a = 0.95, 0.8, 0.2, 1.0
-            for p in np.asarray(row["sling_points"]).reshape(-1, 3):
-                wx, wy, wz = ned_to_world(p)
-                line.points.add(x=float(wx), y=float(wy), z=float(wz))
             load = su.entities.add(frame_id="load", id="load", frame_locked=True)
             load.timestamp.FromNanoseconds(ns)
             size = sc.get("load_size", (2.4, 1.8, 1.8))
@@ -173,6 +245,19 @@ class McapSink(SinkBase):
             prim.pose.orientation.w = 1.0
             prim.color.r, prim.color.g, prim.color.b, prim.color.a = 0.25, 0.4, 0.75, 1.0
         return su
+
+    def _sling(self, row, ns) -> bytes:
+        """The sling's polyline now (replacing the last one: the same entity id)."""
+        su = SceneUpdate()
+        sling = su.entities.add(frame_id="world", id="sling")
+        sling.timestamp.FromNanoseconds(ns)
+        line = sling.lines.add(type=0, thickness=0.05, scale_invariant=False)
+        line.pose.orientation.w = 1.0
+        line.color.r, line.color.g, line.color.b, line.color.a = 0.95, 0.8, 0.2, 1.0
+        pts = np.asarray(row["sling_points"], dtype=float).reshape(-1, 3)
+        for x, y, z in pts.tolist():
+            line.points.add(x=x, y=-y, z=-z)  # NED -> world
+        return su.SerializeToString()
 
     def close(self) -> None:
         if not self._closed:
@@ -240,16 +325,45 @@ def _maybe_json(v: str):
         return v
 
 
+def _protobuf_decoder(schema):
+    """``bytes -> {field: value}`` for a slung_mj protobuf schema, from the descriptor stored in the file."""
+    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+    pool = descriptor_pool.DescriptorPool()
+    for f in descriptor_pb2.FileDescriptorSet.FromString(schema.data).file:
+        pool.Add(f)
+    desc = pool.FindMessageTypeByName(schema.name)
+    cls = message_factory.GetMessageClass(desc)
+    # protobuf >= 6 has is_repeated; earlier versions only the label
+    fields = [(f.name, f.is_repeated if hasattr(f, "is_repeated") else f.label == f.LABEL_REPEATED)
+              for f in desc.fields]
+
+    def decode(data: bytes) -> dict:
+        msg = cls.FromString(data)
+        return {name: (list(getattr(msg, name)) if rep else getattr(msg, name)) for name, rep in fields}
+
+    return decode
+
+
 def read_mcap(path: Path) -> dict[str, dict[str, np.ndarray]]:
-    """numpy arrays per JSON channel and field: ``{topic: {field: array (T,) or (T, k)}}``."""
+    """numpy arrays per record channel and field: ``{topic: {field: array (T,) or (T, k)}}`` (the protobuf
+    channels of this version, the JSON channels of earlier ones)."""
     cols: dict[str, dict[str, list]] = {}
-    for _schema, channel, message in _iter_messages(Path(path)):
-        if channel.message_encoding != "json":
+    decoders: dict[int, object] = {}
+    for schema, channel, message in _iter_messages(Path(path)):
+        if channel.message_encoding == "json":
+            msg = {k: _unclean(v) for k, v in json.loads(message.data).items()}
+        elif channel.topic in TOPICS and channel.message_encoding == "protobuf" and schema is not None \
+                and schema.name.startswith("slung_mj."):
+            decode = decoders.get(schema.id)
+            if decode is None:
+                decode = decoders[schema.id] = _protobuf_decoder(schema)
+            msg = decode(message.data)
+        else:
             continue
-        msg = json.loads(message.data)
         dst = cols.setdefault(channel.topic, {})
         for k, v in msg.items():
-            dst.setdefault(k, []).append(_unclean(v))
+            dst.setdefault(k, []).append(v)
     return {topic: {k: np.array(v, dtype=float) for k, v in fields.items()} for topic, fields in cols.items()}
 
 

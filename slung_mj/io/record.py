@@ -28,6 +28,11 @@ class Sink(Protocol):
         frames as listed there) and :data:`~slung_mj.io.schema.VECTORS` (numpy arrays)."""
         ...
 
+    def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
+        """Take several rows at once, as the rows and as columns (scalars shape (n,), vectors (n, k));
+        :class:`SinkBase` writes them one by one."""
+        ...
+
     def close(self) -> None:
         """Finish the output (flush and close what it writes to); no rows after it."""
         ...
@@ -45,6 +50,28 @@ class SinkBase:
         """Finish the output; each sink implements it."""
         raise NotImplementedError
 
+    def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
+        """Several rows at once (see :class:`Sink`); by default one by one through ``write``."""
+        for row in rows:
+            self.write(row)
+
+
+def columns_of(rows: list[dict], names=None) -> dict[str, np.ndarray]:
+    """The rows as columns: each scalar (n,), each vector (n, k) (float64).  Raises ValueError naming a
+    vector whose length changes between rows."""
+    out = {}
+    n = len(rows)
+    for name in names or rows[0].keys():
+        if name in VECTORS:
+            vals = [np.asarray(r[name], dtype=float).ravel() for r in rows]
+            widths = {v.size for v in vals}
+            if len(widths) > 1:
+                raise ValueError(f"{name}: {sorted(widths)} values in different rows; a channel keeps its length")
+            out[name] = np.array(vals, dtype=float).reshape(n, -1)
+        else:
+            out[name] = np.fromiter((r[name] for r in rows), dtype=float, count=n)
+    return out
+
     def __enter__(self):
         return self
 
@@ -58,11 +85,16 @@ class Record(SinkBase):
     ``keep=True`` also holds every row in memory for :meth:`arrays`; with ``keep=False`` it holds only the
     running extremes the summary needs (:meth:`max_abs`, :meth:`nanmax`), so its memory does not grow with
     the run, and the sinks (the NPZ among them) have the data.
+
+    The sinks get the rows in blocks of ``block`` rows (:meth:`Sink.write_block`, columns built once for all
+    of them), and the last, shorter block at :meth:`flush` or :meth:`close`: every sink has the same rows.
     """
 
-    def __init__(self, sinks: list[Sink] | None = None, *, keep: bool = True):
+    def __init__(self, sinks: list[Sink] | None = None, *, keep: bool = True, block: int = 50):
         self._rows: dict[str, list] | None = {name: [] for name in (*COLUMNS, *VECTORS)} if keep else None
         self.sinks = list(sinks or [])
+        self._block = max(1, int(block))
+        self._pending: list[dict] = []
         self._n = 0
         self._last: dict[str, float] = {}
         self._max: dict[str, float] = {}
@@ -90,8 +122,23 @@ class Record(SinkBase):
                 if not abs(v) <= self._max_abs.get(name, -math.inf):
                     self._max_abs[name] = abs(v)
         self._n += 1
+        if self.sinks:
+            self._pending.append(row)
+            if len(self._pending) >= self._block:
+                self.flush()
+
+    def flush(self) -> None:
+        """Pass the rows not yet written to every sink."""
+        rows, self._pending = self._pending, []
+        if not rows:
+            return
+        cols = columns_of(rows, (*COLUMNS, *VECTORS))
         for s in self.sinks:
-            s.write(row)
+            if hasattr(s, "write_block"):
+                s.write_block(rows, cols)
+            else:  # a sink with only the one-row method
+                for r in rows:
+                    s.write(r)
 
     def last(self, name: str) -> float | None:
         """The latest value of scalar column ``name`` (None before the first row)."""
@@ -118,9 +165,12 @@ class Record(SinkBase):
         return out
 
     def close(self) -> None:
-        """Close the sinks."""
-        for s in self.sinks:
-            s.close()
+        """Write the last rows and close the sinks (each closed even if writing failed)."""
+        try:
+            self.flush()
+        finally:
+            for s in self.sinks:
+                s.close()
 
 
 class NpzSink(SinkBase):
@@ -151,6 +201,17 @@ class NpzSink(SinkBase):
         for n, b in blobs.items():  # every channel or none: a row is never half written
             self._fh[n].write(b)
         self._n += 1
+
+    def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
+        blobs = {}
+        for n in self._names:
+            a = columns[n]
+            if n in VECTORS and self._width.setdefault(n, a.shape[1]) != a.shape[1]:
+                raise ValueError(f"{n}: {a.shape[1]} values in these rows, {self._width[n]} before")
+            blobs[n] = np.ascontiguousarray(a, dtype=float).tobytes()
+        for n, b in blobs.items():
+            self._fh[n].write(b)
+        self._n += len(rows)
 
     def close(self) -> None:
         if self._closed:
@@ -196,6 +257,13 @@ class CsvSink(SinkBase):
         self._n += 1
         if self._n % self._every == 0:
             self._fh.flush()
+
+    def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
+        # the same text as csv.writer with repr(): shortest round-trip floats, "\r\n" line ends
+        m = np.column_stack([columns[n] for n in COLUMNS]).tolist()
+        self._fh.write("".join(",".join(map(repr, r)) + "\r\n" for r in m))
+        self._fh.flush()
+        self._n += len(rows)
 
     def close(self) -> None:
         """Flush, fsync and close the file (idempotent)."""

@@ -136,7 +136,7 @@ class RerunSink(SinkBase):
     """
 
     def __init__(self, path: Path | None = None, *, spawn: bool = False, connect: str | None = None,
-                 scene: dict | None = None, meta: dict | None = None, block: int = 250):
+                 scene: dict | None = None, meta: dict | None = None, block: int | None = None):
         self.rec = rr.RecordingStream(APP_ID)
         sinks = []
         if path is not None:
@@ -149,6 +149,10 @@ class RerunSink(SinkBase):
         if spawn:
             sinks.append(rr.GrpcSink(spawn_local_viewer()))
         self._live = bool(connect or spawn)
+        if block is None:
+            # a viewer watching gets a block every 5 s at the default 50 Hz; a file only, larger and fewer
+            # blocks (each send_columns call per plotted field has a fixed cost)
+            block = 250 if self._live else 2000
         if sinks:
             self.rec.set_sinks(*sinks)
         self.path = path
@@ -161,19 +165,35 @@ class RerunSink(SinkBase):
         _series_names(self.rec)
         self._block = block
         self._rows: list[dict] = []
+        self._blocks: list[dict] = []  # column blocks not sent yet
+        self._pending = 0
         self._closed = False
 
     def write(self, row: dict) -> None:
         self._rows.append(row)
-        if len(self._rows) >= self._block:
+        self._pending += 1
+        if self._pending >= self._block:
             self._flush()
 
+    def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
+        self._gather()
+        self._blocks.append(columns)
+        self._pending += len(rows)
+        if self._pending >= self._block:
+            self._flush()
+
+    def _gather(self) -> None:
+        if self._rows:
+            self._blocks.append({k: np.array([r[k] for r in self._rows], dtype=float) for k in self._rows[0]})
+            self._rows = []
+
     def _flush(self) -> None:
-        if not self._rows:
+        self._gather()
+        if not self._blocks:
             return
-        cols = {k: np.array([r[k] for r in self._rows], dtype=float) for k in self._rows[0]}
+        blocks, self._blocks, self._pending = self._blocks, [], 0
+        cols = blocks[0] if len(blocks) == 1 else {k: np.concatenate([b[k] for b in blocks]) for k in blocks[0]}
         _send_block(self.rec, cols, self._has_load)
-        self._rows = []
 
     def close(self) -> None:
         if not self._closed:

@@ -130,12 +130,30 @@ def compressibility_power(solidity: float, tip_mach: float, drag_divergence_mach
     return out
 
 
+class _CompressibilityTable:
+    """:func:`compressibility_power` on the advance-ratio grid of the hot path, each grid point computed
+    when first needed (about 2 ms each: a hover run needs two of the 201, not the whole table's 0.4 s at
+    start-up); the values are those of the whole table, point for point."""
+
+    def __init__(self, solidity: float, tip_mach: float, drag_divergence_mach: float):
+        self.args = (solidity, tip_mach, drag_divergence_mach)
+        self.grid = np.arange(0.0, _MU_MAX + _MU_STEP / 2, _MU_STEP)
+        self.values: list[float | None] = [None] * len(self.grid)
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+    def __getitem__(self, i: int) -> float:
+        v = self.values[i]
+        if v is None:
+            v = self.values[i] = float(compressibility_power(*self.args, self.grid[i:i + 1])[0])
+        return v
+
+
 @functools.lru_cache(maxsize=32)
-def _compressibility_table(solidity: float, tip_mach: float, drag_divergence_mach: float) -> tuple[float, ...]:
-    """:func:`compressibility_power` on the advance-ratio grid of the hot path, once per rotor and air (a
-    trim or a sweep builds many simulators of the same rotor)."""
-    grid = np.arange(0.0, _MU_MAX + _MU_STEP / 2, _MU_STEP)
-    return tuple(float(v) for v in compressibility_power(solidity, tip_mach, drag_divergence_mach, grid))
+def _compressibility_table(solidity: float, tip_mach: float, drag_divergence_mach: float) -> _CompressibilityTable:
+    """The table of one rotor and air, shared (a trim or a sweep builds many simulators of the same rotor)."""
+    return _CompressibilityTable(solidity, tip_mach, drag_divergence_mach)
 
 
 class MainRotorModel:
@@ -290,7 +308,8 @@ class MainRotorModel:
             x = min(mu, _MU_MAX) / _MU_STEP
             i = min(int(x), len(self._dcp) - 2)
             t = x - i
-            p_mach = self.power_scale * (self._dcp[i] + t * (self._dcp[i + 1] - self._dcp[i]))
+            a, b = self._dcp[i], self._dcp[i + 1]
+            p_mach = self.power_scale * (a + t * (b - a))
             p_pro += p_mach
         self.compressibility_power = p_mach
         power = p_ind + p_pro + fx * u + fy * v + fz * w
