@@ -6,6 +6,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -161,21 +162,34 @@ def test_load_striking_the_helicopter_is_a_crash():
 
 
 def test_memory_stays_flat_over_a_long_run(tmp_path):
-    """A run that streams to its files (the command line's way) holds no growing record: the peak memory of a
-    200 s hover is within 5 MB of a 20 s one (it held about 12 MB per sim-minute when every row stayed)."""
-    code = ("import resource, sys\n"
-            "from slung_mj.runs.runner import Outputs, run_scenario\n"
+    """A run that streams to its files (the command line's way: CSV, NPZ, MCAP and .rrd) holds no growing
+    record: its resident memory after 600 s of simulated hover is within 50 MB of that after 60 s (it held
+    about 12 MB per sim-minute when every row stayed in memory)."""
+    if not Path("/proc/self/status").exists():
+        pytest.skip("resident memory is read from /proc (Linux)")
+    code = ("import sys\n"
+            "from slung_mj.runs.runner import Outputs, make_controller, run_scenario\n"
             "from slung_mj.runs.scenario import get\n"
-            "run_scenario(get('hover'), duration=float(sys.argv[1]), out=sys.argv[2], keep_arrays=False,\n"
-            "             outputs=Outputs(mcap=False, rrd=False))\n"
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
-    peaks = []
-    for duration in (20, 200):
-        out = subprocess.run([sys.executable, "-c", code, str(duration), str(tmp_path / str(duration))],
-                             capture_output=True, text=True, timeout=300)
-        assert out.returncode == 0, out.stderr
-        peaks.append(int(out.stdout.split()[-1]))  # kB on Linux
-    assert peaks[1] - peaks[0] < 5 * 1024, peaks
+            "def rss():\n"
+            "    for line in open('/proc/self/status'):\n"
+            "        if line.startswith('VmRSS:'):\n"
+            "            return int(line.split()[1])\n"
+            "seen = {}\n"
+            "class Probe:\n"
+            "    def __init__(self, inner): self.inner = inner\n"
+            "    def update(self, t, state, ref):\n"
+            "        for mark in (60.0, 600.0):\n"
+            "            if t >= mark - 1e-9 and mark not in seen: seen[mark] = rss()\n"
+            "        return self.inner.update(t, state, ref)\n"
+            "sc = get('hover')\n"
+            "run_scenario(sc, duration=600.0, out=sys.argv[1], keep_arrays=False,\n"
+            "             outputs=Outputs(csv=True, mcap=True, rrd=True),\n"
+            "             controller=lambda sim, trim, cfg: Probe(make_controller(cfg, sim, trim, sc)))\n"
+            "print(seen[60.0], seen[600.0])\n")
+    out = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    at60, at600 = (int(v) for v in out.stdout.split()[-2:])  # kB
+    assert at600 - at60 < 50 * 1024, (at60, at600)
 
 
 def test_streamed_npz_equals_the_in_memory_record(tmp_path):
