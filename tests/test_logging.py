@@ -104,6 +104,60 @@ def test_mcap_survives_a_killed_process(tmp_path):
     assert (tmp_path / path.parent.name / "trajectory.csv").stat().st_size > 0
 
 
+def test_a_killed_run_leaves_no_rrd_claiming_to_be_whole_and_its_logs_replay_and_render(tmp_path):
+    """SIGKILL with every log on: the Rerun recording stays ``trajectory.rrd.part`` (only a finished run renames
+    it), and what the run left replays (the MCAP converted to an .rrd that ``rerun rrd verify`` accepts) and
+    renders."""
+    from slung_mj.runs.replay import render_log, rerun_recording
+
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "slung_mj.cli", "run", "--duration", "600", "--out", str(tmp_path),
+                             "--log-rate", "250"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    path = _wait_for_data(tmp_path)
+    proc.kill()
+    proc.wait(timeout=30)
+    folder = path.parent
+    assert not (folder / "trajectory.rrd").exists() and (folder / "trajectory.rrd.part").exists()
+    rrd = rerun_recording(folder, save=tmp_path / "replayed.rrd")
+    rerun = Path(sys.executable).with_name("rerun")
+    res = subprocess.run([str(rerun), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    n = len(read_mcap(path)["/helicopter/state"]["t"])
+    frames = render_log(folder, tmp_path / "killed.mp4", size=(160, 120))
+    assert frames >= int(30 * (n - 1) / 250)  # every recorded second, at 30 frames per second
+
+
+def test_a_full_disk_ends_the_run_failed_with_every_file_readable(tmp_path):
+    """Writes that fail part-way (a file-size limit stands in for a full disk: EFBIG where a disk gives ENOSPC)
+    end the run with status ``failed`` and exit 1; the CSV ends on a whole row, the MCAP reads, the NPZ holds
+    whole rows, and the Rerun recording that could not be finished is not called ``trajectory.rrd``."""
+    code = ("import resource, signal, sys\n"
+            "signal.signal(signal.SIGXFSZ, signal.SIG_IGN)\n"
+            "resource.setrlimit(resource.RLIMIT_FSIZE, (300000, 300000))\n"
+            "from slung_mj.cli import main\n"
+            "sys.exit(main(['run', '--duration', '60', '--out', sys.argv[1]]))\n")
+    env = dict(os.environ, SLUNG_MJ_RRD_FLUSH_TIMEOUT="5")
+    res = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, timeout=120,
+                         env=env)
+    assert res.returncode == 1, res.stderr
+    assert "could not write" in res.stdout and "Traceback" not in res.stderr
+    (folder,) = tmp_path.iterdir()
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["status"] == "failed" and "File too large" in summary["reason"]
+    assert summary["end"]["quantity"] == "log_write" and summary["sim_time"] < 60
+    text = (folder / "trajectory.csv").read_bytes()
+    assert text.endswith(b"\r\n")
+    widths = {line.count(b",") for line in text.split(b"\r\n")[:-1]}
+    assert len(widths) == 1  # a header and whole rows only
+    rows = text.count(b"\r\n") - 1
+    t = read_mcap(folder / "trajectory.mcap")["/helicopter/state"]["t"]
+    assert len(t) > 0 and np.allclose(np.diff(t), 1.0 / 50)
+    if (folder / "trajectory.npz").exists():
+        npz, _ = load_npz(folder / "trajectory.npz")
+        assert len(npz["t"]) >= rows and np.allclose(np.diff(npz["t"]), 1.0 / 50)
+    assert not (folder / "trajectory.rrd").exists()
+
+
 def test_interrupted_run_finishes_its_files(tmp_path):
     proc = _start_long_run(tmp_path)
     path = _wait_for_data(tmp_path)

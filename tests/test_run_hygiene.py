@@ -45,7 +45,7 @@ def test_python_m_is_the_cli():
 
 def test_statuses_map_to_the_documented_exit_codes():
     assert {s.value: s.exit_code for s in RunStatus} == {"ok": 0, "diverged": 1, "crashed": 1, "upset": 1,
-                                                          "saturated": 1, "interrupted": 130}
+                                                          "saturated": 1, "interrupted": 130, "failed": 1}
     assert set(EXIT_CODES) == set(RunStatus)
     assert RunStatus("upset") is RunStatus.UPSET and RunStatus.UPSET == "upset"
 

@@ -376,8 +376,12 @@ def _unclean(v):
 def read_record(path: Path) -> tuple[dict[str, np.ndarray], dict]:
     """The trajectory record (as :meth:`slung_mj.io.record.Record.arrays` gives it) and metadata from an MCAP."""
     topics = read_mcap(path)
-    heli = topics.get("/helicopter/state", {})
-    n = len(heli.get("t", []))
+    # a row's messages may straddle the last chunk a killed run finished: keep the rows every topic holds
+    lengths = {topic: len(fields.get("t", [])) for topic, fields in topics.items() if topic in TOPICS}
+    n = min(lengths.values(), default=0)
+    if lengths and max(lengths.values()) > n:
+        _log.warning("%s: the last row is incomplete (a run that was killed): read %d whole rows", path, n)
+        topics = {topic: {k: v[:n] for k, v in fields.items()} for topic, fields in topics.items()}
     arrays: dict[str, np.ndarray] = {}
     for topic, fields in TOPICS.items():
         for name in fields:

@@ -6,6 +6,7 @@ frame, listed in :mod:`slung_mj.io.schema`.
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
@@ -56,6 +57,13 @@ class SinkBase:
             self.write(row)
 
 
+class LogWriteError(OSError):
+    """A log file could not be written (a full or read-only disk): names the file and the system's reason."""
+
+    def __init__(self, path, exc: OSError):
+        super().__init__(exc.errno, f"could not write {path}: {exc.strerror or exc}")
+
+
 def columns_of(rows: list[dict], names=None) -> dict[str, np.ndarray]:
     """The rows as columns: each scalar (n,), each vector (n, k) (float64).  Raises ValueError naming a
     vector whose length changes between rows."""
@@ -95,6 +103,7 @@ class Record(SinkBase):
         self.sinks = list(sinks or [])
         self._block = max(1, int(block))
         self._pending: list[dict] = []
+        self.close_errors: list[str] = []
         self._n = 0
         self._last: dict[str, float] = {}
         self._max: dict[str, float] = {}
@@ -133,12 +142,18 @@ class Record(SinkBase):
         if not rows:
             return
         cols = columns_of(rows, (*COLUMNS, *VECTORS))
+        failed = None
         for s in self.sinks:
-            if hasattr(s, "write_block"):
-                s.write_block(rows, cols)
-            else:  # a sink with only the one-row method
-                for r in rows:
-                    s.write(r)
+            try:
+                if hasattr(s, "write_block"):
+                    s.write_block(rows, cols)
+                else:  # a sink with only the one-row method
+                    for r in rows:
+                        s.write(r)
+            except OSError as exc:  # a full or read-only disk: the other sinks still get the rows
+                failed = failed or LogWriteError(getattr(s, "path", type(s).__name__), exc)
+        if failed is not None:
+            raise failed
 
     def last(self, name: str) -> float | None:
         """The latest value of scalar column ``name`` (None before the first row)."""
@@ -165,12 +180,25 @@ class Record(SinkBase):
         return out
 
     def close(self) -> None:
-        """Write the last rows and close the sinks (each closed even if writing failed)."""
+        """Write the last rows and close the sinks, each of them even if another failed.  A sink that cannot
+        finish its file (a full disk) is noted in :attr:`close_errors` and the others still close; any
+        other error is raised after all are closed."""
+        self.close_errors: list[str] = []
+        first = None
         try:
             self.flush()
+        except LogWriteError as exc:
+            self.close_errors.append(exc.strerror)
         finally:
             for s in self.sinks:
-                s.close()
+                try:
+                    s.close()
+                except OSError as exc:
+                    self.close_errors.append(LogWriteError(getattr(s, "path", type(s).__name__), exc).strerror)
+                except BaseException as exc:  # noqa: BLE001 - raised below, once every sink is closed
+                    first = first or exc
+        if first is not None:
+            raise first
 
 
 class NpzSink(SinkBase):
@@ -209,7 +237,7 @@ class NpzSink(SinkBase):
             if n in VECTORS and self._width.setdefault(n, a.shape[1]) != a.shape[1]:
                 raise ValueError(f"{n}: {a.shape[1]} values in these rows, {self._width[n]} before")
             blobs[n] = np.ascontiguousarray(a, dtype=float).tobytes()
-        for n, b in blobs.items():
+        for n, b in blobs.items():  # a failure part-way leaves some channels longer: close() keeps _n rows
             self._fh[n].write(b)
         self._n += len(rows)
 
@@ -217,13 +245,30 @@ class NpzSink(SinkBase):
         if self._closed:
             return
         self._closed = True
+        errors = []
         for fh in self._fh.values():
-            fh.close()
+            try:
+                fh.close()
+            except OSError as exc:  # its buffered tail could not be written: the rows counted are on disk
+                errors.append(exc)
         tmp = self.path.with_name(self.path.name + ".part")
+        try:
+            self._assemble(tmp)
+        except OSError:
+            tmp.unlink(missing_ok=True)  # never a trajectory.npz that is not whole
+            raise
+        if errors:
+            raise errors[0]
+
+    def _assemble(self, tmp: Path) -> None:
+        """The .npz from the rows every channel holds (``_n``; a failed write may have left some longer)."""
         units = json.dumps({n: (COLUMNS.get(n) or VECTORS[n])[0] for n in self._names})
         with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
             for n in self._names:
-                data = np.fromfile(self._dir / f"{n}.f64", dtype=float)
+                width = self._width.get(n, 0) if n in VECTORS else 1
+                data = np.fromfile(self._dir / f"{n}.f64", dtype=float, count=self._n * width)
+                if data.size < self._n * width:
+                    raise OSError(f"{self._dir / n}.f64: {data.size} values, {self._n * width} written")
                 if n in VECTORS:
                     data = data.reshape(self._n, self._width.get(n, 0)) if self._n else np.zeros((0, 0))
                 _zip_array(zf, n, data)
@@ -261,8 +306,15 @@ class CsvSink(SinkBase):
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
         # the same text as csv.writer with repr(): shortest round-trip floats, "\r\n" line ends
         m = np.column_stack([columns[n] for n in COLUMNS]).tolist()
-        self._fh.write("".join(",".join(map(repr, r)) + "\r\n" for r in m))
         self._fh.flush()
+        end = self._fh.tell()
+        try:
+            self._fh.write("".join(",".join(map(repr, r)) + "\r\n" for r in m))
+            self._fh.flush()
+        except OSError:
+            # a full disk: cut the file back to its last whole row, so that it never ends mid-row
+            self._fh = _reopen_truncated(self._fh, end)
+            raise
         self._n += len(rows)
 
     def close(self) -> None:
@@ -271,6 +323,20 @@ class CsvSink(SinkBase):
             self._fh.flush()
             os.fsync(self._fh.fileno())
             self._fh.close()
+
+
+def _reopen_truncated(fh, size: int):
+    """Drop what the text file ``fh`` could not write (its buffer) and cut the file to ``size`` bytes; returns a
+    handle open at its end."""
+    path = fh.name
+    with contextlib.suppress(OSError):
+        fh.close()  # its buffer cannot be written either; the file is cut below
+    fd = os.open(path, os.O_WRONLY)
+    try:
+        os.ftruncate(fd, size)
+    finally:
+        os.close(fd)
+    return open(path, "a", newline="")  # noqa: SIM115 - the sink closes it
 
 
 def write_atomic(path: Path, data: bytes) -> None:

@@ -16,8 +16,10 @@ Contents
 """
 from __future__ import annotations
 
+import errno
 import logging
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -139,11 +141,16 @@ class RerunSink(SinkBase):
                  scene: dict | None = None, meta: dict | None = None, block: int | None = None):
         self.rec = rr.RecordingStream(APP_ID)
         sinks = []
+        self._part = None
         if path is not None:
             path = Path(path)
-            if path.exists():
-                raise FileExistsError(f"{path} exists: a run never overwrites a file")
-            sinks.append(rr.FileSink(str(path)))
+            # written as NAME.part and renamed when Rerun has written everything: a run killed or a disk
+            # that filled leaves no .rrd that claims to be whole (replay converts the MCAP instead)
+            self._part = path.with_name(path.name + ".part")
+            for p in (path, self._part):
+                if p.exists():
+                    raise FileExistsError(f"{p} exists: a run never overwrites a file")
+            sinks.append(rr.FileSink(str(self._part)))
         if connect:
             sinks.append(rr.GrpcSink(connect))
         if spawn:
@@ -199,16 +206,22 @@ class RerunSink(SinkBase):
         if not self._closed:
             self._closed = True
             self._flush()
-            if self._live:
-                # a viewer that has gone (or never took data) must not hold the run's end for ever
-                try:
-                    self.rec.flush(timeout_sec=VIEWER_FLUSH_TIMEOUT)
-                except Exception as exc:  # the SDK raises its own error type on the timeout
-                    _log.warning("Rerun viewer: not all data delivered within %g s (%s); trajectory.rrd has it",
-                                 VIEWER_FLUSH_TIMEOUT, exc)
-            else:
-                self.rec.flush()
+            # neither a viewer that has gone (or never took data) nor a file that cannot be written (the
+            # SDK's writer stops on a full disk and its flush would wait for ever) may hold the run's end
+            timeout = VIEWER_FLUSH_TIMEOUT if self._live else FILE_FLUSH_TIMEOUT
+            error = None
+            try:
+                self.rec.flush(timeout_sec=timeout)
+            except Exception as exc:  # noqa: BLE001 - the SDK raises its own error type on the timeout
+                error = exc
             self.rec.disconnect()
+            if error is not None and self._live:
+                _log.warning("Rerun: not all data delivered within %g s (%s)", timeout, error)
+            if self._part is not None:
+                if error is not None and not self._live:
+                    raise OSError(errno.EIO, f"Rerun did not finish writing within {timeout:g} s (a full disk?); "
+                                             f"the partial recording is {self._part.name}")
+                os.replace(self._part, self.path)
 
 
 def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None = None,
@@ -245,6 +258,8 @@ def spawn_viewer(path: Path, *, wait: float = 3.0) -> None:
 
 #: how long the end of a run waits for a live viewer to take the last data [s]
 VIEWER_FLUSH_TIMEOUT = 5.0
+#: how long closing waits for the SDK to write an .rrd file [s]
+FILE_FLUSH_TIMEOUT = float(os.environ.get("SLUNG_MJ_RRD_FLUSH_TIMEOUT", "30"))
 
 
 def spawn_local_viewer(port: int = 9876, timeout: float = 15.0) -> str:

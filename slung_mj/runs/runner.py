@@ -28,7 +28,7 @@ from ..analysis.trim import TrimPoint
 from ..analysis.trim import trim as trim_flight
 from ..config import Config, ConfigError, make_config, override, to_dict
 from ..control import Controller, HoverStabiliser, Reference, control_sensitivity
-from ..io.record import CsvSink, NpzSink, Record, load_npz, write_atomic
+from ..io.record import CsvSink, LogWriteError, NpzSink, Record, load_npz, write_atomic
 from ..model.load import make_load
 from ..model.sim import Simulator
 from ..model.sling import make_sling
@@ -207,6 +207,12 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
             sim.close()
     if status is RunStatus.OK:
         reason = f"ran {duration:g} s"
+    if record.close_errors:  # a file that could not be finished (the disk filled while closing)
+        if status is RunStatus.OK:
+            status, end = RunStatus.FAILED, {"t": sim.time, "quantity": "log_write", "value": None, "limit": None}
+            reason = "; ".join(record.close_errors)
+        else:
+            reason += "; " + "; ".join(record.close_errors)
     mj_warnings = sim.warnings()
     for name, n in mj_warnings.items():
         _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
@@ -218,8 +224,8 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     if summary.get("max_tension_N") is not None and cfg.load.kind != "none":
         # the snatch load of a pick-up, or the peak of a manoeuvre, as a multiple of the load's weight
         summary["max_tension_over_weight"] = summary["max_tension_N"] / summary["static_tension_N"]
-    plot = scenario.plot is not None and folder is not None
-    if len(record) and (scenario.summary is not None or plot):
+    plot = scenario.plot is not None and folder is not None and status is not RunStatus.FAILED
+    if len(record) and status is not RunStatus.FAILED and (scenario.summary is not None or plot):
         # the trajectory, once, for the scenario's own summary and figures (from memory, or its NPZ)
         traj = arrays or load_npz(folder / "trajectory.npz")[0]
         if scenario.summary is not None:
@@ -232,6 +238,8 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
         summary["signal"] = stop.signal
     if folder is not None:
         summary["folder"] = str(folder)
+        # the files there are (a log that could not be finished keeps its .part name and is not listed)
+        files = [f for f in files if (folder / f).exists()]
         summary["files"] = [str(folder / f) for f in files + ["summary.json"]]
         write_atomic(folder / "summary.json", json.dumps(summary, indent=2).encode())
         files.append("summary.json")
@@ -423,7 +431,11 @@ def _fly(sim: Simulator, scenario: Scenario, stab: Controller, ref: Reference, r
             if k % n_log == 0 or k == n_steps:
                 sim.forward()
                 row = sample(sim, ap, dp)
-                record.append(row)
+                try:
+                    record.append(row)
+                except LogWriteError as exc:  # a full or read-only disk: stop, keep what is written
+                    return (RunStatus.FAILED, f"{exc.strerror} at t = {sim.time:.3f} s",
+                            {"t": sim.time, "quantity": "log_write", "value": exc.strerror, "limit": None})
                 if metrics is not None:
                     (rn, re_, _), _v = ref.at(row["t"])
                     px, py = (row["load_x"], row["load_y"]) if held_load else (row["x"], row["y"])

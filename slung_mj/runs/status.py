@@ -13,6 +13,7 @@ class RunStatus(StrEnum):
     UPSET = "upset"  #: attitude, rates or airspeed beyond the envelope (``envelope.max_roll``, ...)
     SATURATED = "saturated"  #: a pilot control at its travel limit for longer than ``envelope.max_saturation``
     INTERRUPTED = "interrupted"  #: Ctrl-C (exit 130) or SIGTERM (143); the files written so far are closed and kept
+    FAILED = "failed"  #: a log could not be written (a full or read-only disk); what was written is kept, readable
 
     @property
     def exit_code(self) -> int:
@@ -27,4 +28,5 @@ EXIT_BAD_INPUT = 2
 #: exit status of a command ended by SIGTERM (128 + 15, the shell's convention); its run is ``interrupted``
 EXIT_TERMINATED = 143
 EXIT_CODES = {RunStatus.OK: 0, RunStatus.DIVERGED: EXIT_FAILED, RunStatus.CRASHED: EXIT_FAILED,
-              RunStatus.UPSET: EXIT_FAILED, RunStatus.SATURATED: EXIT_FAILED, RunStatus.INTERRUPTED: 130}
+              RunStatus.UPSET: EXIT_FAILED, RunStatus.SATURATED: EXIT_FAILED, RunStatus.INTERRUPTED: 130,
+              RunStatus.FAILED: EXIT_FAILED}
