@@ -33,7 +33,7 @@ import numpy as np
 STEP_CASES = {"helicopter alone": ["load.kind=none"],
               "elastic tendon + point load": ["sling.kind=elastic", "load.kind=point"],
               "rigid tendon + box load": ["sling.kind=rigid", "load.kind=box"]}
-CHAIN_NS = (2, 4, 8, 16, 32)  # a chain has at least 2 links (sling.segments)
+CHAIN_NS = (2, 4, 8, 16, 20, 32)  # a chain has at least 2 links (sling.segments)
 
 
 def machine() -> dict:
@@ -143,6 +143,17 @@ def chain_scaling(seconds: float) -> list[dict]:
                     "realtime": steps * sim.timestep / wall})
         sim.close()
     return out
+
+
+def chain_run(duration: float) -> dict:
+    """The default scenario with an 8-link chain sling and every log: real-time factor."""
+    from .runs.runner import Outputs, run_scenario
+    from .runs.scenario import get
+
+    with tempfile.TemporaryDirectory() as tmp:
+        r = run_scenario(get("hover"), out=Path(tmp), duration=duration, keep_arrays=False,
+                         assignments=["sling.kind=chain"], outputs=Outputs(csv=True, mcap=True, rrd=True))
+    return {"duration_s": duration, "segments": 8, "realtime_all_logs": r.sim_time / r.wall_time}
 
 
 def startup() -> dict:
@@ -257,6 +268,7 @@ def run(quick: bool = False, plot_dir: Path | None = None) -> dict:
     out["step"] = step_ratios(steps, repeats)
     out["default_run"] = default_run(10.0 if quick else 60.0, 2 if quick else 3)
     out["chain"] = chain_scaling(0.2 if quick else 1.0)
+    out["chain_run"] = chain_run(10.0 if quick else 60.0)
     out["startup"] = startup()
     out["analysis"] = analysis_times(repeats)
     out["tasks"] = task_rates(5.0 if quick else 20.0)
@@ -284,6 +296,9 @@ def table(res: dict) -> str:
     for r in res["chain"]:
         lines.append(f"{r['segments']:8d} {r['timestep_s'] * 1e3:8.3f} {r['wall_per_sim_s']:17.3f} "
                      f"{r['realtime']:12.1f}")
+    c = res["chain_run"]
+    lines.append(f"default run with an {c['segments']}-link chain sling ({c['duration_s']:g} s): "
+                 f"{c['realtime_all_logs']:.1f}x real time with MCAP+rrd+CSV+NPZ")
     lines.append(f"start-up to first step {res['startup']['cli_start_to_first_step_s']:.2f} s; trim "
                  f"{res['analysis']['trim_ms']:.1f} ms, linearisation {res['analysis']['linearize_ms']:.1f} ms"
                  + (f"; slung-mj vibration {res['vibration']['vibration_s']:.1f} s" if "vibration" in res else ""))

@@ -153,3 +153,30 @@ def test_tension_only_goes_slack_when_thrown_up(kind):
     slack = length < sim.config.sling.length - 0.05
     assert slack.any(), "the load never rose towards the hook"
     assert np.all(tension[slack] == 0.0), tension[slack].max()
+
+
+def test_a_damped_chain_steps_at_the_configured_step_and_matches_a_fine_step():
+    """The default (damped) 8-link chain runs at the 2 ms step, which MuJoCo's implicit joint damping keeps
+    stable; its flight (hover, lateral doublet, 15 s) agrees with a 4x smaller step: the load within 1 cm, the
+    hook tension within 1 % of the static weight.  An undamped chain keeps the explicit limit 1 / omega_max."""
+    from slung_mj import make_config, override
+    from slung_mj.model.sling.chain import chain_timestep
+    from slung_mj.runs.runner import run_scenario
+    from slung_mj.runs.scenario import get
+
+    cfg = override(make_config(), ["sling.kind=chain"])
+    assert chain_timestep(cfg) == cfg.physics.timestep == 0.002
+    undamped = override(cfg, ["sling.damping_ratio=0"])
+    s = undamped.sling
+    k_s, m_s = s.segments * s.axial_stiffness / s.length, s.mass_per_length * s.length / s.segments
+    omega_max = 2.0 * math.sqrt(k_s / m_s)
+    assert chain_timestep(undamped) <= 1.0 / omega_max < chain_timestep(undamped) * 1.5
+    runs = [run_scenario(get("hover"), assignments=["sling.kind=chain", f"physics.timestep={dt}"], duration=15.0,
+                         out=None).arrays for dt in (0.002, 0.0005)]
+    a, b = runs
+    assert np.allclose(a["t"], b["t"], rtol=0, atol=1e-9)
+    for k in ("load_x", "load_y", "load_z"):
+        assert np.max(np.abs(a[k] - b[k])) < 0.01, k
+    static = cfg.load.mass * G0
+    assert np.max(np.abs(a["tension"] - b["tension"])) < 0.01 * static
+    assert np.ptp(b["load_y"]) > 2.0  # the doublet did swing the load

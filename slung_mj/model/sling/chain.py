@@ -33,20 +33,48 @@ MAX_TRIM_SEGMENTS = 24
 
 
 def chain_timestep(config: Config) -> float:
-    """Stable step for the chain's axial springs (explicit in MuJoCo): base / ceil(base omega_max) [s].
+    """The chain's physics step [s]: the configured one, or the largest divisor of it inside both stability
+    limits below (with a factor 2 of margin), so that control and log ticks stay on the same clock.
 
-    omega_max ~ 2 sqrt(k_s / m_s) is the highest axial mode of N equal masses on springs of stiffness
-    k_s = N EA / L.
+    * **Axial**: the highest axial mode is the links moving against each other, mass m_s / 4 on a link spring
+      k_s = N EA / L damped by c_s (the links' axial damping).  MuJoCo's Euler and implicitfast integrators
+      take joint damping implicitly (semi-implicit Euler with implicit damping), which is stable for
+      h < (c_s + sqrt(c_s^2 + k_s m_s)) / k_s; at c_s = 0 that is 2 / omega_max, omega_max = 2 sqrt(k_s / m_s),
+      the explicit limit RK4 is held to as well.
+    * **Transverse**: the highest string mode of links of length l under the load's weight, doubled for
+      manoeuvres and snatches, omega_t = 2 sqrt(T / (m_s l)); explicit: h < 2 / omega_t.
+
+    The sling's damping (``sling.damping_ratio``) sets c_s, so a damped rope steps at the configured step
+    (the default 8-link chain at 2 ms) while an undamped one (the vibration study) needs the small step.
     """
-    s = config.sling
+    s, load_mass = config.sling, _load_mass(config)
     n = s.segments
     k_s = n * s.axial_stiffness / s.length
-    m_s = max(s.mass_per_length * s.length / n, 1e-3)
-    omega_max = 2.0 * math.sqrt(k_s / m_s)
-    # semi-implicit Euler is stable below omega dt = 2; 1 leaves margin for the bending coupling.  The step
-    # divides the configured one exactly, so control and log ticks stay on the same clock.
+    m_s = max(s.mass_per_length * s.length / n, 1e-4)  # as the links are built
+    c_s = axial_damping(config)
+    if config.physics.integrator in ("euler", "implicitfast"):
+        h_axial = (c_s + math.sqrt(c_s * c_s + k_s * m_s)) / k_s
+    else:
+        h_axial = math.sqrt(m_s / k_s)
+    ls = s.length / n
+    tension = 2.0 * (load_mass + s.mass_per_length * s.length) * config.environment.gravity
+    h_transverse = 2.0 / (2.0 * math.sqrt(tension / (m_s * ls)))
+    h = 0.5 * min(h_axial, h_transverse)
     base = config.physics.timestep
-    return base / math.ceil(base * omega_max)
+    return base / math.ceil(base / h - 1e-9)
+
+
+def _load_mass(config: Config) -> float:
+    """The load's mass [kg] (0 without one)."""
+    return 0.0 if config.load.kind == "none" else config.load.mass
+
+
+def axial_damping(config: Config) -> float:
+    """Each link's axial damping N d [N s/m] (N dampers in series make the sling's d = 2 D sqrt(c m), HALAS
+    eq. 18, with the load and the rope's mass)."""
+    sl = config.sling
+    return sl.segments * 2.0 * sl.damping_ratio * math.sqrt(
+        sl.stiffness * (_load_mass(config) + sl.mass_per_length * sl.length))
 
 
 class ChainSling(SlingBase):
@@ -88,7 +116,7 @@ class ChainSling(SlingBase):
         n = sl.segments
         ls = sl.length / n
         k_s = n * sl.axial_stiffness / sl.length
-        d_s = n * 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * (load.mass + sl.mass_per_length * sl.length))
+        d_s = axial_damping(cfg)
         parent = spec.body(names.HELICOPTER)
         pos = frd_to_flu(cfg.hook_position)
         # Bending is a ball joint (a pair of hinges would lock at a 90 deg bend, where a whipped slack chain
