@@ -163,8 +163,9 @@ def test_load_striking_the_helicopter_is_a_crash():
 
 def test_memory_stays_flat_over_a_long_run(tmp_path):
     """A run that streams to its files (the command line's way: CSV, NPZ, MCAP and .rrd) holds no growing
-    record: its resident memory after 600 s of simulated hover is within 50 MB of that after 60 s (it held
-    about 12 MB per sim-minute when every row stayed in memory)."""
+    record: its resident memory after 600 s of simulated hover with the chain sling is within 50 MB of that
+    after 60 s (it held about 12 MB per sim-minute when every row stayed in memory), and the chain raises no
+    MuJoCo warning."""
     if not Path("/proc/self/status").exists():
         pytest.skip("resident memory is read from /proc (Linux)")
     code = ("import sys\n"
@@ -178,14 +179,15 @@ def test_memory_stays_flat_over_a_long_run(tmp_path):
             "class Probe:\n"
             "    def __init__(self, inner): self.inner = inner\n"
             "    def update(self, t, state, ref):\n"
-            "        for mark in (60.0, 600.0):\n"
+            "        for mark in (60.0, 599.0):\n"
             "            if t >= mark - 1e-9 and mark not in seen: seen[mark] = rss()\n"
             "        return self.inner.update(t, state, ref)\n"
             "sc = get('hover')\n"
-            "run_scenario(sc, duration=600.0, out=sys.argv[1], keep_arrays=False,\n"
-            "             outputs=Outputs(csv=True, mcap=True, rrd=True),\n"
-            "             controller=lambda sim, trim, cfg: Probe(make_controller(cfg, sim, trim, sc)))\n"
-            "print(seen[60.0], seen[600.0])\n")
+            "r = run_scenario(sc, duration=600.0, out=sys.argv[1], keep_arrays=False,\n"
+            "                 assignments=['sling.kind=chain'], outputs=Outputs(csv=True, mcap=True, rrd=True),\n"
+            "                 controller=lambda sim, trim, cfg: Probe(make_controller(cfg, sim, trim, sc)))\n"
+            "assert r.status == 'ok' and not r.summary['mujoco_warnings'], r.summary\n"
+            "print(seen[60.0], seen[599.0])\n")
     out = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     at60, at600 = (int(v) for v in out.stdout.split()[-2:])  # kB

@@ -158,7 +158,8 @@ def test_tension_only_goes_slack_when_thrown_up(kind):
 def test_a_damped_chain_steps_at_the_configured_step_and_matches_a_fine_step():
     """The default (damped) 8-link chain runs at the 2 ms step, which MuJoCo's implicit joint damping keeps
     stable; its flight (hover, lateral doublet, 15 s) agrees with a 4x smaller step: the load within 1 cm, the
-    hook tension within 1 % of the static weight.  An undamped chain keeps the explicit limit 1 / omega_max."""
+    hook tension within 1 % of the static weight; a pick-up's snatch peak within 2 %.  An undamped chain keeps
+    the explicit limit 1 / omega_max."""
     from slung_mj import make_config, override
     from slung_mj.model.sling.chain import chain_timestep
     from slung_mj.runs.runner import run_scenario
@@ -180,3 +181,7 @@ def test_a_damped_chain_steps_at_the_configured_step_and_matches_a_fine_step():
     static = cfg.load.mass * G0
     assert np.max(np.abs(a["tension"] - b["tension"])) < 0.01 * static
     assert np.ptp(b["load_y"]) > 2.0  # the doublet did swing the load
+    # a pick-up's snatch, the chain's hardest case: the peak tension within 2 % of the fine step's
+    peaks = [run_scenario(get("pickup"), assignments=["sling.kind=chain", f"physics.timestep={dt}"],
+                          duration=30.0, out=None).summary["max_tension_N"] for dt in (0.002, 0.0005)]
+    assert peaks[0] > 2.0 * static and abs(peaks[0] - peaks[1]) < 0.02 * peaks[1], peaks

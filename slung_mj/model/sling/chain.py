@@ -41,8 +41,11 @@ def chain_timestep(config: Config) -> float:
       take joint damping implicitly (semi-implicit Euler with implicit damping), which is stable for
       h < (c_s + sqrt(c_s^2 + k_s m_s)) / k_s; at c_s = 0 that is 2 / omega_max, omega_max = 2 sqrt(k_s / m_s),
       the explicit limit RK4 is held to as well.
-    * **Transverse**: the highest string mode of links of length l under the load's weight, doubled for
-      manoeuvres and snatches, omega_t = 2 sqrt(T / (m_s l)); explicit: h < 2 / omega_t.
+    * **Transverse**: the highest string mode of links of length l under twice the static tension T (the
+      load's and the rope's weight), omega_t = 2 sqrt(2 T / (m_s l)); explicit: h < 2 / omega_t.  Twice T
+      and the factor 2 keep the string modes resolved through a pick-up's snatch (2-3 T): a 20-link chain
+      at 2 ms, inside the stability limit at T, misses the snatch's peak tension by 40 %; at the 1 ms this
+      gives, by 1 %.
 
     The sling's damping (``sling.damping_ratio``) sets c_s, so a damped rope steps at the configured step
     (the default 8-link chain at 2 ms) while an undamped one (the vibration study) needs the small step.
