@@ -159,7 +159,11 @@ def test_a_full_disk_ends_the_run_failed_with_every_file_readable(tmp_path):
 
 
 def test_interrupted_run_finishes_its_files(tmp_path):
-    proc = _start_long_run(tmp_path)
+    """SIGINT part-way with every log on: the MCAP has its summary section, the .rrd verifies with Rerun's
+    own reader, and the CSV, NPZ and MCAP hold the same rows."""
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "slung_mj.cli", "run", "--duration", "600", "--out", str(tmp_path),
+                             "--log-rate", "250"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     path = _wait_for_data(tmp_path)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
@@ -169,6 +173,14 @@ def test_interrupted_run_finishes_its_files(tmp_path):
     assert summary is not None and summary.statistics.message_count > 0
     s = json.loads((path.parent / "summary.json").read_text())
     assert s["status"] == "interrupted"
+    rrd = path.parent / "trajectory.rrd"
+    rerun = Path(sys.executable).with_name("rerun")
+    res = subprocess.run([str(rerun), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    n = len(read_mcap(path)["/helicopter/state"]["t"])
+    npz, _ = load_npz(path.parent / "trajectory.npz")
+    csv_rows = (path.parent / "trajectory.csv").read_bytes().count(b"\r\n") - 1
+    assert n == len(npz["t"]) == csv_rows > 100
 
 
 def test_sigterm_finishes_the_files_and_exits_143(tmp_path):

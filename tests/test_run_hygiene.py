@@ -88,6 +88,38 @@ def test_spawn_without_display_and_connect_to_closed_port_end_at_once(tmp_path):
         assert not (tmp_path / "runs").exists()
 
 
+def test_connect_to_a_server_that_is_not_a_rerun_viewer_ends_at_once(tmp_path):
+    """--connect to a TCP server that accepts and never answers, and to one that answers in HTTP/1: exit 2
+    within 10 s with a clear line, before any run (such a server stalled the Rerun SDK inside the run)."""
+    import socket
+    import threading
+    import time
+
+    def serve(sock, reply):
+        while True:
+            try:
+                conn, _ = sock.accept()
+            except OSError:
+                return
+            if reply:
+                conn.sendall(reply)
+            threading.Timer(20.0, conn.close).start()  # hold the connection open, silent
+
+    for reply, word in ((b"", "does not answer"), (b"HTTP/1.1 400 Bad Request\r\n\r\n", "not a Rerun viewer")):
+        with socket.socket() as srv:
+            srv.bind(("127.0.0.1", 0))
+            srv.listen()
+            threading.Thread(target=serve, args=(srv, reply), daemon=True).start()
+            url = f"rerun+http://127.0.0.1:{srv.getsockname()[1]}/proxy"
+            t0 = time.monotonic()
+            out = subprocess.run([sys.executable, "-m", "slung_mj", "run", "--duration", "1s", "--out",
+                                  str(tmp_path / "runs"), "--connect", url], capture_output=True, text=True, timeout=30)
+            assert time.monotonic() - t0 < 10
+            assert out.returncode == 2, out.stderr
+            assert word in out.stderr and "Traceback" not in out.stderr
+            assert not (tmp_path / "runs").exists()
+
+
 def test_replay_without_display_says_so(tmp_path):
     """replay of a run where no viewer can open: exit 2 and the reason, not a silent exit 0."""
     import os

@@ -326,8 +326,13 @@ def no_display() -> str | None:
 
 
 def check_viewer_url(url: str, timeout: float = 3.0) -> None:
-    """Raise ViewerError unless something accepts a TCP connection at the host and port of ``url`` within
-    ``timeout`` [s] (a ``rerun+http://host:port/proxy`` address)."""
+    """Raise ViewerError unless a gRPC (HTTP/2) server answers at the host and port of ``url`` within
+    ``timeout`` [s] (a ``rerun+http://host:port/proxy`` address).
+
+    A TCP connection alone is not enough: a server that accepts it but never speaks gRPC stalls the Rerun SDK
+    inside the run.  Over plain HTTP the check sends HTTP/2's client preface and an empty SETTINGS frame and
+    waits for the server's own SETTINGS frame, which every HTTP/2 server sends first (RFC 9113, sec. 3.4).
+    """
     import socket
     from urllib.parse import urlparse
 
@@ -336,8 +341,25 @@ def check_viewer_url(url: str, timeout: float = 3.0) -> None:
     if not host:
         raise ViewerError(f"--connect {url!r}: no host in the address (e.g. rerun+http://127.0.0.1:9876/proxy)")
     try:
-        with socket.create_connection((host, port), timeout=timeout):
-            pass
+        with socket.create_connection((host, port), timeout=timeout) as sock:
+            if u.scheme == "https":
+                return  # TLS first: the connection is as far as a check without credentials goes
+            sock.settimeout(timeout)
+            # client preface, then a SETTINGS frame: length 0, type 0x4, flags 0, stream 0
+            sock.sendall(b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00\x00\x00\x00")
+            head = b""
+            while len(head) < 9:
+                chunk = sock.recv(9 - len(head))
+                if not chunk:
+                    break
+                head += chunk
+    except TimeoutError:
+        raise ViewerError(f"--connect {url}: {host}:{port} accepts connections but does not answer as a Rerun "
+                          f"viewer (no HTTP/2 reply within {timeout:g} s); start a viewer there (rerun) or leave "
+                          "out --connect") from None
     except OSError as exc:
         raise ViewerError(f"--connect {url}: nothing listens at {host}:{port} ({exc.strerror or exc}); start a "
                           f"viewer there (rerun) or leave out --connect") from None
+    if len(head) < 9 or head[3] != 0x4:
+        raise ViewerError(f"--connect {url}: {host}:{port} is not a Rerun viewer (it did not answer with HTTP/2); "
+                          "start a viewer there (rerun) or leave out --connect")
