@@ -31,6 +31,8 @@ CASES = [
     (["run", "--duration", "1e308"], "duration"),
     (["run", "--duration", "5kg"], "--duration"),
     (["run", "--out", ""], "--out"),
+    (["run", "--out", "/sys/slung-mj-cannot-write-here"], "cannot create a run folder"),  # a read-only file system
+    (["run", "--out", "/etc/hostname/runs"], "cannot create a run folder"),  # below a file
     (["run", "--airframe", ""], "--airframe"),
     (["run", "--airframe", "concorde"], "concorde"),
     (["run", "nosuchscenario"], "nosuchscenario"),

@@ -97,16 +97,21 @@ def start_altitude_for_clearance(cfg: Config, clearance: float) -> float:
 def new_run_folder(out: Path, name: str) -> Path:
     """A fresh folder ``out/<name>-<UTC time>[-k]``; never reuses one that exists."""
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
-    for k in range(1000):
-        folder = out / (f"{name}-{stamp}" + (f"-{k}" if k else ""))
-        try:
-            folder.mkdir()
-            return folder
-        except FileExistsError:
-            continue
-    raise RuntimeError(f"could not create a new run folder in {out}")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for k in range(1000):
+            folder = out / (f"{name}-{stamp}" + (f"-{k}" if k else ""))
+            try:
+                folder.mkdir()
+                return folder
+            except FileExistsError:
+                continue
+    except FileExistsError:
+        raise ConfigError(f"--out {out}: a file, not a folder") from None
+    except OSError as exc:  # a read-only or full disk, no permission, a path too long
+        raise ConfigError(f"--out {out}: cannot create a run folder there ({exc.strerror or exc})") from None
+    raise ConfigError(f"--out {out}: no new run folder name left for {name}-{stamp}")
 
 
 def _progress(enabled: bool):
