@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
@@ -651,7 +652,8 @@ def load_airframe(name_or_path: str | Path) -> Airframe:
     if not path.is_file() or path.stat().st_size > MAX_AIRFRAME_BYTES:
         raise ConfigError(f"airframe file {path}: not a regular file of at most {MAX_AIRFRAME_BYTES // 1000} kB")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        source = path.read_text(encoding="utf-8")
+        data = tomllib.loads(source)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"airframe file {path}: not valid TOML ({exc})") from None
     except UnicodeDecodeError:
@@ -663,8 +665,33 @@ def load_airframe(name_or_path: str | Path) -> Airframe:
     except ConfigError as exc:
         if path.parent == AIRFRAME_DIR:
             raise
-        raise ConfigError(f"airframe file {path}: {exc}") from None
+        m = re.search(r"airframe\.([\w.\[\]]+) =", str(exc))
+        line = _toml_line(source, m.group(1)) if m else None
+        raise ConfigError(f"airframe file {path}{f', line {line}' if line else ''}: {exc}") from None
     return af
+
+
+def _toml_line(text: str, field: str) -> int | None:
+    """The line (1-based) of TOML ``text`` that sets ``field`` (``mass``, ``main_rotor.omega``,
+    ``surfaces[1].area``; optionally under an ``[airframe]`` table), or None."""
+    want = [(name, int(i) if i else None) for name, i in re.findall(r"([A-Za-z_][\w-]*)(?:\[(\d+)\])?", field)]
+    current: list[tuple[str, int | None]] = []
+    counts: dict[str, int] = {}
+    for number, raw in enumerate(text.splitlines(), 1):
+        line = raw.strip()
+        if m := re.match(r"\[\[\s*([\w.-]+)\s*\]\]", line):
+            names = m.group(1).split(".")
+            counts[m.group(1)] = counts.get(m.group(1), -1) + 1
+            current = [(n, None) for n in names[:-1]] + [(names[-1], counts[m.group(1)])]
+        elif m := re.match(r"\[\s*([\w.-]+)\s*\]", line):
+            current = [(n, None) for n in m.group(1).split(".")]
+        elif m := re.match(r"([\w.-]+)\s*=", line):
+            path = current + [(n, None) for n in m.group(1).split(".")]
+            if path and path[0] == ("airframe", None):
+                path = path[1:]
+            if path == want:
+                return number
+    return None
 
 
 def make_config(airframe: str | Path | Airframe = "bo105", **sections) -> Config:

@@ -119,6 +119,22 @@ def test_bad_airframe_files_name_the_file_and_field(kind, word, tmp_path, capsys
     err = capsys.readouterr().err
     assert code == 2, err
     assert word in err and str(path) in err, err
+    if kind == "wrong_type":  # the line that sets the field
+        assert f"line {i + 1}:" in err, err
+
+
+def test_a_wrong_type_in_a_table_of_an_airframe_file_names_its_line(tmp_path, capsys):
+    from slung_mj.config import AIRFRAME_DIR
+
+    lines = (AIRFRAME_DIR / "bo105.toml").read_text().splitlines()
+    start = lines.index("[tail_rotor]")
+    k = next(j for j in range(start, len(lines)) if lines[j].startswith("omega "))
+    lines[k] = 'omega = "fast"'
+    path = tmp_path / "heli.toml"
+    path.write_text("\n".join(lines))
+    assert main(["trim", "--airframe", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"line {k + 1}: airframe.tail_rotor.omega" in err, err
 
 
 def test_unknown_keys_suggest_the_closest(capsys):
