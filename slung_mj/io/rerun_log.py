@@ -214,7 +214,8 @@ class RerunSink(SinkBase):
                 self.rec.flush(timeout_sec=timeout)
             except Exception as exc:  # noqa: BLE001 - the SDK raises its own error type on the timeout
                 error = exc
-            self.rec.disconnect()
+            if not _disconnect(self.rec, timeout) and error is None:
+                error = TimeoutError(f"the Rerun SDK did not close within {timeout:g} s")
             if error is not None and self._live:
                 _log.warning("Rerun: not all data delivered within %g s (%s)", timeout, error)
             if self._part is not None:
@@ -222,6 +223,22 @@ class RerunSink(SinkBase):
                     raise OSError(errno.EIO, f"Rerun did not finish writing within {timeout:g} s (a full disk?); "
                                              f"the partial recording is {self._part.name}")
                 os.replace(self._part, self.path)
+
+
+def _disconnect(rec: rr.RecordingStream, timeout: float) -> bool:
+    """Close ``rec``'s sinks, waiting at most ``timeout`` [s]: after its file writer has failed (a full disk)
+    the SDK's disconnect waits for ever.  Returns False if it did not finish; the SDK's own exit handler,
+    which would wait for the same writer, is then unregistered."""
+    import threading
+
+    t = threading.Thread(target=rec.disconnect, name="rerun-disconnect", daemon=True)
+    t.start()
+    t.join(timeout)
+    if t.is_alive():
+        _log.warning("Rerun: the recording did not close within %g s; left behind", timeout)
+        rr.unregister_shutdown()
+        return False
+    return True
 
 
 def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None = None,
