@@ -361,3 +361,19 @@ def test_second_interrupt_aborts_at_once_and_what_is_written_reads(tmp_path):
     with open(path.parent / "trajectory.csv") as fh:
         rows = list(csv.reader(fh))
     assert len({len(r) for r in rows}) == 1  # no half-written row
+
+
+def test_sinks_are_context_managers_that_finish_their_files(short_run, tmp_path):
+    """``with Sink(...) as s`` closes the sink, an exception included: the NPZ is assembled, the CSV flushed."""
+    from slung_mj.io.record import CsvSink, NpzSink
+
+    arrays = short_run.arrays
+    rows = [{k: (v[i] if v.ndim > 1 else float(v[i])) for k, v in arrays.items()} for i in range(3)]
+    with pytest.raises(RuntimeError), NpzSink(tmp_path / "a.npz", {}) as npz, CsvSink(tmp_path / "a.csv") as csv_:
+        for r in rows:
+            npz.write(r)
+            csv_.write(r)
+        raise RuntimeError("stop")
+    data, _ = load_npz(tmp_path / "a.npz")
+    assert np.array_equal(data["t"], arrays["t"][:3])
+    assert (tmp_path / "a.csv").read_bytes().count(b"\r\n") == 4

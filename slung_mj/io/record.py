@@ -56,6 +56,12 @@ class SinkBase:
         for row in rows:
             self.write(row)
 
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
 
 class LogWriteError(OSError):
     """A log file could not be written (a full or read-only disk): names the file and the system's reason."""
@@ -79,12 +85,6 @@ def columns_of(rows: list[dict], names=None) -> dict[str, np.ndarray]:
         else:
             out[name] = np.fromiter((r[name] for r in rows), dtype=float, count=n)
     return out
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
 
 class Record(SinkBase):
