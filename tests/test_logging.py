@@ -377,3 +377,21 @@ def test_sinks_are_context_managers_that_finish_their_files(short_run, tmp_path)
     data, _ = load_npz(tmp_path / "a.npz")
     assert np.array_equal(data["t"], arrays["t"][:3])
     assert (tmp_path / "a.csv").read_bytes().count(b"\r\n") == 4
+
+
+def test_mcap_of_a_run_without_a_load_is_canonical_protobuf(tmp_path):
+    """Without a load the array channels are empty: every message still decodes with the official decoder and
+    re-serialises to the same bytes (an empty packed field is left out), and the record reads back."""
+    from slung_mj.runs.runner import Outputs, run_scenario
+    from slung_mj.runs.scenario import get
+
+    res = run_scenario(get("hover"), assignments=["load.kind=none"], duration=1.0, out=tmp_path,
+                       outputs=Outputs(mcap=True, rrd=False, csv=False))
+    decoder = DecoderFactory()
+    path = res.folder / "trajectory.mcap"
+    with open(path, "rb") as fh:
+        for schema, channel, message in make_reader(fh).iter_messages():
+            msg = decoder.decoder_for(channel.message_encoding, schema)(message.data)
+            assert msg.SerializeToString() == message.data, channel.topic
+    arrays, _ = read_record(path)
+    assert np.array_equal(arrays["t"], res.arrays["t"]) and arrays["sling_points"].shape == (len(arrays["t"]), 0)

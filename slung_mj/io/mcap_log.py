@@ -130,12 +130,9 @@ class _Encoder:
         out = self._struct.pack(*args)
         for name, tag in self.vectors:
             data = np.ascontiguousarray(row[name], dtype="<f8").tobytes()
-            out += tag + _varint(len(data)) + data
+            if data:  # an empty packed field is left out, as the protobuf library does
+                out += tag + _varint(len(data)) + data
         return out
-
-
-def _time(ns: int):
-    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
 _log = logging.getLogger("slung_mj.io")
