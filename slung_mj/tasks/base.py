@@ -169,7 +169,7 @@ class SlungLoadTask(control.Task):
         if self.nominal.load.kind == "none":
             raise ConfigError("load.kind = 'none': the slung-load tasks need a load")
         if randomisation is not None and not isinstance(randomisation, Randomisation):
-            raise ConfigError(f"randomisation = {randomisation!r}: expected a slung_mj.tasks.Randomisation")
+            raise ConfigError(f"randomisation = {randomisation!r}: expected a slung_mj.tasks.base.Randomisation")
         self.randomisation = randomisation or self.RANDOMISATION
         self._schedule = None
         self.autopilot = None

@@ -50,6 +50,7 @@ class TransitWithLoad(SlungLoadTask):
         hover = trim(sim, ground_velocity=(0.0, 0.0, 0.0), position=fs.position, psi=0.0)
         self._hover_cable = tuple(0.0 if not math.isfinite(a) else a
                                   for a in (hover.cable_angle_long, hover.cable_angle_lat))
+        self._hover_offset = np.asarray(sim.sling_state().load_position) - np.asarray(sim.flight_state().position)
         self.trim = trim(sim, ground_velocity=(SPEED, 0.0, 0.0), position=fs.position, psi=0.0)
 
     def make_reference(self, physics):
@@ -60,6 +61,14 @@ class TransitWithLoad(SlungLoadTask):
             return (s - SPEED * t, 0.0, 0.0), (v - SPEED, 0.0, 0.0)
 
         return dataclasses.replace(ref, velocity=(SPEED, 0.0, 0.0), path=path)
+
+    def target(self, physics) -> np.ndarray:
+        """Where the load should be: under the reference point, trailing as trimmed at its speed (the 40 kt
+        and the hover trims' load positions, interpolated by the reference's speed)."""
+        t = physics.time()
+        pos, _ = self.reference.at(t)
+        f = profile(t)[1] / SPEED
+        return np.asarray(pos) + f * self.load_offset + (1.0 - f) * self._hover_offset
 
     def trim_cable(self, physics) -> tuple[float, float]:
         f = profile(physics.time())[1] / SPEED
