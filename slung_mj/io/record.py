@@ -63,6 +63,13 @@ class SinkBase:
         self.close()
 
 
+class BlockSink(SinkBase):
+    """A sink that writes blocks: a single row is a block of one (:meth:`write_block` is the one path)."""
+
+    def write(self, row: dict) -> None:
+        self.write_block([row], columns_of([row]))
+
+
 class LogWriteError(OSError):
     """A log file could not be written (a full or read-only disk): names the file and the system's reason."""
 
@@ -201,7 +208,7 @@ class Record(SinkBase):
             raise first
 
 
-class NpzSink(SinkBase):
+class NpzSink(BlockSink):
     """Streams the rows to ``trajectory.npz``: each channel is appended to a raw float64 file in a folder
     beside it as the run goes; :meth:`close` assembles the .npz (compressed, as ``np.savez_compressed`` writes it)
     one channel at a time, atomically, and removes the folder.  Memory does not grow with the run."""
@@ -218,17 +225,6 @@ class NpzSink(SinkBase):
         self._width: dict[str, int] = {}
         self._n = 0
         self._closed = False
-
-    def write(self, row: dict) -> None:
-        blobs = {}
-        for n in self._names:
-            a = np.asarray(row[n], dtype=float)
-            if n in VECTORS and self._width.setdefault(n, a.size) != a.size:
-                raise ValueError(f"{n}: {a.size} values in this row, {self._width[n]} before")
-            blobs[n] = a.tobytes()
-        for n, b in blobs.items():  # every channel or none: a row is never half written
-            self._fh[n].write(b)
-        self._n += 1
 
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
         blobs = {}
@@ -285,23 +281,16 @@ def _zip_array(zf: zipfile.ZipFile, name: str, data: np.ndarray) -> None:
         np.lib.format.write_array(fh, np.asanyarray(data), allow_pickle=False)
 
 
-class CsvSink(SinkBase):
-    """Streams rows to CSV as they come, flushed every ``flush_every`` rows: a crash loses at most those."""
+class CsvSink(BlockSink):
+    """Streams rows to CSV as they come, flushed after each block (the Record's 50 rows): a crash loses at
+    most the block being written, and never leaves part of a row."""
 
-    def __init__(self, path: Path, flush_every: int = 50):
+    def __init__(self, path: Path):
         self.path = Path(path)
         # never overwrite a file already written; the sink owns the handle and closes it in close()
         self._fh = open(self.path, "x", newline="")  # noqa: SIM115
-        self._w = csv.writer(self._fh)
-        self._w.writerow([f"{n} [{COLUMNS[n][0]}]" for n in COLUMNS])
+        csv.writer(self._fh).writerow([f"{n} [{COLUMNS[n][0]}]" for n in COLUMNS])
         self._n = 0
-        self._every = flush_every
-
-    def write(self, row: dict[str, float]) -> None:
-        self._w.writerow([repr(float(row[n])) for n in COLUMNS])
-        self._n += 1
-        if self._n % self._every == 0:
-            self._fh.flush()
 
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
         # the same text as csv.writer with repr(): shortest round-trip floats, "\r\n" line ends

@@ -28,7 +28,7 @@ import rerun.blueprint as rrb
 
 from ..frames import ned_to_world, wxyz_to_xyzw
 from .errors import ViewerError
-from .record import SinkBase
+from .record import BlockSink
 from .schema import COLUMNS, TOPICS, VECTORS
 
 TIMELINE = "sim_time"
@@ -126,7 +126,7 @@ def _series_names(rec: rr.RecordingStream) -> None:
             rec.log(_plot_path(topic, name), rr.SeriesLines(names=[f"{name} [{unit}]"]), static=True)
 
 
-class RerunSink(SinkBase):
+class RerunSink(BlockSink):
     """Streams record rows to Rerun in blocks of ``block`` rows with ``send_columns``.
 
     Args:
@@ -171,31 +171,17 @@ class RerunSink(SinkBase):
         _static_scene(self.rec, self._scene)
         _series_names(self.rec)
         self._block = block
-        self._rows: list[dict] = []
         self._blocks: list[dict] = []  # column blocks not sent yet
         self._pending = 0
         self._closed = False
 
-    def write(self, row: dict) -> None:
-        self._rows.append(row)
-        self._pending += 1
-        if self._pending >= self._block:
-            self._flush()
-
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
-        self._gather()
         self._blocks.append(columns)
         self._pending += len(rows)
         if self._pending >= self._block:
             self._flush()
 
-    def _gather(self) -> None:
-        if self._rows:
-            self._blocks.append({k: np.array([r[k] for r in self._rows], dtype=float) for k in self._rows[0]})
-            self._rows = []
-
     def _flush(self) -> None:
-        self._gather()
         if not self._blocks:
             return
         blocks, self._blocks, self._pending = self._blocks, [], 0
