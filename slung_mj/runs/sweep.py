@@ -198,17 +198,22 @@ def run_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: floa
     return table
 
 
-def _write_table(path: Path, table: list[dict]) -> None:
+def _columns(table: list[dict]) -> dict[str, list]:
+    """The table by column, in the order the keys first appear; a missing value or NaN is None."""
     keys: list[str] = []
     for row in table:
         keys += [k for k in row if k not in keys]
+    return {k: [None if (v := row.get(k)) is None or (isinstance(v, float) and math.isnan(v)) else v for row in table]
+            for k in keys}
+
+
+def _write_table(path: Path, table: list[dict]) -> None:
+    cols = _columns(table)
     tmp = path.with_suffix(".csv.part")
     with tmp.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        for row in table:
-            w.writerow({k: ("" if row.get(k) is None or (isinstance(row.get(k), float) and math.isnan(row[k]))
-                            else row.get(k)) for k in keys})
+        w = csv.writer(f)
+        w.writerow(cols)
+        w.writerows(zip(*(["" if v is None else v for v in c] for c in cols.values()), strict=True))
     tmp.replace(path)
 
 
@@ -217,16 +222,10 @@ def _write_parquet(path: Path, table: list[dict]) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    keys: list[str] = []
-    for row in table:
-        keys += [k for k in row if k not in keys]
-    columns = {}
-    for k in keys:
-        values = [row.get(k) for row in table]
-        values = [None if isinstance(v, float) and math.isnan(v) else v for v in values]
-        if any(isinstance(v, str) for v in values):
-            values = [None if v is None else str(v) for v in values]
-        columns[k] = values
+    cols = _columns(table)
+    for k, values in cols.items():
+        if any(isinstance(v, str) for v in values):  # a column of text and numbers (a reason) is text
+            cols[k] = [None if v is None else str(v) for v in values]
     tmp = path.with_suffix(".parquet.part")
-    pq.write_table(pa.table(columns), tmp)
+    pq.write_table(pa.table(cols), tmp)
     tmp.replace(path)
