@@ -41,7 +41,6 @@ from ..analysis.trim import TrimPoint, trim
 from ..config import Config, ConfigError, make_config, override
 from ..control.base import Reference
 from ..runs.runner import Envelope, start_altitude_for_clearance
-from ..runs.sampling import sample
 from ..runs.status import RunStatus
 from .physics import SlungPhysics
 
@@ -180,6 +179,7 @@ class SlungLoadTask(control.Task):
         self.reason = ""
         self.load_offset = np.zeros(3)
         self._envelope = None
+        self._measured = None
 
     @property
     def random(self) -> np.random.RandomState:
@@ -228,7 +228,17 @@ class SlungLoadTask(control.Task):
         self.reference = self.make_reference(physics)
         self.autopilot = self.make_autopilot(physics) if self.action == "autopilot" else None
         self._envelope = Envelope(sim)
+        self._measured = None
         self.status, self.reason = None, ""
+
+    def measured(self, physics: SlungPhysics):
+        """(flight state, cable measurement, sling state) of the simulator now, computed once per state: the
+        observation, the reward and the envelope of a step share them."""
+        sim, t = physics.sim, physics.time()
+        m = self._measured
+        if m is None or m[0] is not sim or m[1] != t:
+            m = self._measured = (sim, t, sim.flight_state(), sim.cable_measurement(), sim.sling_state())
+        return m[2:]
 
     def start(self, physics: SlungPhysics) -> None:
         """The task's own start after the trim (a swing, a target); the base does nothing."""
@@ -281,13 +291,17 @@ class SlungLoadTask(control.Task):
         ref = self.reference
         shifted = dataclasses.replace(ref, position=tuple(np.asarray(ref.position) + a[:3]), psi=ref.psi + a[3],
                                       heading=None if ref.heading is None else (lambda t: ref.heading(t) + a[3]))
-        st = physics.sim.flight_state()
+        st = self.measured(physics)[0]
         physics.set_control(self.autopilot.update(st.t, st, shifted).as_tuple())
 
     def after_step(self, physics: SlungPhysics) -> None:
-        sim = physics.sim
-        sim.forward()  # the derived quantities (positions, tension) of the state after the step
-        ended = self._envelope.check(sample(sim))
+        physics.sim.forward()  # the derived quantities (positions, tension) of the state after the step
+        fs, _, ss = self.measured(physics)
+        # the quantities the envelope reads (those of a log row)
+        row = {"t": fs.t, "x": fs.position[0], "z": fs.position[2], "phi": fs.euler[0], "theta": fs.euler[1],
+               "u": fs.velocity_body[0], "p": fs.rates[0], "q": fs.rates[1], "r": fs.rates[2],
+               "airspeed": fs.airspeed, "tension": ss.tension}
+        ended = self._envelope.check(row)
         if ended is not None and self.status is None:
             self.status, self.reason = ended
 
@@ -301,12 +315,11 @@ class SlungLoadTask(control.Task):
 
     def get_observation(self, physics: SlungPhysics) -> collections.OrderedDict:
         sim = physics.sim
-        fs = sim.flight_state()
+        fs, cm, ss = self.measured(physics)
         t = fs.t
         pos, vel = self.reference.at(t)
         phi, theta, psi = fs.euler
-        cm = sim.cable_measurement()
-        load = np.asarray(sim.sling_state().load_position)
+        load = np.asarray(ss.load_position)
         obs = collections.OrderedDict()
         obs["position"] = np.asarray(fs.position) - np.asarray(pos)
         obs["height"] = np.array([-fs.position[2]])
@@ -316,7 +329,7 @@ class SlungLoadTask(control.Task):
         obs["controls"] = np.asarray(sim.controls.as_tuple())
         obs["cable_angles"] = np.array([cm.theta_c, cm.phi_c])
         obs["cable_rates"] = np.array([cm.theta_c_dot, cm.phi_c_dot])
-        obs["tension"] = np.array([sim.sling_tension()])
+        obs["tension"] = np.array([ss.tension])
         obs["target"] = self.target(physics) - load
         obs["reference_velocity"] = np.asarray(vel, dtype=np.float64)
         return obs
@@ -324,7 +337,7 @@ class SlungLoadTask(control.Task):
     # ------------------------------------------------------------------ shared reward terms
     def swing(self, physics: SlungPhysics) -> float:
         """The swing: the cable's angle from its trim [rad] (the hypotenuse of the two cable angles' errors)."""
-        cm = physics.sim.cable_measurement()
+        cm = self.measured(physics)[1]
         tc, pc = self.trim_cable(physics)
         return math.hypot(cm.theta_c - tc, cm.phi_c - pc)
 

@@ -33,6 +33,6 @@ class HoverSwingDamping(SlungLoadTask):
     def get_reward(self, physics) -> float:
         swing = rewards.tolerance(self.swing(physics), bounds=(0.0, math.radians(1.0)), margin=math.radians(10.0))
         pos, _ = self.reference.at(physics.time())
-        err = float(np.linalg.norm(np.asarray(physics.sim.flight_state().position) - np.asarray(pos)))
+        err = float(np.linalg.norm(np.asarray(self.measured(physics)[0].position) - np.asarray(pos)))
         hold = rewards.tolerance(err, bounds=(0.0, 1.0), margin=10.0)
         return float(swing * (1.0 + hold) / 2.0)

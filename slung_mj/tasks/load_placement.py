@@ -49,10 +49,11 @@ class LoadPlacement(SlungLoadTask):
         load = np.asarray(physics.sim.sling_state().load_position)
         self.goal = np.array([load[0] + dist * math.cos(bearing), load[1] + dist * math.sin(bearing), 0.0])
 
-    def _bottom(self, physics) -> float:
-        """Height of the load's lowest point above the ground [m]."""
+    def _bottom(self, physics, ss=None) -> float:
+        """Height of the load's lowest point above the ground [m] (from the sling state ``ss`` if given)."""
         sim = physics.sim
-        return -sim.sling_state().load_position[2] - (sim.load.depth - sim.load.attach_height)
+        ss = ss or sim.sling_state()
+        return -ss.load_position[2] - (sim.load.depth - sim.load.attach_height)
 
     def make_reference(self, physics):
         ref = super().make_reference(physics)
@@ -73,10 +74,10 @@ class LoadPlacement(SlungLoadTask):
         return self.goal
 
     def get_reward(self, physics) -> float:
-        sim = physics.sim
-        load = np.asarray(sim.sling_state().load_position)
+        ss = self.measured(physics)[2]
+        load = np.asarray(ss.load_position)
         near = rewards.tolerance(float(np.hypot(*(load[:2] - self.goal[:2]))), bounds=(0.0, 0.5), margin=20.0)
-        down = rewards.tolerance(max(self._bottom(physics), 0.0), bounds=(0.0, 0.05), margin=5.0)
-        speed = float(np.linalg.norm(sim.sling_state().load_velocity))
+        down = rewards.tolerance(max(self._bottom(physics, ss), 0.0), bounds=(0.0, 0.05), margin=5.0)
+        speed = float(np.linalg.norm(ss.load_velocity))
         gentle = rewards.tolerance(speed, bounds=(0.0, 0.5), margin=3.0)
         return float(near * (1.0 + down * gentle) / 2.0)

@@ -10,8 +10,6 @@ the trim) consistent with them.
 """
 from __future__ import annotations
 
-import math
-
 import mujoco
 import numpy as np
 from dm_control.rl import control
@@ -103,8 +101,3 @@ class SlungPhysics(control.Physics):
         self._renderers = {}
         if self.sim is not None:
             self.sim.close()
-
-    def speed(self) -> float:
-        """The helicopter's ground speed [m/s]."""
-        v = self.sim.flight_state().velocity_earth
-        return math.hypot(v[0], v[1])

@@ -27,7 +27,7 @@ class AutopilotPolicy:
         if time_step.first() or self._sim is not physics.sim:
             self._autopilot = task.make_autopilot(physics)
             self._sim = physics.sim
-        st = physics.sim.flight_state()
+        st = task.measured(physics)[0]
         return np.asarray(self._autopilot.update(st.t, st, task.reference).as_tuple())
 
 

@@ -77,7 +77,7 @@ class TransitWithLoad(SlungLoadTask):
 
     def get_reward(self, physics) -> float:
         pos, _ = self.reference.at(physics.time())
-        err = float(np.linalg.norm(np.asarray(physics.sim.flight_state().position) - np.asarray(pos)))
+        err = float(np.linalg.norm(np.asarray(self.measured(physics)[0].position) - np.asarray(pos)))
         track = rewards.tolerance(err, bounds=(0.0, 2.0), margin=30.0)
         swing = rewards.tolerance(self.swing(physics), bounds=(0.0, math.radians(2.0)), margin=math.radians(15.0))
         return float(track * swing)
