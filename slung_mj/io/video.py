@@ -195,7 +195,6 @@ class VideoWriter(SinkBase):
             self.frames_source.close()
             raise
         w, h = size
-        self.camera = camera
         self.fps = fps
         self.frames = 0
         self._next = 0.0
