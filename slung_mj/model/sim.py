@@ -104,6 +104,12 @@ def install_warning_handler() -> None:
 # ----------------------------------------------------------------------------- simulator
 
 
+class SimulatorClosedError(RuntimeError):
+    """A closed :class:`Simulator` was asked to step or to run ``mj_forward``: :meth:`Simulator.close` released
+    its force callback, so MuJoCo would advance it without rotor, sling or load forces (the helicopter would
+    fall)."""
+
+
 class Simulator:
     """One helicopter-sling-load simulation.
 
@@ -154,6 +160,7 @@ class Simulator:
         self._frozen_aero = None
         self._update_quiet()
         self.hoist = None  # the rescue hoist's winch (slung_mj.model.hoist.Hoist), set by a run that has one
+        self._closed = False
         _REGISTRY[id(self.data)] = self
         if _install_dispatcher():
             self._fast = hotpath.attach(self)
@@ -164,11 +171,24 @@ class Simulator:
     # ------------------------------------------------------------------ lifecycle
 
     def close(self) -> None:
-        """Unregister from the callback dispatcher (idempotent)."""
+        """Unregister from the callback dispatcher (idempotent).  The state stays readable; :meth:`step`,
+        :meth:`forward` and :meth:`set_state` raise :class:`SimulatorClosedError` from now on."""
+        self._closed = True
         _REGISTRY.pop(id(self.data), None)
         if self._fast is not None:
             hotpath.detach(self._fast)
             self._fast = None
+
+    @property
+    def closed(self) -> bool:
+        """Whether :meth:`close` was called (the simulator no longer steps)."""
+        return self._closed
+
+    def _check_open(self, what: str) -> None:
+        if self._closed:
+            raise SimulatorClosedError(
+                f"Simulator.{what}: the simulator is closed; close() released its force callback, so MuJoCo "
+                "would advance it without rotor, sling or load forces. Build a new Simulator.")
 
     @property
     def aero(self) -> bool:
@@ -326,7 +346,12 @@ class Simulator:
     # ------------------------------------------------------------------ stepping
 
     def step(self, n: int = 1) -> None:
-        """Advance ``n`` physics steps (the callback applies the rotor forces at each)."""
+        """Advance ``n`` physics steps (the callback applies the rotor forces at each).
+
+        Raises:
+            SimulatorClosedError: after :meth:`close`.
+        """
+        self._check_open("step")
         m, d = self.model, self.data
         for _ in range(n):
             mujoco.mj_step(m, d)
@@ -334,7 +359,12 @@ class Simulator:
             self._raise_callback_error()
 
     def forward(self) -> None:
-        """Recompute everything derived from the current state (no time advance)."""
+        """Recompute everything derived from the current state (no time advance).
+
+        Raises:
+            SimulatorClosedError: after :meth:`close`.
+        """
+        self._check_open("forward")
         mujoco.mj_forward(self.model, self.data)
         if self._callback_error is not None:
             self._raise_callback_error()
@@ -620,7 +650,11 @@ class Simulator:
                 the load's weight, moving with the hook.
             forward: finish with ``mj_forward``; ``False`` leaves only the kinematics done, for callers
                 (trim, linearisation) that change more of the state and run ``mj_forward`` themselves.
+
+        Raises:
+            SimulatorClosedError: after :meth:`close` (before the state is touched).
         """
+        self._check_open("set_state")
         m, d = self.model, self.data
         pos_w = frames.ned_to_world(position)
         r_fe = frames.euler_to_dcm(*euler)

@@ -6,4 +6,13 @@ callback as the physics.  ``suite.load(name, task_kwargs={"random": seed})`` bui
 :mod:`slung_mj.tasks.gym` wraps it for Gymnasium; :mod:`slung_mj.tasks.policies` holds the autopilot and
 trivial reference policies.  Observations, actions, rewards and termination: :mod:`slung_mj.tasks.base` and
 each task's module.
+
+Importing this package registers the Gymnasium ids (``slung_mj/HoverSwingDamping-v0`` and the others, see
+:mod:`slung_mj.tasks.registration`) where Gymnasium is installed; it imports neither MuJoCo nor dm_control.
 """
+import importlib.util
+
+if importlib.util.find_spec("gymnasium") is not None:
+    from .registration import register_gymnasium
+
+    register_gymnasium()

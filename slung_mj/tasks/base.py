@@ -80,6 +80,20 @@ def _interval(name: str, value, lo: float, hi: float, unit: str) -> tuple[float,
     return a, b
 
 
+def _assignments(value) -> tuple[str, ...]:
+    """``key=value`` overrides as a tuple of strings (a lone string would otherwise be read letter by letter)."""
+    if isinstance(value, str):
+        raise ConfigError(f"assignments = {value!r}: expected a list of 'key=value' strings, e.g. [{value!r}]")
+    try:
+        out = tuple(value)
+    except TypeError:
+        raise ConfigError(f"assignments = {value!r}: expected a list of 'key=value' strings") from None
+    bad = [a for a in out if not isinstance(a, str)]
+    if bad:
+        raise ConfigError(f"assignments: {bad[0]!r} is not a 'key=value' string")
+    return out
+
+
 @dataclasses.dataclass(frozen=True)
 class Randomisation:
     """The declared ranges of an episode's draws (uniform).  Equal ends fix a quantity.
@@ -155,7 +169,9 @@ class SlungLoadTask(control.Task):
     def __init__(self, random=None, action: str = "controls", assignments=(),
                  randomisation: Randomisation | None = None):
         if not isinstance(random, np.random.RandomState):
-            if random is not None and not (isinstance(random, int | np.integer) and random >= 0):
+            # bool is an int subclass, but True as a seed is a mistake, not a choice
+            if random is not None and (isinstance(random, bool)
+                                       or not (isinstance(random, int | np.integer) and random >= 0)):
                 raise ConfigError(f"random = {random!r}: expected a non-negative integer seed, a "
                                   "numpy.random.RandomState or None")
             random = np.random.RandomState(random)
@@ -163,6 +179,7 @@ class SlungLoadTask(control.Task):
         if action not in ACTIONS:
             raise ConfigError(f"action = {action!r}: allowed {', '.join(ACTIONS)}")
         self.action = action
+        assignments = _assignments(assignments)
         self.nominal: Config = override(make_config(), [*NOMINAL, f"autopilot.mode={self.AUTOPILOT_MODE}",
                                                         *assignments])
         if self.nominal.load.kind == "none":
@@ -281,9 +298,21 @@ class SlungLoadTask(control.Task):
                                   name="north,east,down [m],heading [rad] offsets of the autopilot reference")
 
     def before_step(self, action, physics: SlungPhysics) -> None:
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (4,) or not np.isfinite(a).all():
-            raise ValueError(f"action = {action!r}: expected 4 finite values ({self.action_spec(physics).name})")
+        """Apply ``action``, shape (4,), in the units of :meth:`action_spec`.
+
+        Raises:
+            ValueError: an action that is not numeric, not of shape (4,) (a scalar is not broadcast: each
+                control is the agent's own choice) or not finite.
+        """
+        name = self.action_spec(physics).name
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"action = {action!r}: expected a numeric array of shape (4,) ({name})") from None
+        if a.shape != (4,):
+            raise ValueError(f"action: expected shape (4,) ({name}), got shape {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action = {a.tolist()}: every value must be finite ({name})")
         if self.action == "controls":
             physics.set_control(a)
             return
@@ -351,8 +380,6 @@ class SlungLoadTask(control.Task):
 def swing_load(sim, theta: float, phi: float) -> None:
     """Swing a tendon sling's load out about the hook, its length kept: ``theta`` [rad] moves it forward (north
     at heading 0), ``phi`` [rad] to the right (east); its velocity stays the hook's."""
-    import mujoco
-
     if sim.config.sling.kind not in ("rigid", "elastic"):
         raise ConfigError(f"sling.kind = {sim.config.sling.kind!r}: an initial swing needs a tendon sling "
                           "(rigid or elastic)")
@@ -364,4 +391,4 @@ def swing_load(sim, theta: float, phi: float) -> None:
     new = r_phi @ r_theta @ r
     adr = sim.sling.qadr
     d.qpos[adr:adr + 3] += frames.ned_to_world(new - r)
-    mujoco.mj_forward(sim.model, d)
+    sim.forward()

@@ -1,24 +1,51 @@
 """A Gymnasium view of the task suite (the ``gym`` extra: ``pip install slung-mj[gym]``).
 
->>> from slung_mj.tasks.gym import SlungLoadEnv
->>> env = SlungLoadEnv("hover_swing_damping")  # or gymnasium.make("slung_mj/HoverSwingDamping-v0")
+>>> import gymnasium
+>>> env = gymnasium.make("slung_mj.tasks:slung_mj/HoverSwingDamping-v0")  # or SlungLoadEnv("hover_swing_damping")
 >>> obs, info = env.reset(seed=0)
+
+Ids (:data:`IDS`): ``slung_mj/HoverSwingDamping-v0``, ``slung_mj/LoadPlacement-v0``,
+``slung_mj/TransitWithLoad-v0``, registered on importing :mod:`slung_mj.tasks`; the ``"slung_mj.tasks:"``
+prefix makes ``gymnasium.make`` import it (Gymnasium 1.x loads no plugins, see
+:mod:`slung_mj.tasks.registration`).  Each id's ``max_episode_steps`` is its task's time limit in control
+steps (1500, 3000 and 2000 at 50 Hz); a ``time_limit`` or ``control_timestep`` of your own in
+``environment_kwargs`` needs ``max_episode_steps=`` to match (``registration.max_episode_steps``), since
+Gymnasium's ``TimeLimit`` wrapper counts steps and the task counts seconds.
 
 Observations: a ``spaces.Dict`` of the suite's observations (float64, units and bounds in
 :data:`slung_mj.tasks.base.OBSERVATIONS`, clipped to those bounds).  Actions: a ``Box`` in [-1, 1]^4
 (float32), mapped linearly onto the task's bounded action spec (the pilot controls' travel, or the
-autopilot references' bounds), as Gymnasium recommends.  ``terminated``: the run envelope ended the episode
-(``info["status"]`` says how); ``truncated``: the time limit.  ``reset(seed=S)`` reseeds the task's draws,
-so a seed gives the same episode.
+autopilot references' bounds), as Gymnasium recommends; an action must have the Box's shape (4,) (nothing is
+broadcast) and be finite, and is clipped to [-1, 1].  ``terminated``: the run envelope ended the episode
+(``info["status"]`` says how); ``truncated``: the time limit.  After either, ``step`` raises
+``gymnasium.error.ResetNeeded`` until ``reset()``.  ``reset(seed=S)`` reseeds the task's draws, so a seed
+gives the same episode.
+
+Rendering (``render_mode="rgb_array"``) needs ``MUJOCO_GL`` (``osmesa`` or ``egl``) set before ``mujoco`` is
+imported; without it the env declares no render modes (so Gymnasium's ``check_env`` renders nothing) and
+``render_mode="rgb_array"`` is refused when the env is built.
 """
 from __future__ import annotations
 
 import gymnasium
 import numpy as np
 from gymnasium import spaces
+from gymnasium.error import ResetNeeded
 
 from . import suite
 from .base import OBSERVATIONS
+from .registration import IDS, MODULE_IDS  # noqa: F401  (part of this module's interface)
+
+
+def _can_render() -> bool:
+    """Whether offscreen frames can be drawn in this process (``MUJOCO_GL`` chosen in time, and not ``disable``)."""
+    from ..io.video import check_gl
+
+    try:
+        check_gl()
+    except ValueError:  # VideoError, or ConfigError for a MUJOCO_GL that turns rendering off
+        return False
+    return True
 
 
 class SlungLoadEnv(gymnasium.Env):
@@ -28,7 +55,7 @@ class SlungLoadEnv(gymnasium.Env):
         task_name: one of ``suite.ALL_TASKS``.
         task_kwargs, environment_kwargs: as for :func:`slung_mj.tasks.suite.load` (``random`` is replaced by
             the seed given to ``reset``).
-        render_mode: None or ``rgb_array`` (the chase camera, 320 x 240).
+        render_mode: None or ``rgb_array`` (the chase camera, 320 x 240; needs ``MUJOCO_GL``).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
@@ -37,6 +64,11 @@ class SlungLoadEnv(gymnasium.Env):
                  environment_kwargs: dict | None = None, render_mode: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode = {render_mode!r}: allowed None or 'rgb_array'")
+        can_render = _can_render()
+        if render_mode is not None and not can_render:
+            from ..io.video import check_gl
+
+            check_gl()  # raises, saying which variable to set
         self.render_mode = render_mode
         self._env = suite.load(task_name, task_kwargs, environment_kwargs)
         spec = self._env.action_spec()
@@ -46,7 +78,12 @@ class SlungLoadEnv(gymnasium.Env):
         self.observation_space = spaces.Dict({
             k: spaces.Box(-self._bounds[k], self._bounds[k], shape=s.shape, dtype=np.float64)
             for k, s in self._env.observation_spec().items()})
-        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self._env.control_timestep()))}
+        # the instance's render modes are those this process can draw (check_env renders every declared one)
+        self.metadata = {**self.metadata, "render_modes": list(self.metadata["render_modes"]) if can_render else [],
+                         "render_fps": int(round(1.0 / self._env.control_timestep()))}
+        # "new" (no reset yet), "running", or "ended" (terminated or truncated): step needs reset() in the
+        # first and last (dm_env would start a new episode silently and return a reward of None)
+        self._phase = "new"
 
     @property
     def dm_env(self) -> suite.SlungEnvironment:
@@ -63,14 +100,42 @@ class SlungLoadEnv(gymnasium.Env):
         super().reset(seed=seed)
         if seed is not None:
             self._env.task._random = np.random.RandomState(seed)
+        self._phase = "new"  # a reset that raises (a trim that fails) leaves no episode to step
         ts = self._env.reset()
+        self._phase = "running"
         return self._obs(ts.observation), self._info()
 
+    def _action(self, action) -> np.ndarray:
+        """``action`` (the Box's shape, in [-1, 1]) as the task's action, float64, shape (4,)."""
+        shape = self.action_space.shape
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"action = {action!r}: expected a numeric array of shape {shape}") from None
+        if a.shape != shape:
+            raise ValueError(f"action: expected shape {shape} (the action space {self.action_space}), "
+                             f"got shape {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action = {a.tolist()}: every value must be finite")
+        a = np.clip(a, -1.0, 1.0)
+        return self._low + (a + 1.0) * 0.5 * (self._high - self._low)
+
     def step(self, action):
-        a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        ts = self._env.step(self._low + (a + 1.0) * 0.5 * (self._high - self._low))
+        """One control step.
+
+        Raises:
+            ValueError: ``action`` not of shape (4,) or not finite (the episode is left as it was).
+            gymnasium.error.ResetNeeded: before the first ``reset()``, or after the episode ended.
+        """
+        if self._phase != "running":
+            when = ("before the first reset()" if self._phase == "new"
+                    else "after the episode ended (terminated or truncated)")
+            raise ResetNeeded(f"step() {when}: call reset() to start an episode")
+        ts = self._env.step(self._action(action))
         terminated = bool(ts.last() and ts.discount == 0.0)
         truncated = bool(ts.last() and not terminated)
+        if ts.last():
+            self._phase = "ended"
         return self._obs(ts.observation), float(ts.reward), terminated, truncated, self._info()
 
     def _info(self) -> dict:
@@ -85,14 +150,3 @@ class SlungLoadEnv(gymnasium.Env):
 
     def close(self) -> None:
         self._env.close()
-
-
-def _camel(name: str) -> str:
-    return "".join(w.capitalize() for w in name.split("_"))
-
-
-#: Gymnasium ids of the tasks, e.g. ``slung_mj/HoverSwingDamping-v0`` (``gymnasium.make(id)``)
-IDS = {name: f"slung_mj/{_camel(name)}-v0" for name in suite.ALL_TASKS}
-for _name, _id in IDS.items():
-    if _id not in gymnasium.registry:
-        gymnasium.register(id=_id, entry_point="slung_mj.tasks.gym:SlungLoadEnv", kwargs={"task_name": _name})

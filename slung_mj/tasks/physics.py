@@ -15,7 +15,7 @@ import numpy as np
 from dm_control.rl import control
 
 from ..config import Config
-from ..model.sim import Simulator
+from ..model.sim import Simulator, SimulatorClosedError
 
 
 class SlungPhysics(control.Physics):
@@ -35,11 +35,33 @@ class SlungPhysics(control.Physics):
         self.sim: Simulator | None = None
         self.field = None
         self._renderers: dict = {}
+        self._closed = False
         self.rebuild(config, altitude)
+
+    @property
+    def closed(self) -> bool:
+        """Whether :meth:`close` was called (the physics no longer steps, resets or renders)."""
+        return self._closed
+
+    def _check_open(self, what: str) -> None:
+        if self._closed:
+            raise SimulatorClosedError(f"SlungPhysics.{what}: the physics is closed (its environment's close() "
+                                       "released the simulator); build a new environment")
+
+    def _live(self, what: str) -> Simulator:
+        """The current simulator, or :class:`~slung_mj.model.sim.SimulatorClosedError` if the physics or the
+        simulator was closed (a closed simulator would step without its rotor forces)."""
+        self._check_open(what)
+        sim = self.sim
+        if sim.closed:
+            raise SimulatorClosedError(f"SlungPhysics.{what}: its simulator is closed; it would step without "
+                                       "rotor, sling or load forces. rebuild() it or build a new environment")
+        return sim
 
     def rebuild(self, config: Config, altitude: float) -> Simulator:
         """Replace the simulator by one built from ``config``, the CG ``altitude`` m above the ground."""
-        self.close()
+        self._check_open("rebuild")  # a closed simulator is what rebuild replaces; a closed physics stays closed
+        self._release()
         self.sim = Simulator(config, altitude=altitude)
         self.field = None
         self._parts = list(self.sim.helicopter.part_positions())
@@ -47,8 +69,12 @@ class SlungPhysics(control.Physics):
 
     # ------------------------------------------------------------------ dm_control's Physics interface
     def step(self, n_sub_steps: int = 1) -> None:
-        """``n_sub_steps`` physics steps; the air field (if any) moves on before each, as in ``slung-mj run``."""
-        sim = self.sim
+        """``n_sub_steps`` physics steps; the air field (if any) moves on before each, as in ``slung-mj run``.
+
+        Raises:
+            SimulatorClosedError: after :meth:`close` or the simulator's own ``close``.
+        """
+        sim = self._live("step")
         m, d = sim.model, sim.data
         field = self.field
         load = sim.sling is not None
@@ -67,14 +93,17 @@ class SlungPhysics(control.Physics):
         return self.sim.timestep
 
     def set_control(self, control_: np.ndarray) -> None:
-        """The pilot controls (theta_0, theta_1s, theta_1c, theta_0t) [rad], clipped to the control travel."""
-        self.sim.set_controls(control_)
+        """The pilot controls (theta_0, theta_1s, theta_1c, theta_0t) [rad], shape (4,), clipped to the control
+        travel."""
+        self._live("set_control").set_controls(control_)
 
     def reset(self) -> None:
+        # a closed simulator is fine here: resetting computes no forces, and the episode's start rebuilds it
+        self._check_open("reset")
         mujoco.mj_resetData(self.sim.model, self.sim.data)
 
     def after_reset(self) -> None:
-        mujoco.mj_forward(self.sim.model, self.sim.data)
+        self._live("after_reset").forward()
 
     def check_divergence(self) -> None:
         """Raise ``PhysicsError`` if the state holds NaN or Inf."""
@@ -88,6 +117,7 @@ class SlungPhysics(control.Physics):
         ``ground`` (those of ``slung-mj render``), the rope drawn thick enough to see."""
         from ..io.video import SceneRenderer
 
+        self._live("render")  # a renderer made after close() would never be released
         key = (height, width, camera_id)
         r = self._renderers.get(key)
         if r is None:
@@ -95,7 +125,12 @@ class SlungPhysics(control.Physics):
         return r.render(self.sim.data.qpos)
 
     def close(self) -> None:
-        """Release the simulator's callback registration and the renderers."""
+        """Release the simulator's callback registration and the renderers (idempotent); stepping, resetting,
+        rebuilding or rendering afterwards raises :class:`~slung_mj.model.sim.SimulatorClosedError`."""
+        self._closed = True
+        self._release()
+
+    def _release(self) -> None:
         for r in self._renderers.values():
             r.close()
         self._renderers = {}
