@@ -95,7 +95,7 @@ def test_mcap_block_encoding_gives_the_same_bytes_whatever_the_block(short_run, 
     range included, and an overflowing float field leaves the row's doubles (the time) exact.  (That the
     encoding is protobuf's own is test_mcap_messages_validate_against_their_schemas.)"""
     from slung_mj.io.mcap_log import McapSink
-    from slung_mj.io.writer import _rows_of
+    from slung_mj.io.record import rows_of
 
     arrays = {k: v.copy() for k, v in short_run.arrays.items()}
     arrays["u"][3], arrays["thrust"][4], arrays["x"][5], arrays["power"][6] = np.nan, 1e60, -1e300, np.inf
@@ -105,7 +105,7 @@ def test_mcap_block_encoding_gives_the_same_bytes_whatever_the_block(short_run, 
     for name, by_block in (("rows", False), ("blocks", True)):
         with McapSink(tmp_path / f"{name}.mcap", {"x": 1}, {}, precision=precision) as sink:
             for b in blocks:
-                rows = _rows_of(b)
+                rows = rows_of(b)
                 if by_block:
                     sink.write_block(rows, b)
                 else:

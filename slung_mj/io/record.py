@@ -18,6 +18,7 @@ from typing import Protocol
 
 import numpy as np
 
+from ..files import dumps, temporary_beside
 from .schema import COLUMNS, VECTORS
 
 
@@ -250,6 +251,39 @@ def close_sinks(sinks: list[Sink]) -> tuple[list[str], BaseException | None]:
     return errors, first
 
 
+#: the file in an NpzSink's channel folder that gives each vector channel's width (values per row)
+WIDTHS_FILE = "widths.json"
+
+
+def rows_of(columns: dict[str, np.ndarray]) -> list[dict]:
+    """A block's rows as the sinks take them (the inverse of :func:`columns_of`): floats for the scalar
+    columns, arrays for the vectors."""
+    n = len(columns["t"])
+    lists = {k: (v if k in VECTORS else v.tolist()) for k, v in columns.items()}
+    return [{k: v[i] for k, v in lists.items()} for i in range(n)]
+
+
+def read_channels(folder: Path, names=None) -> dict[str, np.ndarray]:
+    """The rows an :class:`NpzSink`'s channel folder holds whole (every channel has them), as columns: what a
+    run whose writer died had written.  Empty columns if no row was written."""
+    folder = Path(folder)
+    names = tuple(names or (*COLUMNS, *VECTORS))
+    widths_file = folder / WIDTHS_FILE
+    widths = json.loads(widths_file.read_text()) if widths_file.exists() else {}
+    counts = []
+    for n in names:
+        width = widths.get(n, 0) if n in VECTORS else 1
+        if width:
+            counts.append((folder / f"{n}.f64").stat().st_size // (8 * width))
+    rows = min(counts) if widths and counts else 0
+    out = {}
+    for n in names:
+        width = widths.get(n, 0) if n in VECTORS else 1
+        data = np.fromfile(folder / f"{n}.f64", dtype=float, count=rows * width)
+        out[n] = data.reshape(rows, width) if n in VECTORS else data
+    return out
+
+
 class NpzSink(BlockSink):
     """Streams the rows to ``trajectory.npz``: each channel is appended to a raw float64 file in a folder
     beside it as the run goes; :meth:`close` assembles the .npz (deflated, as ``np.savez_compressed`` writes it,
@@ -266,6 +300,7 @@ class NpzSink(BlockSink):
         self._names = (*COLUMNS, *VECTORS)
         self._fh = {n: open(self._dir / f"{n}.f64", "wb") for n in self._names}  # noqa: SIM115 - closed in close()
         self._width: dict[str, int] = {}
+        self._widths_saved = False
         self._n = 0
         self._closed = False
 
@@ -276,8 +311,14 @@ class NpzSink(BlockSink):
             if n in VECTORS and self._width.setdefault(n, a.shape[1]) != a.shape[1]:
                 raise ValueError(f"{n}: {a.shape[1]} values in these rows, {self._width[n]} before")
             blobs[n] = np.ascontiguousarray(a, dtype=float).tobytes()
+        if not self._widths_saved:  # what a salvage needs to read the channels back (slung_mj.io.salvage)
+            (self._dir / WIDTHS_FILE).write_text(json.dumps(self._width))
+            self._widths_saved = True
         for n, b in blobs.items():  # a failure part-way leaves some channels longer: close() keeps _n rows
             self._fh[n].write(b)
+            # on disk at once, block by block: if the process dies, the rows are there to assemble
+            # (slung_mj.io.salvage), not lost in a buffer
+            self._fh[n].flush()
         self._n += len(rows)
 
     def close(self) -> None:
@@ -290,10 +331,11 @@ class NpzSink(BlockSink):
                 fh.close()
             except OSError as exc:  # its buffered tail could not be written: the rows counted are on disk
                 errors.append(exc)
-        tmp = self.path.with_name(self.path.name + ".part")
+        fd, tmp = temporary_beside(self.path)  # nothing planted at a predictable name is followed
+        os.close(fd)
         try:
             self._assemble(tmp)
-        except OSError:
+        except BaseException:
             tmp.unlink(missing_ok=True)  # never a trajectory.npz that is not whole
             raise
         if errors:
@@ -312,7 +354,7 @@ class NpzSink(BlockSink):
                     data = data.reshape(self._n, self._width.get(n, 0)) if self._n else np.zeros((0, 0))
                 _zip_array(zf, n, data)
             _zip_array(zf, "__units__", np.array(units))
-            _zip_array(zf, "__meta__", np.array(json.dumps(self.meta)))
+            _zip_array(zf, "__meta__", np.array(dumps(self.meta)))
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, self.path)
@@ -369,17 +411,6 @@ def _reopen_truncated(fh, size: int):
     finally:
         os.close(fd)
     return open(path, "a", newline="")  # noqa: SIM115 - the sink closes it
-
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file and a rename: readers never see half a file."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".part")
-    with open(tmp, "wb") as fh:
-        fh.write(data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
 
 
 def load_npz(path: Path) -> tuple[dict[str, np.ndarray], dict]:

@@ -36,7 +36,7 @@ import subprocess
 import sys
 import threading
 
-from .record import BlockSink, LogWriteError, close_sinks, write_block_to
+from .record import BlockSink, LogWriteError, close_sinks, rows_of, write_block_to
 
 #: blocks (of the Record's 50 rows) the run may be ahead of its writer before it waits
 QUEUE_BLOCKS = 64
@@ -66,15 +66,6 @@ def _portable(exc: BaseException) -> BaseException:
         return exc
     except Exception:  # noqa: BLE001 - any exception that does not survive pickling is described instead
         return RuntimeError(f"{type(exc).__name__}: {exc}")
-
-
-def _rows_of(columns: dict) -> list[dict]:
-    """The block's rows as the sinks take them: floats for the scalar columns, arrays for the vectors."""
-    from .schema import VECTORS
-
-    n = len(columns["t"])
-    lists = {k: (v if k in VECTORS else v.tolist()) for k, v in columns.items()}
-    return [{k: v[i] for k, v in lists.items()} for i in range(n)]
 
 
 def _serve(fd_in: str, fd_out: str, preload: str) -> None:  # pragma: no cover - runs in the child
@@ -117,7 +108,7 @@ def _serve(fd_in: str, fd_out: str, preload: str) -> None:  # pragma: no cover -
         if broken is not None:
             continue
         try:  # as Record.flush does: a full disk does not keep the other sinks from the rows
-            for err in write_block_to(sinks, _rows_of(columns), columns):
+            for err in write_block_to(sinks, rows_of(columns), columns):
                 send("write_error", err)
         except BaseException as exc:  # noqa: BLE001 - reported at close
             broken = _portable(exc)
@@ -188,6 +179,8 @@ class WriterProcess(BlockSink):
         self._receiver.start()
         self._preload = tuple(preload)
         self._opened = self._closed = False
+        #: the child ended before it had finished the files (killed, out of memory): they may disagree
+        self.died = False
         self._errors: list[LogWriteError] = []  # write errors the child reported
         self._raised = 0  # how many of them were raised here
 
@@ -245,6 +238,7 @@ class WriterProcess(BlockSink):
         self._opened = True
 
     def _gone(self) -> LogWriteError:
+        self.died = True
         code = self._proc.wait(timeout=30)
         return LogWriteError.with_text(None, f"could not write the logs: the log writer process ended (exit code "
                                              f"{code})")
@@ -291,7 +285,13 @@ class WriterProcess(BlockSink):
             return
         self._closed = True
         if timeout is None:  # the Rerun sink's own flush and disconnect wait at most this each
-            timeout = 2 * float(os.environ.get("SLUNG_MJ_RRD_FLUSH_TIMEOUT", 30)) + 60.0
+            from ..config import ConfigError
+            from ..env import RRD_FLUSH_TIMEOUT_DEFAULT, rrd_flush_timeout
+
+            try:
+                timeout = 2 * rrd_flush_timeout() + 60.0
+            except ConfigError:  # the Rerun sink refused it as it opened, and that is the run's error: close
+                timeout = 2 * RRD_FLUSH_TIMEOUT_DEFAULT + 60.0
         self._outgoing.put(None)
         finished = False
         try:

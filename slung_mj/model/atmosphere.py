@@ -217,8 +217,8 @@ class AirField:
         self.delays["cg"] = lead / self.speed if w.frozen_field else 0.0
         self.turbulence = None
         self.load_mix = None
-        if w.turbulence == "dryden":
-            w20 = LEVELS.get(w.intensity, w.speed_20ft)
+        w20 = LEVELS.get(w.intensity, w.speed_20ft) if w.turbulence == "dryden" else 0.0
+        if w20 > 0.0:  # turbulence of zero intensity is calm air (and its covariance has no Cholesky factor)
             self.params = dryden_low_altitude(height, w20)
             ss = np.random.SeedSequence(cfg.seed)
             heli_seed, load_seed = ss.spawn(2)

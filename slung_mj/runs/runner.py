@@ -8,7 +8,6 @@ output.  Gusts change the air's velocity at every physics step.
 from __future__ import annotations
 
 import contextlib
-import json
 import logging
 import math
 import platform
@@ -28,7 +27,8 @@ from ..analysis.trim import TrimPoint
 from ..analysis.trim import trim as trim_flight
 from ..config import Config, ConfigError, make_config, override, to_dict
 from ..control import Controller, HoverStabiliser, Reference, control_sensitivity
-from ..io.record import LogWriteError, Record, load_npz, write_atomic
+from ..files import dumps, write_atomic
+from ..io.record import LogWriteError, Record, load_npz
 from ..io.writer import WriterProcess, preload_for, resolve
 from ..io.writer import available as writer_available
 from ..model.load import make_load
@@ -165,8 +165,42 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
         controller: your own controller instead of ``cfg.controller``'s: an object with the
             :class:`~slung_mj.control.Controller` protocol, or a factory ``(sim, trim, cfg) -> controller``
             called once the simulator is trimmed.
+
+    Once the run folder exists, it always ends with a ``summary.json`` whose files agree with it: an exception
+    (after which it is raised again) gives status ``failed`` (``interrupted`` for a second Ctrl-C) and its
+    reason; a log writer that died has its files made to agree (:func:`slung_mj.io.salvage.salvage`).
     """
     cfg = scenario_config(scenario, assignments)
+    duration = _checked_duration(scenario, duration, log_rate, control_rate)
+    progress = sys.stderr.isatty() if progress is None else progress
+    _check_viewer(outputs)
+    with contextlib.ExitStack() as stack:
+        # the log writer starts first, so that it imports its libraries while the run builds and trims
+        writer = _start_writer(outputs) if out is not None else None
+        if writer is not None:  # closed with the other sinks; this closes one whose sinks never opened
+            stack.callback(_quietly, writer.close)
+        sim, trim, stab, ref, altitude, shaper_info = _start(scenario, cfg, controller)
+        stack.callback(sim.close)
+        ticks = _ticks(cfg, sim.timestep, duration, log_rate, control_rate)
+        run = _Run(scenario, cfg, sim, trim, new_run_folder(out, scenario.name) if out is not None else None,
+                   writer)
+        try:
+            meta = {"scenario": scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
+                    "physics_timestep": sim.timestep, "control_rate": 1.0 / (ticks[1] * sim.timestep),
+                    "log_rate": 1.0 / (ticks[2] * sim.timestep), "trim": trim.as_dict(),
+                    "time_epoch": "sim time t = 0 at the trimmed start", "mount": "free", "altitude": altitude,
+                    "controller": type(stab).__name__}
+            run.open(meta, outputs, duration, progress, keep_arrays)
+            summary = run.fly(stab, ref, ticks, progress, duration)
+            summary |= run.scenario_summary(ref, shaper_info, summary["status"])
+            return run.finish(summary)
+        except BaseException as exc:
+            run.fail(exc)
+            raise
+
+
+def _checked_duration(scenario: Scenario, duration: float | None, log_rate: float, control_rate: float) -> float:
+    """The run's duration [s] (the scenario's by default); raises ConfigError for it or a rate out of range."""
     duration = scenario.duration if duration is None else float(duration)
     if not (0 < duration <= MAX_DURATION):
         raise ConfigError(f"duration = {duration:g} s: must be a positive time up to {MAX_DURATION:g} s "
@@ -174,114 +208,188 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     for name, rate in (("log_rate", log_rate), ("control_rate", control_rate)):
         if not (rate > 0 and math.isfinite(rate)):
             raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
-    if progress is None:
-        progress = sys.stderr.isatty()
-    _check_viewer(outputs)
-    # the log writer starts first, so that it imports its libraries while the run builds and trims
-    writer = None
-    if out is not None and outputs.writer_process and writer_available():
-        try:
-            writer = WriterProcess.start(preload_for(outputs.mcap, outputs.rrd, outputs.rerun_spawn,
-                                                     outputs.rerun_connect))
-        except OSError as exc:  # no process to be had (a limit on processes): the files are written here
-            _log.warning("no log writer process (%s): the logs are written between the steps", exc)
+    return duration
+
+
+def _start_writer(outputs: Outputs) -> WriterProcess | None:
+    """The log writer process, or None where the files are written between the steps."""
+    if not (outputs.writer_process and writer_available()):
+        return None
     try:
-        sim, trim, stab, ref, altitude, shaper_info = _start(scenario, cfg, controller)
-        dt = sim.timestep
-        try:
-            n_steps, n_ctrl, n_log = _ticks(cfg, dt, duration, log_rate, control_rate)
-            folder = new_run_folder(out, scenario.name) if out is not None else None
-        except BaseException:
-            sim.close()
-            raise
-    except BaseException:  # a writer waiting for sinks that will never come
-        if writer is not None:
-            writer.close()
-        raise
-    files: list[str] = []
-    sinks = [] if writer is None else [writer]
-    meta = {"scenario": scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
-            "physics_timestep": dt, "control_rate": 1.0 / (n_ctrl * dt), "log_rate": 1.0 / (n_log * dt),
-            "trim": trim.as_dict(), "time_epoch": "sim time t = 0 at the trimmed start", "mount": "free",
-            "altitude": altitude, "controller": type(stab).__name__}
-    if folder is not None:
-        try:
-            write_atomic(folder / "config.json", json.dumps(meta, indent=2).encode())
-            files.append("config.json")
-            specs = _sink_specs(folder, outputs, meta, cfg, files)
-            if writer is not None:
-                writer.open(specs)
-                writer.wait_open()
-            else:
-                for name, args, kwargs in specs:
-                    sinks.append(resolve(name)(*args, **kwargs))
-            if outputs.mp4:  # drawn here: it renders the model
-                sinks.append(_video_sink(folder, outputs, sim, duration, progress))
-                files.append("video.mp4")
-        except BaseException:  # close the sinks already opened, so their files end properly
-            for s_ in sinks:
-                with contextlib.suppress(Exception):
-                    s_.close()
-            sim.close()
-            raise
-    # the summary's extremes are of these columns (_summary, _max_deg); tracking only them saves 15 us a row
-    record = Record(sinks, keep=keep_arrays or folder is None,
-                    tracked=("t", "tension", "cable_angle_long", "cable_angle_lat"))
-    bar_cls = _progress(progress)
-    bar = bar_cls(total=n_steps, unit="step", desc=scenario.name, leave=False) if bar_cls else None
-    t0 = time.perf_counter()
-    flight_start = time.time()  # the wall clock at the first physics step (start-up measurements)
-    with _Interrupts() as stop:
-        try:
-            metrics = RunMetrics((trim.cable_angle_long, trim.cable_angle_lat), scenario.disturbances)
-            status, reason, end = _fly(sim, scenario, stab, ref, record, (n_steps, n_ctrl, n_log), bar, stop,
-                                       metrics)
-        finally:
-            record.close()  # a second signal while the files are closed aborts (KeyboardInterrupt)
-            if bar is not None:
-                bar.close()
-            sim.close()
-    if status is RunStatus.OK:
-        reason = f"ran {duration:g} s"
-    if record.close_errors:  # a file that could not be finished (the disk filled while closing)
+        return WriterProcess.start(preload_for(outputs.mcap, outputs.rrd, outputs.rerun_spawn, outputs.rerun_connect))
+    except OSError as exc:  # no process to be had (a limit on processes): the files are written here
+        _log.warning("no log writer process (%s): the logs are written between the steps", exc)
+        return None
+
+
+def _quietly(close: Callable[[], None]) -> None:
+    """``close()`` on a path that is already failing: its own error must not hide the first one."""
+    with contextlib.suppress(Exception):
+        close()
+
+
+class _Run:
+    """One run's folder, sinks and summary, from the opened sinks to ``summary.json``."""
+
+    def __init__(self, scenario: Scenario, cfg: Config, sim: Simulator, trim: TrimPoint, folder: Path | None,
+                 writer: WriterProcess | None):
+        self.scenario, self.cfg, self.sim, self.trim, self.folder = scenario, cfg, sim, trim, folder
+        self.writer = writer
+        self.files: list[str] = []
+        self.specs: list[tuple] = []  # the file sinks, for a salvage
+        self.record: Record | None = None
+        self.arrays: dict[str, np.ndarray] = {}
+        self.rows_lost = 0
+        self.files_end: float | None = None  # the last row's time [s] in files that a salvage mended
+        self.record_closed = self.summary_written = False
+
+    def open(self, meta: dict, outputs: Outputs, duration: float, progress: bool, keep_arrays: bool) -> None:
+        """Write ``config.json`` and open the sinks (in the log writer process, if there is one)."""
+        sinks, writer = [], self.writer
+        if self.folder is not None:
+            write_atomic(self.folder / "config.json", dumps(meta, indent=2).encode())
+            self.files.append("config.json")
+            self.specs = _sink_specs(self.folder, outputs, meta, self.cfg, self.files)
+            try:
+                if writer is not None:
+                    sinks.append(writer)
+                    writer.open(self.specs)
+                    writer.wait_open()
+                else:
+                    for name, args, kwargs in self.specs:
+                        sinks.append(resolve(name)(*args, **kwargs))
+                if outputs.mp4:  # drawn here: it renders the model
+                    sinks.append(_video_sink(self.folder, outputs, self.sim, duration, progress))
+                    self.files.append("video.mp4")
+            except BaseException:  # close the sinks already opened, so their files end properly
+                for s_ in sinks:
+                    _quietly(s_.close)
+                raise
+        # the summary's extremes are of these columns (_summary, _max_deg); tracking only them saves 15 us a row
+        self.record = Record(sinks, keep=keep_arrays or self.folder is None,
+                             tracked=("t", "tension", "cable_angle_long", "cable_angle_lat"))
+
+    def fly(self, stab: Controller, ref: Reference, ticks: tuple[int, int, int], progress: bool,
+            duration: float) -> dict:
+        """The flight, its files closed (and made to agree if their writer failed); the summary so far."""
+        scenario, sim, record = self.scenario, self.sim, self.record
+        bar_cls = _progress(progress)
+        bar = bar_cls(total=ticks[0], unit="step", desc=scenario.name, leave=False) if bar_cls else None
+        t0 = time.perf_counter()
+        flight_start = time.time()  # the wall clock at the first physics step (start-up measurements)
+        metrics = RunMetrics((self.trim.cable_angle_long, self.trim.cable_angle_lat), scenario.disturbances)
+        with _Interrupts() as stop:
+            flown = False
+            try:
+                status, reason, end = _fly(sim, scenario, stab, ref, record, ticks, bar, stop, metrics)
+                flown = True
+            finally:
+                # a second signal while the files are closed aborts (KeyboardInterrupt)
+                self._close_record(flight_raised=not flown)
+                if bar is not None:
+                    bar.close()
+                sim.close()
         if status is RunStatus.OK:
+            reason = f"ran {duration:g} s"
+        # a file that could not be finished (the disk filled while closing), said once
+        close_errors = [e for e in record.close_errors if e not in reason]
+        if record.close_errors and status is RunStatus.OK:
             status, end = RunStatus.FAILED, {"t": sim.time, "quantity": "log_write", "value": None, "limit": None}
-            reason = "; ".join(record.close_errors)
-        else:
-            reason += "; " + "; ".join(record.close_errors)
-    mj_warnings = sim.warnings()
-    for name, n in mj_warnings.items():
-        _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
-    wall = time.perf_counter() - t0
-    arrays = record.arrays() if record.keep else {}
-    summary = _summary(scenario, cfg, trim, status, reason, record, wall, dt) | {"end": end,
-                                                                                 "mujoco_warnings": mj_warnings}
-    summary |= metrics.summary() | {"controller": type(stab).__name__, "flight_start_unix_s": flight_start}
-    if summary.get("max_tension_N") is not None and cfg.load.kind != "none":
-        # the snatch load of a pick-up, or the peak of a manoeuvre, as a multiple of the load's weight
-        summary["max_tension_over_weight"] = summary["max_tension_N"] / summary["static_tension_N"]
-    plot = scenario.plot is not None and folder is not None and status is not RunStatus.FAILED
-    if len(record) and status is not RunStatus.FAILED and (scenario.summary is not None or plot):
+            reason = "; ".join(close_errors)
+        elif close_errors:
+            reason += "; " + "; ".join(close_errors)
+        if self.rows_lost:
+            reason += (f"; the files hold the first {len(record) - self.rows_lost} rows of {len(record)} (the "
+                       f"rows the log writer had written whole)")
+        mj_warnings = sim.warnings()
+        for name, n in mj_warnings.items():
+            _log.warning("%s: MuJoCo warning %s x %d", scenario.name, name, n)
+        wall = time.perf_counter() - t0
+        self.arrays = record.arrays() if record.keep else {}
+        summary = _summary(scenario, self.cfg, self.trim, status, reason, record, wall, sim.timestep)
+        summary |= {"end": end, "mujoco_warnings": mj_warnings} | metrics.summary()
+        summary |= {"controller": type(stab).__name__, "flight_start_unix_s": flight_start}
+        if self.rows_lost:  # the files' rows; the extremes and metrics are of every row the run computed
+            summary |= {"rows": len(record) - self.rows_lost, "rows_lost": self.rows_lost,
+                        "sim_time": self.files_end or 0.0}
+        if summary.get("max_tension_N") is not None and self.cfg.load.kind != "none":
+            # the snatch load of a pick-up, or the peak of a manoeuvre, as a multiple of the load's weight
+            summary["max_tension_over_weight"] = summary["max_tension_N"] / summary["static_tension_N"]
+        if stop.signal is not None:
+            summary["signal"] = stop.signal
+        return summary
+
+    def _close_record(self, flight_raised: bool) -> None:
+        """Close the sinks.  Where their files may disagree (the log writer process died, a sink broke
+        part-way through a block, or the flight raised between the sinks of this process), make them agree on
+        the rows the NPZ holds whole; then raise a sink's error that was not the disk's."""
+        self.record_closed = True
+        broken = None
+        try:
+            self.record.close()
+        except Exception as exc:  # noqa: BLE001 - raised below, once the files agree
+            broken = exc
+        died = self.writer is not None and self.writer.died
+        if self.specs and (broken is not None or died or (flight_raised and self.writer is None)):
+            from ..io.salvage import salvage
+
+            kept, self.files_end = salvage(self.specs)
+            self.rows_lost = len(self.record) - kept
+        if broken is not None and not flight_raised:  # the flight's own error says more
+            raise broken
+
+    def scenario_summary(self, ref: Reference, shaper_info: dict | None, status: str) -> dict:
+        """The scenario's own summary entries, and its figures (their files noted); none for a failed run."""
+        scenario, folder, record = self.scenario, self.folder, self.record
+        plot = scenario.plot is not None and folder is not None
+        if not (len(record) and status != RunStatus.FAILED and (scenario.summary is not None or plot)):
+            return {}
         # the trajectory, once, for the scenario's own summary and figures (from memory, or its NPZ)
-        traj = arrays or load_npz(folder / "trajectory.npz")[0]
+        traj = self.arrays or load_npz(folder / "trajectory.npz")[0]
+        out = {}
         if scenario.summary is not None:
-            summary |= scenario.summary(traj, {"trim": trim, "config": cfg, "reference": ref,
-                                               "shaper": shaper_info})
+            out = scenario.summary(traj, {"trim": self.trim, "config": self.cfg, "reference": ref,
+                                          "shaper": shaper_info})
         if plot:
-            for path in scenario.plot(traj, {"trim": trim, "config": cfg, "scenario": scenario}, folder):
-                files.append(Path(path).name)
-    if stop.signal is not None:
-        summary["signal"] = stop.signal
-    if folder is not None:
+            for path in scenario.plot(traj, {"trim": self.trim, "config": self.cfg, "scenario": scenario}, folder):
+                self.files.append(Path(path).name)
+        return out
+
+    def _write_summary(self, summary: dict) -> None:
+        folder = self.folder
         summary["folder"] = str(folder)
         # the files there are (a log that could not be finished keeps its .part name and is not listed)
-        files = [f for f in files if (folder / f).exists()]
-        summary["files"] = [str(folder / f) for f in files + ["summary.json"]]
-        write_atomic(folder / "summary.json", json.dumps(summary, indent=2).encode())
-        files.append("summary.json")
-    else:
-        summary["files"] = []
-    return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
+        self.files = [f for f in self.files if (folder / f).exists()]
+        summary["files"] = [str(folder / f) for f in self.files + ["summary.json"]]
+        write_atomic(folder / "summary.json", dumps(summary, indent=2).encode())
+        self.files.append("summary.json")
+        self.summary_written = True
+
+    def finish(self, summary: dict) -> RunResult:
+        """Write ``summary.json``; the run's result."""
+        if self.folder is not None:
+            self._write_summary(summary)
+        else:
+            summary["files"] = []
+        return RunResult(RunStatus(summary["status"]), summary["reason"], summary["sim_time"],
+                         summary["wall_time"], self.folder, self.files, self.arrays, summary)
+
+    def fail(self, exc: BaseException) -> None:
+        """A ``summary.json`` for a run that ``exc`` ended (status failed, or interrupted for a second signal),
+        unless the run wrote one; the files are closed first (they are named in it as they are)."""
+        if self.folder is None or self.summary_written:
+            return
+        if self.record is not None and not self.record_closed:
+            _quietly(lambda: self._close_record(flight_raised=True))
+        status = RunStatus.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else RunStatus.FAILED
+        rows = len(self.record) - self.rows_lost if self.record is not None else 0
+        t = (self.files_end if self.rows_lost else self.record.last("t")) if rows else None
+        reason = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        summary = {"scenario": self.scenario.name, "status": status.value, "exit_code": status.exit_code,
+                   "reason": reason, "sim_time": t or 0.0, "rows": rows,
+                   "end": {"t": self.sim.time, "quantity": "exception", "value": type(exc).__name__, "limit": None}}
+        with contextlib.suppress(Exception):  # the disk that failed the run may fail this too
+            self._write_summary(summary)
 
 
 def _check_viewer(outputs: Outputs) -> None:
@@ -380,7 +488,7 @@ def _ticks(cfg: Config, dt: float, duration: float, log_rate: float, control_rat
 
 
 class _Interrupts:
-    """SIGINT and SIGTERM during a run: the first asks the loop to stop before its next step, so that no row
+    """SIGINT, SIGTERM and SIGHUP during a run: the first asks the loop to stop before its next step, so that no row
     reaches some sinks and not others; a second aborts at once (KeyboardInterrupt), leaving what is written
     readable up to its last complete record.  Outside the main thread signals are left alone."""
 
@@ -395,7 +503,7 @@ class _Interrupts:
 
     def __enter__(self) -> _Interrupts:
         if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGINT, signal.SIGTERM):
+            for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):  # SIGHUP: the terminal closed
                 self._previous[sig] = signal.signal(sig, self._handle)
         return self
 
