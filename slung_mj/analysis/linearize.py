@@ -23,7 +23,6 @@ separate the rigid-body/pendulum coupling from the aerodynamics.
 """
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,6 +32,7 @@ import mujoco
 import numpy as np
 
 from .. import frames
+from ..files import dumps
 from ..model import names
 from ..model.sim import Simulator
 from ..model.sling.base import SLUNG_NEEDS
@@ -105,10 +105,10 @@ class LinearModel:
         if path.exists():
             raise FileExistsError(f"{path} exists: never overwritten")
         if path.suffix == ".json":
-            path.write_text(json.dumps(self.to_dict(), indent=1))
+            path.write_text(dumps(self.to_dict(), indent=1))
         elif path.suffix == ".npz":
             np.savez(path, A=self.A, B=self.B, states=np.array(self.states), controls=np.array(self.controls),
-                     eigenvalues=self.eigenvalues(), header=np.array(json.dumps({k: v for k, v in self.to_dict().items()
+                     eigenvalues=self.eigenvalues(), header=np.array(dumps({k: v for k, v in self.to_dict().items()
                                                                                   if k not in ("A", "B")})))
         else:
             raise ValueError(f"{path}: expected a .npz or .json file name")

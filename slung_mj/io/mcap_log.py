@@ -41,13 +41,20 @@ from pathlib import Path
 import numpy as np
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
-from mcap.exceptions import EndOfFile, InvalidMagic
+from mcap.exceptions import EndOfFile, InvalidMagic, RecordLengthLimitExceeded
+from mcap.exceptions import McapError as ReaderError
 from mcap.reader import StreamReader
 from mcap.writer import CompressionType, Writer
 from mcap_protobuf.schema import build_file_descriptor_set
 
+try:  # mcap decompresses zstd chunks with zstandard when installed (its dependency), and raises its error
+    from zstandard import ZstdError
+except ImportError:  # pragma: no cover - then mcap raises its own UnsupportedCompressionError
+    ZstdError = ReaderError
+
 from .. import __version__
 from ..config import ConfigError
+from ..files import dumps
 from .record import BlockSink
 from .schema import COLUMNS, TOPICS, VECTORS
 
@@ -209,7 +216,7 @@ class McapSink(BlockSink):
             sid = self._w.register_schema(name=cls.DESCRIPTOR.full_name, encoding="protobuf",
                                           data=build_file_descriptor_set(cls).SerializeToString())
             self._channels[topic] = self._w.register_channel(topic=topic, message_encoding="protobuf", schema_id=sid)
-        info = {k: json.dumps(v) if not isinstance(v, str) else v for k, v in meta.items()}
+        info = {k: dumps(v) if not isinstance(v, str) else v for k, v in meta.items()}
         info["time_epoch"] = "log_time = sim time in ns since the run's start (t = 0 at the trimmed start)"
         info["precision"] = (f"{precision}: the record channels' numbers (t and {', '.join(EXACT_TOPICS)} are "
                              f"always float64); /tf and /scene are rounded to it")
@@ -327,20 +334,31 @@ def _records(path: Path):
     """Every record of the file in order, read as a stream: a finished file and one cut short by a crash
     (no summary or footer) read the same way, the latter up to its last complete record, with a warning.
 
-    Raises McapError for an empty file or one that is not an MCAP; any other error propagates.
+    Raises McapError for an empty file, one that is not an MCAP or a damaged one (the reader's own errors,
+    named), and for a FIFO, a device or a folder before opening it; any other error propagates.
     """
+    from .inputs import regular_file
+
+    path = regular_file(path, "an MCAP log", McapError)
+    # no record is longer than the file: a damaged length field is an error here, not 4 GiB read into memory
+    limit = max(1, path.stat().st_size)
     with open(path, "rb") as fh:
         n = 0
         try:
-            for rec in StreamReader(fh, skip_magic=False, emit_chunks=False).records:
+            for rec in StreamReader(fh, skip_magic=False, emit_chunks=False, record_size_limit=limit).records:
                 n += 1
                 yield rec
         except InvalidMagic as exc:
             raise McapError(f"{path}: not an MCAP file ({exc})") from None
-        except (EndOfFile, struct.error):  # what the reader raises on a file that ends inside a record
+        except (EndOfFile, RecordLengthLimitExceeded, struct.error):  # a file that ends inside a record
             if n == 0:
                 raise McapError(f"{path}: empty, or not an MCAP file") from None
             _log.warning("%s ends inside a record (a run that was killed): read its %d complete records", path, n)
+        except (ReaderError, ValueError, ZstdError, RuntimeError) as exc:
+            # an unsupported compression, a CRC that does not match, a chunk that does not decompress (zstd,
+            # lz4: RuntimeError), text that is not UTF-8: a damaged file
+            raise McapError(f"{path}: a damaged MCAP file, record {n + 1} cannot be read "
+                            f"({type(exc).__name__}: {exc})") from None
 
 
 def _iter_messages(path: Path):
@@ -354,7 +372,10 @@ def _iter_messages(path: Path):
         elif isinstance(rec, Channel):
             channels[rec.id] = rec
         elif isinstance(rec, Message):
-            ch = channels[rec.channel_id]
+            ch = channels.get(rec.channel_id)
+            if ch is None:
+                raise McapError(f"{path}: a message on channel {rec.channel_id}, which no channel record "
+                                "declares before it (a damaged file)")
             yield schemas.get(ch.schema_id), ch, rec
 
 
@@ -371,7 +392,7 @@ def read_metadata(path: Path) -> dict:
 def _maybe_json(v: str):
     try:
         return json.loads(v)
-    except ValueError:
+    except (ValueError, RecursionError):  # not JSON, or nested too deeply to decode: kept as the text
         return v
 
 
@@ -398,23 +419,39 @@ def _protobuf_decoder(schema):
 def read_mcap(path: Path) -> dict[str, dict[str, np.ndarray]]:
     """numpy arrays per record channel and field: ``{topic: {field: array (T,) or (T, k)}}`` (the protobuf
     channels of this version, the JSON channels of earlier ones)."""
+    from google.protobuf.message import Error as ProtobufError
+
     cols: dict[str, dict[str, list]] = {}
     decoders: dict[int, object] = {}
     for schema, channel, message in _iter_messages(Path(path)):
-        if channel.message_encoding == "json":
-            msg = {k: _unclean(v) for k, v in json.loads(message.data).items()}
-        elif channel.topic in TOPICS and channel.message_encoding == "protobuf" and schema is not None \
-                and schema.name.startswith("slung_mj."):
-            decode = decoders.get(schema.id)
-            if decode is None:
-                decode = decoders[schema.id] = _protobuf_decoder(schema)
-            msg = decode(message.data)
-        else:
-            continue
+        try:
+            if channel.message_encoding == "json" and channel.topic in TOPICS:
+                msg = {k: _unclean(v) for k, v in json.loads(message.data).items()}
+            elif channel.topic in TOPICS and channel.message_encoding == "protobuf" and schema is not None \
+                    and schema.name.startswith("slung_mj."):
+                decode = decoders.get(schema.id)
+                if decode is None:
+                    decode = decoders[schema.id] = _protobuf_decoder(schema)
+                msg = decode(message.data)
+            else:
+                continue
+        except (ProtobufError, ValueError, TypeError, AttributeError, KeyError, RecursionError) as exc:
+            # a schema or message that does not decode: written by another tool under our names, or damaged
+            raise McapError(f"{path}: the message on {channel.topic} at log time {message.log_time} ns does not "
+                            f"decode as its schema says ({type(exc).__name__}: {exc})") from None
         dst = cols.setdefault(channel.topic, {})
         for k, v in msg.items():
             dst.setdefault(k, []).append(v)
-    return {topic: {k: np.array(v, dtype=float) for k, v in fields.items()} for topic, fields in cols.items()}
+    out: dict[str, dict[str, np.ndarray]] = {}
+    for topic, fields in cols.items():
+        out[topic] = {}
+        for k, v in fields.items():
+            try:
+                out[topic][k] = np.array(v, dtype=float)
+            except (ValueError, TypeError):  # text, or arrays whose length changes from message to message
+                raise McapError(f"{path}: {topic} field {k} is not a number, or an array of one length, in "
+                                "every message") from None
+    return out
 
 
 def _unclean(v):

@@ -19,7 +19,6 @@ The 13-state model (rigid sling, point load: the seed's) is used unless ``model=
 from __future__ import annotations
 
 import csv
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +30,7 @@ from ..analysis.linearize import linearize
 from ..analysis.modes import least_stable
 from ..analysis.trim import trim
 from ..config import Config, ConfigError, make_config, override
+from ..files import dumps, write_atomic
 from ..model.sim import Simulator
 from ..units import FOOT, POUND
 from .tracking import MOVE_THRESHOLD, describe_move, movement, table_text, track
@@ -293,9 +293,9 @@ def write(study: Study, folder: Path) -> list[Path]:
                                 repr(float(m.eigenvalue.imag)), repr(float(m.damping)), repr(float(m.frequency))])
     files.append(path)
     data = study.to_dict()
-    (folder / "poles.json").write_text(json.dumps(data, indent=1))
-    (folder / "summary.json").write_text(json.dumps({"study": study.name, "conclusion": study.conclusion,
-                                                     "files": [str(f) for f in files]}, indent=1))
+    write_atomic(folder / "poles.json", dumps(data, indent=1).encode())
+    write_atomic(folder / "summary.json", dumps({"study": study.name, "conclusion": study.conclusion,
+                                                "files": [str(f) for f in files]}, indent=1).encode())
     return files + [folder / "poles.json", folder / "summary.json"]
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ...config import Config, to_dict
-from ...io.record import write_atomic
+from ...files import dumps, write_atomic
 from . import design
 
 _log = logging.getLogger("slung_mj.autopilot")
@@ -144,9 +144,12 @@ def design_schedule(cfg: Config) -> Schedule:
 
 
 def cache_dir() -> Path:
-    """``$SLUNG_MJ_CACHE`` or ``~/.cache/slung-mj``."""
-    env = os.environ.get("SLUNG_MJ_CACHE")
-    return Path(env) if env else Path.home() / ".cache" / "slung-mj"
+    """``$SLUNG_MJ_CACHE`` or ``~/.cache/slung-mj``; a value that names no folder raises ConfigError
+    (:func:`slung_mj.env.cache_folder` says what is allowed)."""
+    from ...env import cache_folder
+
+    env = cache_folder(os.environ.get("SLUNG_MJ_CACHE"))
+    return env if env else Path.home() / ".cache" / "slung-mj"
 
 
 def cache_path(cfg: Config) -> Path:
@@ -155,7 +158,7 @@ def cache_path(cfg: Config) -> Path:
 
 def save(schedule: Schedule, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, json.dumps(schedule.to_json(), indent=1).encode())
+    write_atomic(path, dumps(schedule.to_json(), indent=1).encode())
     return path
 
 

@@ -7,7 +7,6 @@ Output: a JSON-serialisable dict (SI) and, with ``out_dir``, ``*.csv``, ``vibrat
 from __future__ import annotations
 
 import csv
-import json
 import math
 import multiprocessing
 import os
@@ -18,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...files import dumps, write_atomic
 from ...model.sling import SLING_KINDS
 from .plots import _plots
 from .rigs import (
@@ -451,5 +451,5 @@ def _run(p: SeedParameters, n: int, out: dict, out_dir: Path | None, jobs: _Jobs
     first = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors")
     out = _jsonable({**{key: out[key] for key in first}, **{key: v for key, v in out.items() if key not in first}})
     if out_dir is not None:
-        (out_dir / "vibration.json").write_text(json.dumps(out, indent=1))
+        write_atomic(out_dir / "vibration.json", dumps(out, indent=1).encode())
     return out
