@@ -103,6 +103,16 @@ def _new_file(*suffixes: str):
     return parse
 
 
+def _ip_address(text: str) -> str:
+    import ipaddress
+
+    try:
+        return str(ipaddress.ip_address(text.strip()))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: not an IP address (e.g. 127.0.0.1, or 0.0.0.0 for every "
+                                         "interface)") from None
+
+
 def _size(text: str):
     from .io.video import VideoError, parse_size
 
@@ -160,6 +170,9 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("source", type=Path, metavar="RUN_OR_FILE")
     rp.add_argument("--save", type=_new_file(".rrd"), default=None, metavar="OUT.rrd",
                     help="write the recording here, no viewer")
+    rp.add_argument("--bind", type=_ip_address, default=None, metavar="ADDRESS",
+                    help="the IP address the viewer's server listens on (default 127.0.0.1, this machine only; "
+                         "0.0.0.0 or :: serves the recording to every network interface)")
     def flight(pp, study=False):
         pp.add_argument("--airframe", type=_nonempty, default=None, metavar="NAME_OR_TOML",
                         help="bo105 (default), lynx, puma or a .toml")
@@ -286,10 +299,15 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _set_gl(args) -> None:
-    if getattr(args, "gl", None):
+def _set_gl(args, render: bool) -> None:
+    """MUJOCO_GL for mujoco's first import: --gl, else the environment's (checked: mujoco refuses an unknown
+    backend only when first imported, with a traceback), else osmesa to render and disable otherwise; written
+    back normalised, as mujoco reads it."""
+    from .env import mujoco_gl
+
+    if render and getattr(args, "gl", None):
         os.environ["MUJOCO_GL"] = args.gl
-    os.environ.setdefault("MUJOCO_GL", "osmesa")
+    os.environ["MUJOCO_GL"] = mujoco_gl(render) or ("osmesa" if render else "disable")
     if os.environ["MUJOCO_GL"] == "osmesa":
         os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
@@ -311,13 +329,12 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
-    if args.command == "render" or (args.command == "run" and args.mp4):
-        _set_gl(args)
-    else:  # nothing here renders: mujoco need not load an OpenGL library (glfw: 40-70 ms of the start-up)
-        os.environ.setdefault("MUJOCO_GL", "disable")
     with contextlib.suppress(ValueError):  # not the main thread: no signal handler
         signal.signal(signal.SIGTERM, _sigterm)
     try:
+        # nothing but render and run --mp4 renders: the others need no OpenGL library loaded (glfw: 40-70 ms
+        # of the start-up)
+        _set_gl(args, args.command == "render" or (args.command == "run" and args.mp4))
         return _dispatch(args)
     except (ConfigError, UnitError, FileExistsError, FileNotFoundError) as exc:
         print(f"slung-mj: error: {exc}", file=sys.stderr)
@@ -364,6 +381,10 @@ def _cmd_list(args) -> int:
 def _cmd_run(args) -> int:
     from .io import writer
 
+    if not args.no_rrd:  # the Rerun sink reads it too, but in the writer process: refuse it before that starts
+        from .env import rrd_flush_timeout
+
+        rrd_flush_timeout()
     # the log writer process starts now, so that its start overlaps the imports below (mujoco, scipy)
     writer.prestart(writer.preload_for(not args.no_mcap, not args.no_rrd, args.spawn, args.connect))
     from .runs import scenario
@@ -439,13 +460,15 @@ def _cmd_vibration(args) -> int:
 def _cmd_replay(args) -> int:
     from .runs.replay import rerun_recording
 
+    if args.save is not None and args.bind is not None:
+        raise ConfigError("--bind with --save: --save starts no viewer, so nothing listens; give one or the other")
     src = rerun_recording(args.source, args.save)
     if args.save is not None:
         print(f"saved {src}")
         return 0
     from .io import rerun_log
 
-    rerun_log.spawn_viewer(src)
+    rerun_log.spawn_viewer(src, bind=args.bind or "127.0.0.1")
     return 0
 
 
@@ -568,9 +591,10 @@ def _cmd_autopilot(args) -> int:
     from .config import make_config, override
     from .control.autopilot import report as rep
     from .control.autopilot.law import variant_for
-    from .control.autopilot.schedule import cache_path, design_schedule, save
+    from .control.autopilot.schedule import cache_dir, cache_path, design_schedule, save
     from .runs.runner import new_run_folder
 
+    cache_dir()  # a bad SLUNG_MJ_CACHE is refused now, not after the design (minutes) when it is cached
     cfg = override(make_config("bo105"), ["controller=autopilot", *_assignments(args)])
     sched = design_schedule(cfg)
     cached = None

@@ -452,6 +452,12 @@ class Config:
 # ----------------------------------------------------------------------------- validation
 
 
+#: what a configuration's name may be, where it becomes part of a file or folder name: a path separator or
+#: ".." would put the folder elsewhere, a leading dot hide it, a leading dash read as an option, a space or a
+#: control character break a shell's use of it
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,63}")
+
+
 def _check_number(path: str, value: Any, meta: dict) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConfigError(f"{path} = {value!r}: expected a number in {SI_UNIT.get(meta['unit'], meta['unit'])}")
@@ -577,6 +583,17 @@ def validate(obj: Any, path: str = "") -> None:
         _check_number(name, value, meta)
     if isinstance(obj, Airframe):
         _check_inertia(obj, path)
+        if not NAME_PATTERN.fullmatch(obj.name) or ".." in obj.name:
+            raise ConfigError(f"{path}name = {_short(obj.name)}: not usable in a file name (it names run folders, "
+                              f"e.g. autopilot-NAME-TIME); allowed: 1 to 64 ASCII letters, digits, '_', '-', "
+                              f"'.' and '+', beginning with a letter or digit (no '/', '\\', spaces or '..')")
+    if isinstance(obj, Wind) and math.hypot(*obj.gust_direction) < 1e-6:
+        raise ConfigError(f"{path}gust_direction = {obj.gust_direction}: a zero vector has no direction; "
+                          f"allowed: any vector of length > 0 (it is normalised), e.g. 0,1,0; for no gust set "
+                          f"{path}gust_amplitude = 0")
+    if isinstance(obj, Autopilot) and len(set(obj.schedule_speeds)) < len(obj.schedule_speeds):
+        raise ConfigError(f"{path}schedule_speeds = {obj.schedule_speeds}: a speed given twice (the gains are "
+                          f"interpolated between design points); allowed: each speed once")
     if isinstance(obj, ControlLimits):
         for f in fields(obj):
             lo, hi = getattr(obj, f.name)
@@ -615,6 +632,8 @@ MAX_AIRFRAME_BYTES = 1_000_000
 
 def _from_dict(cls, data: dict, path: str):
     """Build dataclass ``cls`` from a TOML table, rejecting unknown keys."""
+    if not isinstance(data, dict):  # e.g. main_rotor = 5, or a list of numbers where tables belong
+        raise ConfigError(f"{path.rstrip('.')} = {_short(data)}: expected a table of {cls.__name__} fields")
     names = {f.name: f for f in fields(cls)}
     unknown = set(data) - set(names)
     if unknown:
@@ -664,16 +683,22 @@ def load_airframe(name_or_path: str | Path) -> Airframe:
     if not path.is_file() or path.stat().st_size > MAX_AIRFRAME_BYTES:
         raise ConfigError(f"airframe file {path}: not a regular file of at most {MAX_AIRFRAME_BYTES // 1000} kB")
     try:
-        source = path.read_text(encoding="utf-8")
+        # utf-8-sig: a byte-order mark (Windows editors write one) is not part of the TOML
+        source = path.read_text(encoding="utf-8-sig")
         data = tomllib.loads(source)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"airframe file {path}: not valid TOML ({exc})") from None
     except UnicodeDecodeError:
         raise ConfigError(f"airframe file {path}: not a text (UTF-8) file") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise ConfigError(f"airframe file {path}: arrays or inline tables nested too deeply to read") from None
     data.pop("source", None)
     try:
         af = _from_dict(Airframe, data.get("airframe", data), "airframe.")
         validate(af, "airframe.")
+    except RecursionError:  # a value nested too deeply even to print in the message
+        raise ConfigError(f"airframe file {path}: a value nested too deeply (an airframe's are numbers, text "
+                          f"and lists of numbers)") from None
     except ConfigError as exc:
         if path.parent == AIRFRAME_DIR:
             raise
@@ -681,6 +706,15 @@ def load_airframe(name_or_path: str | Path) -> Airframe:
         line = _toml_line(source, m.group(1)) if m else None
         raise ConfigError(f"airframe file {path}{f', line {line}' if line else ''}: {exc}") from None
     return af
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a value from a file may be long, or nested deeply)."""
+    try:
+        text = repr(value)
+    except RecursionError:
+        text = f"<a {type(value).__name__} nested too deeply>"
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _toml_line(text: str, field: str) -> int | None:

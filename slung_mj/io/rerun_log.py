@@ -26,6 +26,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from ..env import rrd_flush_timeout
 from ..frames import ned_to_world, wxyz_to_xyzw
 from .errors import ViewerError
 from .record import BlockSink
@@ -156,6 +157,9 @@ class RerunSink(BlockSink):
         if spawn:
             sinks.append(rr.GrpcSink(spawn_local_viewer()))
         self._live = bool(connect or spawn)
+        # how long closing waits for the SDK to write the file [s]: read (and checked) now, so that a bad
+        # SLUNG_MJ_RRD_FLUSH_TIMEOUT stops the run before it starts, not when it ends
+        self._file_timeout = None if self._live else rrd_flush_timeout()
         if block is None:
             # a viewer watching gets a block every 5 s at the default 50 Hz; a file only, larger and fewer
             # blocks (each send_columns call per plotted field has a fixed cost)
@@ -194,7 +198,7 @@ class RerunSink(BlockSink):
             self._flush()
             # neither a viewer that has gone (or never took data) nor a file that cannot be written (the
             # SDK's writer stops on a full disk and its flush would wait for ever) may hold the run's end
-            timeout = VIEWER_FLUSH_TIMEOUT if self._live else FILE_FLUSH_TIMEOUT
+            timeout = VIEWER_FLUSH_TIMEOUT if self._live else self._file_timeout
             error = None
             try:
                 self.rec.flush(timeout_sec=timeout)
@@ -241,16 +245,18 @@ def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None =
     return Path(path)
 
 
-def spawn_viewer(path: Path, *, wait: float = 3.0) -> None:
+def spawn_viewer(path: Path, *, wait: float = 3.0, bind: str = "127.0.0.1") -> None:
     """Open an .rrd in the Rerun viewer (the ``rerun`` program shipped with rerun-sdk).
 
-    Raises ViewerError, with the viewer's own message, when there is no display or the viewer exits within
-    ``wait`` seconds [s]: its failure is never lost.
+    The viewer's gRPC server listens on ``bind`` (an IP address; ``0.0.0.0`` or ``::`` for every interface):
+    loopback by default, where the ``rerun`` program's own default is every interface, which would serve the
+    recording to the whole network.  Raises ViewerError, with the viewer's own message, when there is no
+    display or the viewer exits within ``wait`` seconds [s]: its failure is never lost.
     """
     import subprocess
 
     _require_display("; write the recording with --save FILE.rrd and open it where there is a display")
-    proc, log = _start_viewer([str(path)])
+    proc, log = _start_viewer(["--bind", bind, os.path.abspath(path)])  # absolute: never read as an option
     try:
         proc.wait(timeout=wait)
     except subprocess.TimeoutExpired:
@@ -261,8 +267,6 @@ def spawn_viewer(path: Path, *, wait: float = 3.0) -> None:
 
 #: how long the end of a run waits for a live viewer to take the last data [s]
 VIEWER_FLUSH_TIMEOUT = 5.0
-#: how long closing waits for the SDK to write an .rrd file [s]
-FILE_FLUSH_TIMEOUT = float(os.environ.get("SLUNG_MJ_RRD_FLUSH_TIMEOUT", "30"))
 
 
 def spawn_local_viewer(port: int = 9876, timeout: float = 15.0) -> str:

@@ -31,8 +31,13 @@ class VideoError(ValueError):
 
 
 def check_gl() -> None:
+    """Raise (naming MUJOCO_GL) unless mujoco can render offscreen: MUJOCO_GL set before mujoco was imported,
+    to a backend (osmesa, egl, ...), not to one that turns rendering off."""
     import sys
 
+    from ..env import mujoco_gl
+
+    mujoco_gl(render=True)
     if "mujoco" in sys.modules and not os.environ.get("MUJOCO_GL"):
         raise VideoError("MUJOCO_GL was not set before mujoco was imported; set MUJOCO_GL=osmesa (or egl) "
                          "in the environment to render offscreen")
