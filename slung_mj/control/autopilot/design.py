@@ -104,6 +104,9 @@ class DesignPoint:
     analysis: dict[str, dict] = field(default_factory=dict)
     pendulum_frequency: float | None = None  # closed-loop pendulum (no ALDS) [rad/s]
     pendulum_damping_open: float | None = None  # ... and its damping ratio
+    #: the plant each variant's analysis closes the loop on, by base variant (a "-noalds" variant shares its
+    #: base's): what a cached schedule is checked against (:func:`slung_mj.control.autopilot.schedule.verify`)
+    plants: dict[str, Plant] = field(default_factory=dict)
 
 
 def _jacobian(f, x0: np.ndarray, h: float = 1e-6) -> np.ndarray:
@@ -359,7 +362,8 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     point = DesignPoint(airspeed=speed, trim_controls=tp.controls.as_tuple(), trim_attitude=(tp.phi, tp.theta),
                         trim_velocity_body=tp.velocity_body,
                         trim_cable=tuple(0.0 if not math.isfinite(c) else float(c) for c in cable),
-                        states=states, gains=out_gains, analysis=analysis)
+                        states=states, gains=out_gains, analysis=analysis,
+                        plants={v: p for v, p in plants.items() if not v.endswith("-noalds")})
     if has_load:
         a_pos = analysis["position-noalds"]
         pend = [(complex(*e), z) for e, n, z in zip(a_pos["eigenvalues"], a_pos["names"], a_pos["damping"],

@@ -7,6 +7,12 @@ environment, the actuator lag, the speeds, the design weights and the package ve
 ``controller = "autopilot"`` reads the cache, or designs and caches the schedule when it is missing (a few
 seconds).  The cache folder is ``$SLUNG_MJ_CACHE`` or ``~/.cache/slung-mj``; a cache that cannot be
 written only costs the design time.
+
+The key names the inputs, not the content, so an entry is checked before it is flown (:func:`verify`): its
+SHA-256 over its content (stored with it), every number finite, and each variant's loop closed again on the
+design plant stored with it: stable, with the eigenvalues its analysis recorded.  An entry that fails (a
+corrupted file, gains edited, NaN) is designed again, with a warning.  The check finds accidents and edits
+made without the package; a cache folder is as trusted as its owner's other files.
 """
 from __future__ import annotations
 
@@ -25,7 +31,7 @@ from . import design
 
 _log = logging.getLogger("slung_mj.autopilot")
 #: raise when the design method changes, so that old caches are not used
-DESIGN_VERSION = 2
+DESIGN_VERSION = 3
 #: the loops' delay in the margins: half a control period at 100 Hz (zero-order hold)
 HOLD_DELAY = 0.005
 
@@ -68,6 +74,8 @@ class Schedule:
     pendulum_frequency: list[float | None]
     pendulum_damping_open: list[float | None]
     has_load: bool
+    #: per speed: base variant -> the design plant its loops are analysed on (A (m, m), B (m, 4), states)
+    plants: list[dict[str, design.Plant]]
 
     def at(self, speed: float) -> dict:
         """The schedule at airspeed ``speed`` [m/s] (linear interpolation, held beyond the ends)."""
@@ -94,16 +102,20 @@ class Schedule:
                 "trim_controls": self.trim_controls.tolist(), "trim_attitude": self.trim_attitude.tolist(),
                 "trim_velocity_body": self.trim_velocity_body.tolist(), "trim_cable": self.trim_cable.tolist(),
                 "analysis": self.analysis, "pendulum_frequency": self.pendulum_frequency,
-                "pendulum_damping_open": self.pendulum_damping_open, "has_load": self.has_load}
+                "pendulum_damping_open": self.pendulum_damping_open, "has_load": self.has_load,
+                "plants": [{v: {"A": p.A.tolist(), "B": p.B.tolist(), "states": list(p.states)}
+                            for v, p in point.items()} for point in self.plants]}
 
     @classmethod
     def from_json(cls, d: dict) -> Schedule:
         return cls(key=d["key"], speeds=np.array(d["speeds"]), states=tuple(d["states"]),
-                   gains={v: np.array(k) for v, k in d["gains"].items()},
+                   gains={v: np.array(k, dtype=float) for v, k in d["gains"].items()},
                    trim_controls=np.array(d["trim_controls"]), trim_attitude=np.array(d["trim_attitude"]),
                    trim_velocity_body=np.array(d["trim_velocity_body"]), trim_cable=np.array(d["trim_cable"]),
                    analysis=d["analysis"], pendulum_frequency=d["pendulum_frequency"],
-                   pendulum_damping_open=d["pendulum_damping_open"], has_load=d["has_load"])
+                   pendulum_damping_open=d["pendulum_damping_open"], has_load=d["has_load"],
+                   plants=[{v: design.Plant(np.array(p["A"], dtype=float), np.array(p["B"], dtype=float),
+                                            tuple(p["states"])) for v, p in point.items()} for point in d["plants"]])
 
 
 def design_schedule(cfg: Config) -> Schedule:
@@ -140,7 +152,7 @@ def design_schedule(cfg: Config) -> Schedule:
                     analysis=[_clean(p.analysis) for p in points],
                     pendulum_frequency=[p.pendulum_frequency for p in points],
                     pendulum_damping_open=[p.pendulum_damping_open for p in points],
-                    has_load=cfg.load.kind != "none")
+                    has_load=cfg.load.kind != "none", plants=[p.plants for p in points])
 
 
 def cache_dir() -> Path:
@@ -156,24 +168,106 @@ def cache_path(cfg: Config) -> Path:
     return cache_dir() / "autopilot" / f"schedule-{schedule_key(cfg)}.json"
 
 
+def content_hash(entry: dict) -> str:
+    """SHA-256 (hex) of a cache entry's content: its canonical JSON without the hash itself."""
+    body = {k: v for k, v in entry.items() if k != "content_sha256"}
+    return hashlib.sha256(dumps(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
 def save(schedule: Schedule, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, dumps(schedule.to_json(), indent=1).encode())
+    entry = schedule.to_json()
+    entry["content_sha256"] = content_hash(entry)
+    write_atomic(path, dumps(entry, indent=1).encode())
     return path
 
 
-def load_or_design(cfg: Config) -> Schedule:
-    """The cached schedule of ``cfg``, or a new design (cached when the folder is writable)."""
+#: how closely a cached loop's eigenvalues, closed again, must equal those its analysis recorded (relative to
+#: the largest magnitude; the same LAPACK on the same numbers gives them to rounding)
+EIGENVALUE_RTOL = 1e-6
+
+
+def verify(schedule: Schedule) -> str | None:
+    """Why ``schedule`` must not be flown (None if it may): a number that is not finite, or a variant whose
+    loop, closed again on its stored design plant, is unstable or has other eigenvalues than its analysis
+    recorded (gains edited or corrupted)."""
+    for name in ("speeds", "trim_controls", "trim_attitude", "trim_velocity_body", "trim_cable"):
+        if not np.all(np.isfinite(getattr(schedule, name))):
+            return f"{name} not finite"
+    if len(schedule.plants) != len(schedule.speeds) or len(schedule.analysis) != len(schedule.speeds):
+        return "design plants or analyses missing"
+    for variant, k_all in schedule.gains.items():
+        if k_all.shape[:2] != (len(schedule.speeds), 4) or not np.all(np.isfinite(k_all)):
+            return f"gains of {variant!r} not finite, or of the wrong shape {k_all.shape}"
+        for i, speed in enumerate(schedule.speeds):
+            plant = schedule.plants[i].get(variant.removesuffix("-noalds"))
+            if plant is None:
+                return f"no design plant for {variant!r} at {speed:g} m/s"
+            k = k_all[i][:, [schedule.states.index(s) for s in plant.states]]
+            lam = np.linalg.eig(plant.A - plant.B @ k)[0]  # as design.name_modes computes them
+            if not np.all(np.isfinite(lam)) or lam.real.max() >= 0.0:
+                return f"the {variant!r} loop at {speed:g} m/s is unstable (max Re = {lam.real.max():.3g} 1/s)"
+            recorded = np.array([complex(*e) for e in schedule.analysis[i][variant]["eigenvalues"]])
+            upper = lam[lam.imag >= -1e-9]  # the analysis keeps one of each conjugate pair, as name_modes does
+            if not _same_eigenvalues(upper, recorded):
+                return f"the {variant!r} gains at {speed:g} m/s do not give the eigenvalues their analysis recorded"
+    return None
+
+
+def _same_eigenvalues(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether the eigenvalues ``a`` and ``b`` are the same set to :data:`EIGENVALUE_RTOL` (paired by the
+    assignment that minimises the total distance: no order is assumed)."""
+    from scipy.optimize import linear_sum_assignment
+
+    if a.shape != b.shape:
+        return False
+    if a.size == 0:
+        return True
+    dist = np.abs(a[:, None] - b[None, :])
+    rows, cols = linear_sum_assignment(dist)
+    return bool(dist[rows, cols].max() <= EIGENVALUE_RTOL * max(1.0, float(np.abs(b).max())))
+
+
+def load_cached(cfg: Config) -> Schedule | None:
+    """The cached schedule of ``cfg`` if there is one that passes its checks (:func:`verify`); None, with a
+    warning for an entry that does not, else quietly."""
     path = cache_path(cfg)
     try:
         data = json.loads(path.read_text())
-        if data.get("key") == schedule_key(cfg) and data.get("design_version") == DESIGN_VERSION:
-            return Schedule.from_json(data)
     except FileNotFoundError:
-        pass
-    except (OSError, ValueError, KeyError) as exc:
+        return None
+    except (OSError, ValueError) as exc:
         _log.warning("autopilot schedule cache %s unreadable (%s): designing again", path, exc)
+        return None
+    if not isinstance(data, dict) or data.get("key") != schedule_key(cfg) \
+            or data.get("design_version") != DESIGN_VERSION:
+        return None  # another design's entry (or an older method's): not this one's
+    if data.get("content_sha256") != content_hash(data):
+        _log.warning("autopilot schedule cache %s: its content does not match its SHA-256 (corrupted or edited): "
+                     "designing again", path)
+        return None
+    try:
+        sched = Schedule.from_json(data)
+        reason = verify(sched)
+    except (KeyError, TypeError, ValueError, IndexError) as exc:
+        reason = f"malformed ({type(exc).__name__}: {exc})"
+    if reason is not None:
+        _log.warning("autopilot schedule cache %s: %s: designing again", path, reason)
+        return None
+    return sched
+
+
+def load_or_design(cfg: Config) -> Schedule:
+    """The cached schedule of ``cfg`` (checked: :func:`load_cached`), or a new design (cached when the folder is
+    writable)."""
+    sched = load_cached(cfg)
+    if sched is not None:
+        return sched
+    path = cache_path(cfg)
     sched = design_schedule(cfg)
+    reason = verify(sched)
+    if reason is not None:  # flown all the same (it is the design); a cache of it is refused on every load
+        _log.warning("autopilot schedule: %s", reason)
     try:
         save(sched, path)
     except OSError as exc:
