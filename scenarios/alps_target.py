@@ -1,6 +1,8 @@
 """Automatic load positioning (ALPS, after HALAS): the autopilot puts the load, not the helicopter, over a
-target 20 m to the east and holds it there.  The summary gives the target (MuJoCo world frame) and the final
-horizontal distance of the load from it."""
+target 20 m to the east and holds it there.  The summary gives the target in NED, as the trajectory's load
+position is (``load_target_ned`` [m]: north, east, down), and the final horizontal distance of the load from
+it.  ``load_target`` is the same point in MuJoCo's world frame (x north, y west, z up), the key's meaning
+before ``load_target_ned`` existed, kept for the readers of older summaries."""
 import math
 
 import numpy as np
@@ -20,7 +22,8 @@ def _summary(arrays, ctx):
     t = arrays["t"]
     outside = np.where(d > 0.5)[0]
     settle = float(t[outside[-1]] - START) if len(outside) and outside[-1] < len(t) - 1 else None
-    return {"load_target": [float(v) for v in target], "load_position_error_m": float(d[-1]),
+    return {"load_target_ned": [float(n), float(e), z], "load_target": [float(v) for v in target],
+            "load_position_error_m": float(d[-1]),
             "load_settling_time_s": settle if len(outside) else 0.0,
             "helicopter_offset_from_target_m": float(math.hypot(arrays["x"][-1] - n, arrays["y"][-1] - e))}
 

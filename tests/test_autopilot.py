@@ -196,6 +196,9 @@ def test_alps_puts_the_load_on_target():
     assert s["load_position_error_m"] < 0.5
     assert s["load_settling_time_s"] is not None and s["load_settling_time_s"] < 30.0
     assert len(s["load_target"]) == 3 and s["load_target"][1] == pytest.approx(-20.0)  # 20 m east = world -y
+    # the NED target is in the trajectory's frame: 20 m east, at the load's starting depth (down positive)
+    assert s["load_target_ned"][:2] == pytest.approx([0.0, 20.0])
+    assert s["load_target_ned"][2] == pytest.approx(-s["load_target"][2])
 
 
 def test_zvd_shaping_removes_the_residual_swing():

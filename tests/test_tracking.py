@@ -79,13 +79,17 @@ def test_a_real_root_is_never_named_a_pendulum():
     (-0.05, -0.10, "moves away from the right half-plane", False),
     (+0.245, +0.241, "stays unstable, in the right half-plane", False),
     (-0.050, -0.052, "stays stable", False),
+    # unstable at both ends: the phugoid that moves left stays in the right half-plane, and the text says so
+    (+0.30, +0.20, "moves left and stays unstable", False),
+    (+0.20, +0.30, "moves further into the right half-plane", True),
 ])
 def test_movement_sentences_only_where_true(re0, re1, sentence, right):
     """Each sentence appears only under its condition: a sign change, |dRe| > the threshold, or neither."""
     text = describe_move(re0, re1)
     assert text.startswith(sentence), text
     assert moves_right(re0, re1) is right
-    others = ("crosses into", "crosses out of", "moves towards", "moves away from", "stays")
+    others = ("crosses into", "crosses out of", "moves towards", "moves away from", "moves left", "moves further",
+              "stays")
     assert sum(text.startswith(o) for o in others) == 1
     assert abs(re1 - re0) <= MOVE_THRESHOLD or not text.startswith("stays")
 

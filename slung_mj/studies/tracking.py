@@ -28,8 +28,10 @@ SKIP = ("heading", "position")
 def describe_move(re0: float, re1: float, threshold: float = MOVE_THRESHOLD) -> str:
     """The movement of a pole's real part from ``re0`` to ``re1`` [1/s], stated only as far as it is true.
 
-    ``crosses into / out of the right half-plane`` when the sign changes; ``moves towards / away from the right
-    half-plane`` when |dRe| > ``threshold``; otherwise ``stays`` (stable or unstable) with the bound.
+    ``crosses into / out of the right half-plane`` when the sign changes; when |dRe| > ``threshold``, ``moves
+    towards / away from the right half-plane`` for a stable pole and ``moves further into the right half-plane``
+    / ``moves left and stays unstable`` for an unstable one (a pole in the right half-plane that moves left is
+    not moving "away from" it); otherwise ``stays`` (stable or unstable) with the bound.
     """
     d = re1 - re0
     nums = f"Re {re0:+.4f} -> {re1:+.4f} 1/s"
@@ -40,7 +42,11 @@ def describe_move(re0: float, re1: float, threshold: float = MOVE_THRESHOLD) -> 
     if abs(d) <= threshold:
         side = "unstable, in the right half-plane" if re0 >= 0 else "stable"
         return f"stays {side}: {nums} (|dRe| = {abs(d):.4f} <= {threshold:g} 1/s)"
-    return f"moves {'towards' if d > 0 else 'away from'} the right half-plane: {nums}"
+    if re0 >= 0:  # unstable at both ends: it moves, but never leaves the right half-plane
+        if d > 0:
+            return f"moves further into the right half-plane (stays unstable): {nums}"
+        return f"moves left and stays unstable, in the right half-plane: {nums}"
+    return f"moves {'towards' if d > 0 else 'away from'} the right half-plane (stays stable): {nums}"
 
 
 def moves_right(re0: float, re1: float, threshold: float = MOVE_THRESHOLD) -> bool:
