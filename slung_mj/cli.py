@@ -263,8 +263,11 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Run SCENARIO once per case (grid points crossed with samples), serially, on "
                                     "a local process pool (--workers) or a Dask cluster (--scheduler); each case "
                                     "writes OUT/case-NNNN/, and OUT/sweep.csv and OUT/sweep.parquet collect every "
-                                    "case in input order with its status, reason and metrics. --resume keeps the "
-                                    "finished cases.")
+                                    "case in input order with its status, reason and metrics, and OUT/sweep.json "
+                                    "and OUT/case-NNNN/case.json record the sweep and each case (the SHA-256 of its "
+                                    "resolved configuration). The cases are counted, and each grid value checked "
+                                    "against its field's range, before anything runs. An --out that is not empty "
+                                    "needs --resume or --extend.")
     sw.add_argument("scenario", help="a scenario name (slung-mj list)")
     sw.add_argument("--grid", action="append", default=[], metavar="KEY=START:STOP:COUNT",
                     help="a grid axis (repeatable; all combinations), e.g. load.mass=200kg:800kg:4, seed=0:9")
@@ -278,9 +281,24 @@ def build_parser() -> argparse.ArgumentParser:
                     help="configuration override for every case (repeatable)")
     par = sw.add_mutually_exclusive_group()
     par.add_argument("--workers", type=int, default=None, help="local worker processes")
-    par.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786")
+    par.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                     help="a Dask scheduler, e.g. tcp://host:8786 (connected to before anything is written; exit 2 "
+                          "if none answers within 8 s)")
     sw.add_argument("--out", type=_folder, default=None, help="the sweep folder (default runs/sweep-SCENARIO-TIME)")
-    sw.add_argument("--resume", action="store_true", help="keep the finished cases of --out and run the rest")
+    sw.add_argument("--resume", action="store_true",
+                    help="finish the sweep in --out: it must be this sweep, case for case (scenario, grid, samples, "
+                         "--set, --duration); a case is kept if its case.json and run show it finished ok with the "
+                         "same resolved configuration (SHA-256), seed, duration and slung-mj version, and is run "
+                         "again otherwise. A folder holding another sweep is refused (exit 2)")
+    sw.add_argument("--extend", action="store_true",
+                    help="add this sweep's cases to the sweep in --out (same scenario, --set and --duration): the "
+                         "cases it lacks are numbered after its own, a case setting the same values as one there "
+                         "is that case, and sweep.csv lists them all (a key a case does not set shows its "
+                         "configured value); held cases are kept or run again as with --resume. To finish an "
+                         "interrupted --extend, run it again with --extend")
+    sw.add_argument("--max-cases", type=int, default=None, metavar="N",
+                    help="refuse a sweep of more than N cases before building any (default 10000; N at most "
+                         "100000)")
     sw.add_argument("--json", action="store_true", help="print the table as JSON")
     sw.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None)
     bn = sub.add_parser("bench", help="the benchmark suite: speed ratios measured in one process",
@@ -621,31 +639,51 @@ def _cmd_autopilot(args) -> int:
 def _cmd_sweep(args) -> int:
     from .runs import scenario as scn
     from .runs.runner import new_run_folder, scenario_config
-    from .runs.sweep import make_cases, run_sweep
+    from .runs.sweep import MAX_CASES, connect_scheduler, execute, make_cases, plan_sweep
 
-    sc = scn.get(args.scenario)
-    cfg = scenario_config(sc, args.assignments)
-    cases = make_cases(cfg, args.grid, args.sample, args.samples, args.seed)
-    if args.resume and args.out is None:
-        raise ConfigError("--resume: name the sweep folder with --out")
-    out = args.out if (args.resume or args.out is not None) else new_run_folder(Path("runs"), f"sweep-{sc.name}")
+    # everything is checked (the cases counted and their values, the folder, the scheduler) before any folder
+    # is made, so that bad input leaves nothing behind
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers = {args.workers}: at least 1")
-    bar = None
-    if _progress(args):
-        with contextlib.suppress(ImportError):
-            from tqdm import tqdm
+    if (args.resume or args.extend) and args.out is None:
+        raise ConfigError(f"{'--extend' if args.extend else '--resume'}: name the sweep folder with --out")
+    sc = scn.get(args.scenario)
+    cfg = scenario_config(sc, args.assignments)
+    cases = make_cases(cfg, args.grid, args.sample, args.samples, args.seed,
+                       max_cases=MAX_CASES if args.max_cases is None else args.max_cases)
 
-            bar = tqdm(total=len(cases), unit="case", desc=sc.name)
-    rows = run_sweep(sc.name, cases, Path(out), duration=args.duration, sets=args.assignments, workers=args.workers,
-                     scheduler=args.scheduler, resume=args.resume, progress=bar.update if bar else None)
-    if bar:
-        bar.close()
+    def plan(out):
+        return plan_sweep(sc.name, cases, Path(out), duration=args.duration, sets=args.assignments,
+                          resume=args.resume, extend=args.extend)
+
+    p = plan(args.out) if args.out is not None else None
+    client = connect_scheduler(args.scheduler) if args.scheduler else None
+    try:
+        if p is None:
+            p = plan(new_run_folder(Path("runs"), f"sweep-{sc.name}"))
+        bar = None
+        if _progress(args):
+            with contextlib.suppress(ImportError):
+                from tqdm import tqdm
+
+                bar = tqdm(total=len(p.todo), unit="case", desc=sc.name)
+        rows = execute(p, workers=args.workers, client=client, progress=bar.update if bar else None)
+        if bar:
+            bar.close()
+    finally:
+        if client is not None:
+            client.close()
     if args.json:
         print(json.dumps(rows, indent=1))
     else:
         ok = sum(r["status"] == "ok" for r in rows)
-        print(f"sweep {sc.name}: {len(rows)} cases, {ok} ok; table {Path(out) / 'sweep.csv'}")
+        if args.resume or args.extend:  # say what was kept and what was run
+            added = f" ({p.added} added to the {p.held} there)" if p.added and p.held else ""
+            done = f"{len(rows)} case{'s' * (len(rows) != 1)}{added}: {len(p.kept)} kept as finished, " \
+                   f"{len(p.todo)} run"
+        else:
+            done = f"{len(rows)} case{'s' * (len(rows) != 1)}"
+        print(f"sweep {sc.name}: {done}; {ok} ok; table {p.out / 'sweep.csv'}")
         for r in rows:
             if r["status"] != "ok":
                 print(f"  case {r['case']}: {r['status']}: {r['reason']}")

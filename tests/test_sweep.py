@@ -65,11 +65,20 @@ def test_dask_cluster_equals_serial(serial, tmp_path):
 
 def test_resume_skips_finished_cases(tmp_path):
     cases = _cases()
-    first = run_sweep("hover", cases[:3], tmp_path, duration=1.0)  # a sweep stopped half-way
-    before = {r["case"]: r["run"] for r in first}
+    done = []
+
+    def stop_after_three(n):  # Ctrl-C after the third case: a sweep stopped half-way
+        done.append(n)
+        if len(done) == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep("hover", cases, tmp_path, duration=1.0, progress=stop_after_three)
+    before = {p.parent.parent.name: p for p in tmp_path.glob("case-*/*/summary.json")}
+    assert sorted(before) == ["case-0000", "case-0001", "case-0002"] and not (tmp_path / "sweep.csv").exists()
     rows = run_sweep("hover", cases, tmp_path, duration=1.0, resume=True)
     for r in rows[:3]:
-        assert r["run"] == before[r["case"]]  # not run again
+        assert __import__("pathlib").Path(r["run"]) / "summary.json" == before[f"case-{r['case']:04d}"]  # kept
         assert len(list((tmp_path / f"case-{r['case']:04d}").glob("*/summary.json"))) == 1
     assert all(r["status"] == "ok" for r in rows)
 

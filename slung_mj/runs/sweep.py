@@ -3,182 +3,687 @@ pool, or on a Dask cluster, with one code path.
 
 Each case is a run of the scenario with its own ``--set`` assignments, written to ``OUT/case-NNNN/``; one
 table (``OUT/sweep.csv``) collects every case in input order: its inputs, its status and reason, and the
-summary metrics.  A failed or diverged case is recorded with its reason and does not stop the sweep;
-``resume`` keeps the cases that finished (their ``summary.json`` says ``ok``) and runs the others again.
+summary metrics.  A failed or diverged case is recorded with its reason and does not stop the sweep.
 Workers are plain processes with their own simulators (MuJoCo's callback is process-wide); each case is the
 same deterministic run wherever it runs, so the results equal a serial sweep's bit for bit.
 
 Sampling: ``key=START:STOP:COUNT`` grids (all combinations), ``key=LOW:HIGH`` ranges sampled by a
 Latin hypercube (``scipy.stats.qmc.LatinHypercube``, seeded), and ``seed=FIRST:LAST`` for Monte Carlo over
-the run's random seed (turbulence, sensor noise).
+the run's random seed (turbulence, sensor noise).  The cases are counted before any is built (at most
+:data:`MAX_CASES` unless ``max_cases`` says more, never more than :data:`MAX_CASES_CEILING`), and every
+distinct grid value is checked against its field's declared range before anything runs.
+
+Provenance.  ``OUT/sweep.json`` records the sweep (scenario, ``--set`` assignments and the hash of the
+configuration they give, duration, every case's inputs); ``OUT/case-NNNN/case.json`` records the case
+(scenario, SHA-256 of its resolved configuration, seed, duration, slung-mj version, and the run folder
+that holds its result).  A folder that is not empty is used only with ``resume`` (the same sweep, case for
+case) or ``extend`` (more cases of the same scenario, ``--set`` and duration); either way a case is kept
+only if its record, its run's ``config.json`` and ``summary.json`` show the very case asked for, finished
+``ok``, by this slung-mj version; any other case is run again.
 """
 from __future__ import annotations
 
+import contextlib
 import csv
+import hashlib
 import itertools
 import json
 import math
+import os
+import socket
+import tempfile
+import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from ..config import ConfigError, field_unit
+from ..config import ConfigError, field_unit, override, to_dict
 from ..units import UnitError, parse_quantity
 
 #: the summary entries the table keeps
 METRICS = ("sim_time", "realtime_factor", "max_cable_angle_deg", "max_tension_N", "max_tension_over_weight",
            "swing_settling_time_s", "position_error_m")
 
+#: the most cases a sweep builds unless asked for more (``max_cases``, ``--max-cases``)
+MAX_CASES = 10_000
+#: the most ``max_cases`` may allow: each case costs about 1 kB of memory and of ``sweep.json`` before any runs,
+#: and 10^5 cases of a few seconds each are already days of CPU time; split a larger study over folders
+MAX_CASES_CEILING = 100_000
+#: the most values one grid axis may have
+MAX_AXIS = 10_000
+#: seconds a sweep waits for a Dask scheduler to answer before giving up: with the command's own start-up,
+#: an unreachable scheduler is reported within 10 s
+SCHEDULER_TIMEOUT = 8.0
+
+MANIFEST = "sweep.json"
+CASE_RECORD = "case.json"
+_FORMAT = 1
+
 
 @dataclass(frozen=True)
 class Case:
-    """One run of a sweep: its index (input order) and inputs (``key -> SI value``)."""
+    """One run of a sweep: its index (input order, and its folder ``case-NNNN``) and inputs (``key -> SI
+    value``)."""
 
     index: int
     inputs: dict
 
     @property
     def assignments(self) -> list[str]:
-        return [f"{k}={int(v) if k == 'seed' else repr(float(v))}" for k, v in self.inputs.items()]
+        return [_assignment(k, v) for k, v in self.inputs.items()]
 
 
-def _value(cfg, key: str, text: str) -> float:
+def _assignment(key: str, value: float) -> str:
+    return f"{key}={int(value) if key == 'seed' else repr(float(value))}"
+
+
+# ----------------------------------------------------------------------------- cases
+
+
+def _value(cfg, key: str, text: str, option: str) -> float:
+    """``text`` as an SI value [the field's unit] of field ``key``; ConfigError naming ``option`` if it is not
+    a finite quantity of the field's dimension."""
     if key == "seed":
         try:
             return float(int(text))
         except ValueError:
-            raise ConfigError(f"seed = {text!r}: expected a whole number") from None
-    dim = field_unit(cfg, key)
+            raise ConfigError(f"{option}: seed {text!r} is not a whole number") from None
     try:
-        return parse_quantity(text, None if dim in ("dimensionless", "1/rad") else dim)
+        dim = field_unit(cfg, key)
+    except ConfigError as exc:
+        raise ConfigError(f"{option}: {exc}") from None
+    try:
+        value = parse_quantity(text, None if dim in ("dimensionless", "1/rad") else dim)
     except UnitError as exc:
-        raise ConfigError(f"{key}: {exc}") from None
+        raise ConfigError(f"{option}: {exc}") from None
+    if not math.isfinite(value):
+        raise ConfigError(f"{option}: {key} = {text!r}: must be a finite number")
+    return value
 
 
-def grid(cfg, specs: Sequence[str]) -> list[dict]:
-    """All combinations of ``key=START:STOP:COUNT`` (``seed=FIRST:LAST`` for seeds); [{}] without specs."""
+def _current(cfg, key: str):
+    """The value of dotted field ``key`` (``load.mass``, ``hook.position[2]``) in ``cfg``, or None where the
+    path holds none (an unset vector)."""
+    obj = cfg
+    for part in key.split("."):
+        name, _, idx = part.partition("[")
+        obj = getattr(obj, name, None)
+        if idx and obj is not None:
+            i = int(idx.rstrip("]"))
+            obj = obj[i] if isinstance(obj, tuple) and 0 <= i < len(obj) else None
+    return obj
+
+
+def _check_values(cfg, key: str, values, option: str) -> None:
+    """Each distinct value of ``key`` set on ``cfg`` and the configuration validated: a value outside the
+    field's declared range (or of the wrong kind) is refused here, before any case exists, with the field's
+    own message.  The two ends first: a range that overshoots fails at once."""
+    values = list(values)
+    for v in dict.fromkeys([*values[:1], *values[-1:], *values]):
+        try:
+            override(cfg, [_assignment(key, v)])
+        except ConfigError as exc:
+            raise ConfigError(f"{option}: {str(exc).removeprefix('--set ')}") from None
+
+
+def _grid_axis(cfg, spec: str) -> tuple[str, int, Callable[[], list[float]]]:
+    """One ``--grid`` spec: (key, number of values, a function that builds the values [SI]).  The values are
+    not built here, so that the cases can be counted first."""
+    key, eq, rng = spec.partition("=")
+    option = f"--grid {spec}"
+    parts = rng.split(":")
+    if not eq or not key:
+        raise ConfigError(f"{option}: expected key=START:STOP:COUNT (seed=FIRST:LAST for seeds)")
+    if key == "seed" and len(parts) == 2:
+        a, b = (int(_value(cfg, key, p, option)) for p in parts)
+        if b < a:
+            raise ConfigError(f"{option}: seeds FIRST:LAST need LAST >= FIRST")
+        return key, b - a + 1, lambda: [float(s) for s in range(a, b + 1)]
+    if len(parts) != 3:
+        raise ConfigError(f"{option}: expected key=START:STOP:COUNT (seed=FIRST:LAST for seeds)")
+    try:
+        n = int(parts[2])
+    except ValueError:
+        raise ConfigError(f"{option}: COUNT {parts[2]!r} is not a whole number") from None
+    if not 1 <= n <= MAX_AXIS:
+        raise ConfigError(f"{option}: COUNT = {n}, allowed 1 to {MAX_AXIS}")
+    lo, hi = _value(cfg, key, parts[0], option), _value(cfg, key, parts[1], option)
+    return key, n, lambda: [float(v) for v in np.linspace(lo, hi, n)]
+
+
+def _check_count(count: int, max_cases: int, what: str) -> None:
+    if not 1 <= max_cases <= MAX_CASES_CEILING:
+        raise ConfigError(f"--max-cases = {max_cases}: allowed 1 to {MAX_CASES_CEILING:,}")
+    if count > max_cases:
+        raise ConfigError(f"{what} = {count:,} cases, more than the limit of {max_cases:,} (--max-cases raises "
+                          f"it, up to {MAX_CASES_CEILING:,})")
+
+
+def _grid_values(cfg, axes) -> list[tuple[str, list[float]]]:
+    out = []
+    for key, spec, _, make in axes:
+        values = make()
+        option = f"--grid {spec}"
+        if key == "seed" and any(v != int(v) for v in values):
+            raise ConfigError(f"{option}: the seeds {', '.join(f'{v:g}' for v in values[:4])} ... are not all "
+                              f"whole numbers (seed=FIRST:LAST gives every seed between)")
+        # the seed is a whole number >= 0 that no other field constrains: whole-number seeds between two
+        # allowed ones are allowed, and a Monte Carlo of 10^4 seeds need not build 10^4 configurations here
+        _check_values(cfg, key, [values[0], values[-1]] if key == "seed" else values, option)
+        out.append((key, values))
+    return out
+
+
+def _parse_grid(cfg, specs: Sequence[str]) -> list[tuple[str, str, int, Callable[[], list[float]]]]:
     axes = []
     for spec in specs:
-        key, _, rng = spec.partition("=")
-        parts = rng.split(":")
-        if key == "seed" and len(parts) == 2:
-            a, b = int(parts[0]), int(parts[1])
-            if b < a:
-                raise ConfigError(f"--grid {spec}: seeds FIRST:LAST with LAST >= FIRST")
-            axes.append((key, [float(s) for s in range(a, b + 1)]))
-            continue
-        if len(parts) != 3:
-            raise ConfigError(f"--grid {spec!r}: expected key=START:STOP:COUNT (seed=FIRST:LAST for seeds)")
-        try:
-            n = int(parts[2])
-        except ValueError:
-            raise ConfigError(f"--grid {spec}: COUNT {parts[2]!r} is not a whole number") from None
-        if not 1 <= n <= 10000:
-            raise ConfigError(f"--grid {spec}: COUNT = {n}, allowed 1 to 10000")
-        lo, hi = _value(cfg, key, parts[0]), _value(cfg, key, parts[1])
-        axes.append((key, [float(v) for v in np.linspace(lo, hi, n)]))
+        key, n, make = _grid_axis(cfg, spec)
+        if key in [a[0] for a in axes]:
+            raise ConfigError(f"--grid {spec}: {key} has another --grid axis already")
+        axes.append((key, spec, n, make))
+    return axes
+
+
+def grid(cfg, specs: Sequence[str], max_cases: int = MAX_CASES) -> list[dict]:
+    """All combinations of ``key=START:STOP:COUNT`` (``seed=FIRST:LAST`` for seeds); [{}] without specs.
+
+    Counted before they are built (ConfigError beyond ``max_cases``); each distinct value is checked against
+    its field's range on ``cfg``.
+    """
+    axes = _parse_grid(cfg, specs)
+    _check_count(math.prod(a[2] for a in axes), max_cases, "--grid " + " x ".join(str(a[2]) for a in axes))
     if not axes:
         return [{}]
-    return [dict(zip([k for k, _ in axes], combo, strict=True)) for combo in itertools.product(*[v for _, v in axes])]
+    values = _grid_values(cfg, axes)
+    keys = [k for k, _ in values]
+    return [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*[v for _, v in values])]
 
 
-def latin_hypercube(cfg, specs: Sequence[str], n: int, seed: int = 0) -> list[dict]:
+def _parse_samples(cfg, specs: Sequence[str]) -> tuple[list[str], list[float], list[float]]:
+    keys, lo, hi = [], [], []
+    for spec in specs:
+        key, eq, rng = spec.partition("=")
+        option = f"--sample {spec}"
+        parts = rng.split(":")
+        if not eq or not key or len(parts) != 2:
+            raise ConfigError(f"{option}: expected key=LOW:HIGH")
+        if key in keys:
+            raise ConfigError(f"{option}: {key} has another --sample range already")
+        a, b = _value(cfg, key, parts[0], option), _value(cfg, key, parts[1], option)
+        current = _current(cfg, key)
+        if key == "seed" or (isinstance(current, int) and not isinstance(current, bool)):
+            raise ConfigError(f"{option}: {key} takes whole numbers, which a Latin hypercube does not give; "
+                              f"use --grid {key}=...")
+        # a field's declared range is an interval (or, where other fields bound it, still one interval), so
+        # a range whose two ends are allowed has every sample allowed
+        _check_values(cfg, key, (a, b), option)
+        keys.append(key)
+        lo.append(a)
+        hi.append(b)
+    return keys, lo, hi
+
+
+def latin_hypercube(cfg, specs: Sequence[str], n: int, seed: int = 0, max_cases: int = MAX_CASES) -> list[dict]:
     """``n`` Latin-hypercube samples of the ``key=LOW:HIGH`` ranges (scipy.stats.qmc, seeded)."""
     from scipy.stats import qmc
 
     if not specs:
         return [{}]
-    keys, lo, hi = [], [], []
-    for spec in specs:
-        key, _, rng = spec.partition("=")
-        parts = rng.split(":")
-        if len(parts) != 2:
-            raise ConfigError(f"--sample {spec!r}: expected key=LOW:HIGH")
-        keys.append(key)
-        lo.append(_value(cfg, key, parts[0]))
-        hi.append(_value(cfg, key, parts[1]))
+    keys, lo, hi = _parse_samples(cfg, specs)
     if n < 1:
         raise ConfigError(f"--samples = {n}: at least 1")
+    _check_count(n, max_cases, "--samples")
     u = qmc.LatinHypercube(d=len(keys), seed=seed).random(n)
     x = qmc.scale(u, lo, hi) if any(a != b for a, b in zip(lo, hi, strict=True)) else np.tile(lo, (n, 1))
     return [dict(zip(keys, (float(v) for v in row), strict=True)) for row in x]
 
 
 def make_cases(cfg, grid_specs: Sequence[str] = (), sample_specs: Sequence[str] = (), samples: int = 0,
-               seed: int = 0) -> list[Case]:
-    """The sweep's cases in input order: every grid point crossed with every sample."""
-    g = grid(cfg, grid_specs)
-    s = latin_hypercube(cfg, sample_specs, samples, seed) if sample_specs else [{}]
+               seed: int = 0, max_cases: int = MAX_CASES) -> list[Case]:
+    """The sweep's cases in input order: every grid point crossed with every sample.
+
+    ``cfg`` is the configuration the cases start from (the scenario's, with the sweep's ``--set``).  Raises
+    ConfigError, before building any case, for more than ``max_cases`` cases, and for a grid value or sample
+    range outside its field's range.
+    """
+    axes = _parse_grid(cfg, grid_specs)
+    if samples and not sample_specs:
+        raise ConfigError(f"--samples = {samples}: give the ranges to sample with --sample key=LOW:HIGH")
+    if sample_specs and samples < 1:
+        raise ConfigError(f"--samples = {samples}: at least 1 with --sample")
+    n_grid = math.prod(a[2] for a in axes)
+    what = " x ".join([*([f"--grid {' x '.join(str(a[2]) for a in axes)}"] if axes else []),
+                       *([f"--samples {samples}"] if sample_specs else [])])
+    _check_count(n_grid * (samples if sample_specs else 1), max_cases, what)
+    clash = {a[0] for a in axes} & {s.partition("=")[0] for s in sample_specs}
+    if clash:
+        raise ConfigError(f"--sample {sorted(clash)[0]}: also a --grid axis; give each field one of them")
+    values = _grid_values(cfg, axes)
+    keys = [k for k, _ in values]
+    g = [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*[v for _, v in values])] or [{}]
+    s = latin_hypercube(cfg, sample_specs, samples, seed, max_cases) if sample_specs else [{}]
     return [Case(i, {**a, **b}) for i, (a, b) in enumerate(itertools.product(g, s))]
 
 
-def run_case(scenario: str, assignments: Sequence[str], duration: float | None, folder: str) -> dict:
-    """One case, in whichever process runs it: its row of the table (status, reason, metrics). Never raises
-    for a bad case: the failure is the row."""
-    from .runner import Outputs, run_scenario
-    from .scenario import get
+# ----------------------------------------------------------------------------- provenance
+
+
+def package_version() -> str:
+    """slung-mj's version as installed (its distribution's metadata, as a run's ``config.json`` records it),
+    else the package's ``__version__``."""
+    from importlib.metadata import PackageNotFoundError, version
 
     try:
-        res = run_scenario(get(scenario), assignments=list(assignments), duration=duration, out=Path(folder),
+        return version("slung-mj")
+    except PackageNotFoundError:
+        from .. import __version__
+
+        return __version__
+
+
+def config_sha256(config: dict) -> str:
+    """SHA-256 (hex) of a configuration as plain data (:func:`slung_mj.config.to_dict`, or the ``config`` of a
+    run's ``config.json``): its canonical JSON (sorted keys, no spaces; floats as Python writes them, which
+    read back exactly), so a configuration and its record hash alike."""
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _strict(obj):
+    """``obj`` with every non-finite float as None: JSON without the bare NaN or Infinity strict parsers
+    refuse."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _strict(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_strict(v) for v in obj]
+    return obj
+
+
+def _write_json(path: Path, obj) -> None:
+    """Strict JSON to ``path`` through a temporary file and a rename: a reader (a resume) sees the old file or
+    the new one, never half of one."""
+    data = json.dumps(_strict(obj), indent=1, allow_nan=False).encode()
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def _read_json(path: Path):
+    """The JSON in ``path``, or None if it is missing or not JSON."""
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _runs(folder: Path) -> list[str]:
+    """The names of the run folders in a case folder (none if it does not exist)."""
+    try:
+        return sorted(p.name for p in folder.iterdir() if p.is_dir())
+    except OSError:
+        return []
+
+
+def _row(summary: dict, run: Path | None) -> dict:
+    return {"status": summary.get("status"), "reason": summary.get("reason"), "run": None if run is None else str(run),
+            **{k: summary.get(k) for k in METRICS}}
+
+
+def run_case(scenario: str, assignments: Sequence[str], duration: float, folder: str, inputs: dict | None = None) \
+        -> dict:
+    """One case, in whichever process runs it: its row of the table (status, reason, metrics). Never raises
+    for a bad case: the failure is the row.
+
+    ``duration`` [s].  ``folder/case.json`` records the case before it runs (scenario, SHA-256 of the resolved
+    configuration, seed, duration, slung-mj version, the run folders already there) and, once it has run, the
+    run folder that holds its result and the hash of the configuration that run's ``config.json`` records.
+    """
+    from .runner import Outputs, run_scenario, scenario_config
+    from .scenario import get
+
+    case = Path(folder)
+    record = {"format": _FORMAT, "scenario": scenario, "config_sha256": None, "seed": None, "duration_s": duration,
+              "slung_mj": package_version(), "assignments": list(assignments), "inputs": inputs or {},
+              "earlier_runs": _runs(case), "run": None, "status": "running"}
+    try:
+        sc = get(scenario)
+        cfg = scenario_config(sc, list(assignments))
+        record.update(config_sha256=config_sha256(to_dict(cfg)), seed=cfg.seed)
+        case.mkdir(parents=True, exist_ok=True)
+        _write_json(case / CASE_RECORD, record)
+        res = run_scenario(sc, assignments=list(assignments), duration=duration, out=case,
                            outputs=Outputs(csv=False, mcap=False, rrd=False, writer_process=False), keep_arrays=False)
-        s = res.summary
-        return {"status": s["status"], "reason": s["reason"], "run": s.get("folder"),
-                **{k: s.get(k) for k in METRICS}}
+        run = Path(res.summary["folder"]) if res.summary.get("folder") else None
+        row = _row(res.summary, run)
     except Exception as exc:  # noqa: BLE001 - a case that cannot run is recorded, not fatal to the sweep
-        return {"status": "failed", "reason": f"{type(exc).__name__}: {exc}", "run": None,
-                **{k: None for k in METRICS}}
+        run = None
+        row = {"status": "failed", "reason": f"{type(exc).__name__}: {exc}", "run": None, **{k: None for k in METRICS}}
+    if run is not None:
+        # what the run itself recorded, not what was asked for: a resume compares the case with what ran
+        meta = _read_json(run / "config.json")
+        ran = config_sha256(meta["config"]) if isinstance(meta, dict) and isinstance(meta.get("config"), dict) \
+            else None
+        record.update(run=run.name, config_sha256=ran)
+    record["status"] = row["status"]
+    # a record that cannot be written leaves the case to be run again on resume, never kept by mistake
+    with contextlib.suppress(OSError):
+        case.mkdir(parents=True, exist_ok=True)
+        _write_json(case / CASE_RECORD, record)
+    return row
 
 
-def _finished(folder: Path) -> dict | None:
-    """The row of a case already run to the end (``summary.json`` with status ok), else None."""
-    for summary in sorted(folder.glob("*/summary.json")):
-        try:
-            s = json.loads(summary.read_text())
-        except (OSError, ValueError):
+def _kept_row(folder: Path, expect: dict, resolve: Callable[[], tuple[str, int] | None]) -> dict | None:
+    """The row of case folder ``folder`` if it holds the very case asked for, finished ok; else None.
+
+    ``expect``: the record's scenario, duration, version and format; ``resolve()``: the (configuration hash,
+    seed) the case asks for, computed only for a folder whose record agrees so far.  The record's run (or,
+    where the sweep stopped between the run's end and the record's, a run the record's attempt made) must
+    have a ``config.json`` of that scenario, configuration and version and a ``summary.json`` with status ok.
+    """
+    rec = _read_json(folder / CASE_RECORD)
+    if not isinstance(rec, dict) or any(rec.get(k) != v for k, v in expect.items()):
+        return None
+    if rec.get("status") not in ("ok", "running"):
+        return None
+    want = resolve()
+    if want is None or (rec.get("config_sha256"), rec.get("seed")) != want:
+        return None
+    earlier = rec.get("earlier_runs") if isinstance(rec.get("earlier_runs"), list) else None
+    if rec.get("run"):
+        names = [rec["run"]]
+    elif earlier is not None:
+        names = [n for n in _runs(folder) if n not in earlier]
+    else:
+        return None
+    for name in names:
+        if not isinstance(name, str) or Path(name).name != name or name in (".", ".."):
             continue
-        if s.get("status") == "ok":
-            return {"status": s["status"], "reason": s["reason"], "run": s.get("folder"),
-                    **{k: s.get(k) for k in METRICS}}
+        run = folder / name
+        meta, summary = _read_json(run / "config.json"), _read_json(run / "summary.json")
+        if not (isinstance(meta, dict) and isinstance(summary, dict) and isinstance(meta.get("config"), dict)):
+            continue
+        try:
+            ran = config_sha256(meta["config"])
+        except ValueError:  # a non-finite number: not a configuration slung-mj accepts
+            continue
+        versions = meta.get("versions") if isinstance(meta.get("versions"), dict) else {}
+        if (meta.get("scenario"), ran, versions.get("slung-mj", expect["slung_mj"])) \
+                != (expect["scenario"], want[0], expect["slung_mj"]):
+            continue
+        if summary.get("status") == "ok":
+            return _row(summary, run)
     return None
 
 
-def run_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: float | None = None,
-              sets: Sequence[str] = (), workers: int | None = None, scheduler: str | None = None, client=None,
-              resume: bool = False, progress: Callable[[int], None] | None = None) -> list[dict]:
-    """Run ``cases`` of ``scenario`` (with ``sets`` before each case's inputs) and write ``out/sweep.csv``.
+# ----------------------------------------------------------------------------- plan and run
 
-    Serial by default; ``workers`` > 1: a local process pool; ``scheduler`` (an address) or ``client`` (a
-    ``dask.distributed.Client``): a Dask cluster.  Returns the rows in input order.
+
+@dataclass
+class SweepPlan:
+    """What a sweep does in its folder, decided before anything is written: every case its table lists (in
+    order; a case's index names its folder), the rows kept from the folder, and the cases to run."""
+
+    scenario: str
+    out: Path
+    duration: float  #: sim time per case [s]
+    sets: tuple[str, ...]
+    base_sha256: str  #: of the configuration the cases start from (scenario and ``sets``)
+    cases: list[Case]
+    kept: dict[int, dict]
+    todo: list[Case]
+    held: int = 0  #: the cases of the sweep the folder held before
+    #: for a table of an extended sweep, whose cases set different keys: the value of a key a case leaves alone
+    defaults: dict = field(default_factory=dict)
+
+    @property
+    def added(self) -> int:
+        """The cases this sweep adds to the folder's."""
+        return len(self.cases) - self.held
+
+    def manifest(self) -> dict:
+        return {"format": _FORMAT, "scenario": self.scenario, "duration_s": self.duration, "sets": list(self.sets),
+                "base_config_sha256": self.base_sha256, "slung_mj": package_version(),
+                "cases": [{"case": c.index, "inputs": c.inputs} for c in self.cases]}
+
+
+def _fmt(inputs: dict) -> str:
+    return ", ".join(f"{k}={v:g}" for k, v in inputs.items()) or "no inputs"
+
+
+def _read_manifest(out: Path) -> tuple[dict, list[Case]]:
+    man = _read_json(out / MANIFEST)
+    if man is None:
+        why = "unreadable" if (out / MANIFEST).exists() else "missing"
+        raise ConfigError(f"--out {out}: not empty, and its {MANIFEST} is {why}: not a sweep folder (or one from "
+                          f"before sweeps were recorded); give another --out")
+    try:
+        if man["format"] != _FORMAT:
+            raise ValueError(f"format {man['format']!r}, this slung-mj reads {_FORMAT}")
+        held = [Case(int(c["case"]), {str(k): float(v) for k, v in c["inputs"].items()}) for c in man["cases"]]
+        str(man["scenario"]), float(man["duration_s"]), list(man["sets"])
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise ConfigError(f"--out {out}: {MANIFEST} is not a sweep record this slung-mj reads ({exc}); give "
+                          f"another --out") from None
+    return man, held
+
+
+def _check_same_base(man: dict, out: Path, scenario: str, duration: float, sets: Sequence[str], base: str) -> None:
+    """The folder's sweep and this one: the same scenario, duration and starting configuration, or ConfigError.
+    The ``--set`` text may differ if it gives the same configuration; the configuration may differ (a new
+    slung-mj) if the text is the same: its cases then differ from their records and are run again."""
+    if man["scenario"] != scenario:
+        raise ConfigError(f"--out {out}: holds a sweep of scenario {man['scenario']!r}, not {scenario!r}; give "
+                          f"another --out")
+    if float(man["duration_s"]) != duration:
+        raise ConfigError(f"--out {out}: its sweep's cases run {float(man['duration_s']):g} s, this one's "
+                          f"{duration:g} s (--duration); give another --out")
+    if list(man["sets"]) != list(sets) and man.get("base_config_sha256") != base:
+        raise ConfigError(f"--out {out}: its sweep has --set {' '.join(man['sets']) or '(none)'}, this one "
+                          f"{' '.join(sets) or '(none)'}: another starting configuration; give another --out")
+
+
+def _differ(held: list[Case], cases: list[Case]) -> str:
+    text = f"{len(held)} case{'s' * (len(held) != 1)}"
+    for h, c in zip(held, cases, strict=False):
+        if (h.index, h.inputs) != (c.index, c.inputs):
+            return f"{text}; its case {h.index} is {_fmt(h.inputs)}, this sweep's {c.index} is {_fmt(c.inputs)}"
+    return f"{text}, this sweep {len(cases)}"
+
+
+def plan_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: float | None = None,
+               sets: Sequence[str] = (), resume: bool = False, extend: bool = False) -> SweepPlan:
+    """Decide what a sweep does in ``out``, writing nothing; ConfigError for a folder it must not use.
+
+    An empty or missing ``out``: every case runs.  A folder that is not empty needs ``resume`` or ``extend``
+    and must hold a sweep (``sweep.json``) of the same scenario, ``sets`` and ``duration`` [s] (default the
+    scenario's).  ``resume``: its cases must be this sweep's, case for case.  ``extend``: this sweep's cases
+    that the folder lacks are added after its own (numbered on), so its table lists both; a case that sets
+    the same values as one it holds is that case.  Either way a held case is kept if its record shows this
+    case finished ok by this slung-mj version, and run again otherwise.
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    todo, rows = [], {}
-    for c in cases:
-        folder = out / f"case-{c.index:04d}"
-        done = _finished(folder) if resume else None
-        if done is not None:
-            rows[c.index] = done
-        else:
-            todo.append((c, str(folder)))
-    args = [(scenario, [*sets, *c.assignments], duration, folder) for c, folder in todo]
-    if client is not None or scheduler is not None:
-        from dask.distributed import Client
+    from .runner import MAX_DURATION, scenario_config
+    from .scenario import get
 
-        own = client is None
-        client = client or Client(scheduler)
+    sc = get(scenario)
+    duration = float(sc.duration if duration is None else duration)
+    if not 0 < duration <= MAX_DURATION:  # also refuses NaN
+        raise ConfigError(f"--duration = {duration:g} s: must be a positive time up to {MAX_DURATION:g} s")
+    sets = tuple(sets)
+    base = scenario_config(sc, list(sets))
+    base_sha = config_sha256(to_dict(base))
+    cases = list(cases)
+    if len({c.index for c in cases}) != len(cases):
+        raise ConfigError("sweep cases: two cases share an index (each names its own case folder)")
+    for c in cases:
+        bad = [k for k, v in c.inputs.items() if not (isinstance(v, (int, float)) and math.isfinite(v))]
+        if bad:
+            raise ConfigError(f"case {c.index}: {bad[0]} = {c.inputs[bad[0]]!r}: expected a finite number")
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: a file, not a folder")
+    held: list[Case] = []
+    defaults: dict = {}
+    if out.is_dir() and any(out.iterdir()):
+        if not (resume or extend):
+            what = f"a sweep of {len(m.get('cases', []))} cases" if isinstance(m := _read_json(out / MANIFEST), dict) \
+                else "files"
+            raise ConfigError(f"--out {out}: not empty (holds {what}); --resume finishes the sweep there, --extend "
+                              f"adds cases to it, or give another --out")
+        man, held = _read_manifest(out)
+        _check_same_base(man, out, scenario, duration, sets, base_sha)
+        if extend:
+            keys = list(dict.fromkeys(k for c in [*held, *cases] for k in c.inputs))
+            defaults = {k: _current(base, k) for k in keys}
+
+            def signature(c: Case) -> tuple:
+                return tuple(c.inputs.get(k, defaults[k]) for k in keys)
+
+            seen = {signature(h) for h in held}
+            union, nxt = list(held), max((h.index for h in held), default=-1) + 1
+            for c in cases:
+                if (s := signature(c)) not in seen:
+                    seen.add(s)
+                    union.append(Case(nxt, c.inputs))
+                    nxt += 1
+            cases = union
+        elif len(held) != len(cases) or any((h.index, h.inputs) != (c.index, c.inputs)
+                                            for h, c in zip(held, cases, strict=True)):
+            raise ConfigError(f"--out {out}: holds another sweep ({_differ(held, cases)}); --extend adds this "
+                              f"sweep's cases to it, or give another --out")
+    expect = {"format": _FORMAT, "scenario": scenario, "duration_s": duration, "slung_mj": package_version()}
+    kept, todo = {}, []
+    for c in cases:
+        def resolve(c: Case = c) -> tuple[str, int] | None:
+            try:
+                cfg = override(base, c.assignments)
+            except ConfigError:  # a case that cannot be configured never finished
+                return None
+            return config_sha256(to_dict(cfg)), cfg.seed
+
+        row = _kept_row(out / f"case-{c.index:04d}", expect, resolve) if held else None
+        if row is None:
+            todo.append(c)
+        else:
+            kept[c.index] = row
+    return SweepPlan(scenario, out, duration, sets, base_sha, cases, kept, todo, len(held), defaults)
+
+
+def _identity(address: str, timeout: float) -> dict:
+    """The ``identity`` reply of the Dask server at ``address``, within ``timeout`` [s] all told (TimeoutError
+    after it).  ``Client(address, timeout=...)`` bounds only the connection: a server that accepts it and never
+    answers (a port of something else, a scheduler that hangs) would hold the Client for ever."""
+    import asyncio
+    import threading
+
+    from distributed.comm import connect
+
+    async def ask() -> dict:
+        comm = await connect(address, timeout=timeout)
         try:
-            futures = client.map(run_case, *zip(*args, strict=True), pure=False) if args else []
-            results = client.gather(futures)
+            await comm.write({"op": "identity"})
+            return await comm.read()
         finally:
-            if own:
-                client.close()
+            comm.abort()
+
+    async def bounded() -> dict:
+        return await asyncio.wait_for(ask(), timeout)
+
+    # a thread of its own, with its own event loop: the caller may be inside one (a notebook)
+    result: dict = {}
+
+    def target() -> None:
+        try:
+            result["reply"] = asyncio.run(bounded())
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread
+            result["error"] = exc
+
+    thread = threading.Thread(target=target, name="slung-mj scheduler probe", daemon=True)
+    thread.start()
+    thread.join(timeout + 1.0)
+    if "error" in result:
+        raise result["error"]
+    if "reply" not in result:
+        raise TimeoutError(f"no reply in {timeout:g} s")
+    return result["reply"]
+
+
+def connect_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT):
+    """A ``dask.distributed.Client`` of the scheduler at ``address`` (``tcp://host:8786``, ``host:8786``);
+    ConfigError within about ``timeout`` [s] if the address is malformed, nothing answers there, or what answers
+    is not a Dask scheduler."""
+    try:
+        from dask.distributed import Client
+        from distributed.comm import parse_address
+        from distributed.comm.addressing import parse_host_port
+    except ImportError:
+        raise ConfigError("--scheduler: needs dask.distributed (pip install 'dask[distributed]')") from None
+    option = f"--scheduler {address}"
+    try:
+        scheme, loc = parse_address(address)
+        host, port = parse_host_port(loc) if scheme in ("tcp", "tls") else (None, None)
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(f"{option}: {exc}; expected an address such as tcp://host:8786") from None
+    if scheme in ("tcp", "tls") and (not host or not 0 < port < 65536):
+        raise ConfigError(f"{option}: expected an address such as tcp://host:8786 (a host, a port 1 to 65535)")
+    deadline = time.monotonic() + timeout
+    if host:
+        # distributed retries a refused connection until its timeout: a plain TCP connection first makes a
+        # closed port (or an unknown host) fail at once
+        try:
+            with socket.create_connection((host, port), timeout=timeout):
+                pass
+        except OSError as exc:
+            raise ConfigError(f"{option}: no scheduler answers at {host}:{port} ({exc.strerror or exc})") from None
+    try:
+        reply = _identity(address, max(0.5, deadline - time.monotonic()))
+    except Exception as exc:  # noqa: BLE001 - whatever failed, no scheduler is to be had there
+        raise ConfigError(f"{option}: no Dask scheduler answered within {timeout:g} s "
+                          f"({type(exc).__name__}{f': {exc}' if str(exc) else ''})") from None
+    if not isinstance(reply, dict) or reply.get("type") != "Scheduler":
+        what = reply.get("type") if isinstance(reply, dict) else None
+        raise ConfigError(f"{option}: answers as {what or 'something else'}, not as a Dask scheduler")
+    try:
+        return Client(address, timeout=max(1.0, deadline - time.monotonic()))
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ConfigError(f"{option}: no Dask scheduler answered within {timeout:g} s ({exc})") from None
+
+
+def execute(plan: SweepPlan, *, workers: int | None = None, client=None,
+            progress: Callable[[int], None] | None = None) -> list[dict]:
+    """Carry out ``plan``: write ``sweep.json``, run ``plan.todo`` (serially; ``workers`` > 1: a local
+    process pool; ``client``: a Dask cluster), write ``sweep.csv`` and ``sweep.parquet``.  Returns the rows in
+    the table's order; ``progress(1)`` after each case run."""
+    try:
+        plan.out.mkdir(parents=True, exist_ok=True)
+        _write_json(plan.out / MANIFEST, plan.manifest())
+    except OSError as exc:
+        raise ConfigError(f"--out {plan.out}: cannot write the sweep there ({exc.strerror or exc})") from None
+    args = [(plan.scenario, [*plan.sets, *c.assignments], plan.duration, str(plan.out / f"case-{c.index:04d}"),
+             c.inputs) for c in plan.todo]
+    if client is not None:
+        from dask.distributed import as_completed
+
+        futures = client.map(run_case, *zip(*args, strict=True), pure=False) if args else []
+        if progress:
+            for _ in as_completed(futures):
+                progress(1)
+        results = client.gather(futures)
     elif workers and workers > 1 and len(args) > 1:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        with ProcessPoolExecutor(max_workers=min(workers, len(args)),
+                                 mp_context=multiprocessing.get_context("spawn")) as pool:
             results = []
             for r in pool.map(run_case, *zip(*args, strict=True)):
                 results.append(r)
@@ -190,12 +695,37 @@ def run_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: floa
             results.append(run_case(*a))
             if progress:
                 progress(1)
-    for (c, _), r in zip(todo, results, strict=True):
-        rows[c.index] = r
-    table = [{"case": c.index, **c.inputs, **rows[c.index]} for c in cases]
-    _write_table(out / "sweep.csv", table)
-    _write_parquet(out / "sweep.parquet", table)
+    rows = dict(plan.kept) | {c.index: r for c, r in zip(plan.todo, results, strict=True)}
+    table = [_strict({"case": c.index, **{k: v for k, v in plan.defaults.items() if k not in c.inputs}, **c.inputs,
+                      **rows[c.index]}) for c in plan.cases]
+    if plan.defaults:  # the inputs in one order on every row
+        order = ["case", *plan.defaults]
+        table = [{k: r[k] for k in order} | r for r in table]
+    _write_table(plan.out / "sweep.csv", table)
+    _write_parquet(plan.out / "sweep.parquet", table)
     return table
+
+
+def run_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: float | None = None,
+              sets: Sequence[str] = (), workers: int | None = None, scheduler: str | None = None, client=None,
+              resume: bool = False, extend: bool = False, progress: Callable[[int], None] | None = None) -> list[dict]:
+    """Run ``cases`` of ``scenario`` (with ``sets`` before each case's inputs) and write ``out/sweep.csv``:
+    :func:`plan_sweep` (``resume``, ``extend``: what a folder that is not empty allows), then :func:`execute`.
+
+    Serial by default; ``workers`` > 1: a local process pool; ``scheduler`` (an address, connected to before
+    anything is written) or ``client`` (a ``dask.distributed.Client``): a Dask cluster.  ``duration`` [s].
+    Returns the rows in input order.
+    """
+    plan = plan_sweep(scenario, cases, out, duration=duration, sets=sets, resume=resume, extend=extend)
+    own = connect_scheduler(scheduler) if client is None and scheduler is not None else None
+    try:
+        return execute(plan, workers=workers, client=client or own, progress=progress)
+    finally:
+        if own is not None:
+            own.close()
+
+
+# ----------------------------------------------------------------------------- tables
 
 
 def _columns(table: list[dict]) -> dict[str, list]:
