@@ -16,6 +16,12 @@
    Whatever this file does not cover (another sling or load) it hands back to Python through the
    `python_rest` function pointer; a simulator with the Python path chosen is handed back whole.
 
+   Non-finite inputs (a diverged state, a NaN set by hand): the two lookups that compute an index from a
+   double (the compressibility table against mu, the fuselage tables against alpha and beta) check for NaN
+   and clamp the index before they read, as their Python twins do; the NaN goes on into the actuator values,
+   which MuJoCo flags (BADCTRL) and a run reports as diverged.  No input makes this file read outside a table
+   (tests/asan/run.sh runs the property tests on a build with AddressSanitizer and UBSan).
+
    No MuJoCo header is needed: Python passes the addresses of the MjData arrays it reads and writes, which
    stay fixed for the life of an MjData.  The layout of SlungSim must match hotpath.py's ctypes Structure
    (slung_sizeof checks the size at load time). */
@@ -246,14 +252,21 @@ static void main_rotor(SlungSim *s, double u, double v, double w, double p, doub
     double p_mach = 0.0;
     if (s->mr_dcp != NULL) {
         double x = pmin(mu, s->mu_max) / s->mu_step;
-        int i = (int)x;
-        if (i > s->mr_dcp_n - 2) i = s->mr_dcp_n - 2;
-        double t = x - i;
-        /* a grid point not computed yet: Python computes it (the same numbers as its own table) */
-        if (isnan(s->mr_dcp[i])) s->fill_table(s->mr_dcp, i);
-        if (isnan(s->mr_dcp[i + 1])) s->fill_table(s->mr_dcp, i + 1);
-        double a = s->mr_dcp[i], b = s->mr_dcp[i + 1];
-        p_mach = s->mr_power_scale * (a + t * (b - a));
+        if (x == x) {
+            /* min(int(x), n - 2), with the conversion made only where it is defined: x is NaN-free here, and
+               an infinite or huge x takes the last interval before any cast.  Below 0 (never: mu >= 0) the
+               first interval, where Python would index from the end: the table is never read outside */
+            int last = s->mr_dcp_n - 2;
+            int i = x >= (double)last ? last : (x > 0.0 ? (int)x : 0);
+            double t = x - i;
+            /* a grid point not computed yet: Python computes it (the same numbers as its own table) */
+            if (isnan(s->mr_dcp[i])) s->fill_table(s->mr_dcp, i);
+            if (isnan(s->mr_dcp[i + 1])) s->fill_table(s->mr_dcp, i + 1);
+            double a = s->mr_dcp[i], b = s->mr_dcp[i + 1];
+            p_mach = s->mr_power_scale * (a + t * (b - a));
+        } else {  /* a NaN advance ratio (a diverged state): no grid point, a NaN power as every other output */
+            p_mach = NAN;
+        }
         p_pro += p_mach;
     }
     s->compressibility_power = p_mach;
@@ -315,6 +328,9 @@ static void tail_rotor(SlungSim *s, double u, double v, double w, double theta_0
 static double interp(const Table *t, double x) {
     if (x <= t->x[0]) return t->y[0];
     if (x >= t->x[t->n - 1]) return t->y[t->n - 1];
+    /* NaN (a sideslip from an infinite airspeed): between no two points; bisect_right would give n, past the
+       table */
+    if (x != x) return x;
     int lo = 0, hi = t->n;
     while (lo < hi) {
         int mid = (lo + hi) / 2;

@@ -23,11 +23,25 @@ assigning to a model's attribute afterwards.  What changes during a run reaches 
 controls, the air, the held loads and applied wrench (the Simulator's setters), the hoist's rope (the elastic
 sling's ``_rope`` array, which it reads in place).
 
+Non-finite states
+-----------------
+A NaN or infinite state, control or wind (a run that diverged, a state set by hand) gives NaN or infinite
+actuator values, as the Python callback gives: MuJoCo then warns (``BADCTRL``, ``BADQACC``) and a run ends as
+``diverged`` with that reason.  The two table lookups that take an index from a double (the compressibility
+power against the advance ratio, the fuselage tables against the angles) check for NaN and clamp the index
+before they read, so that no input makes the C code read outside a table.
+
 Choosing
 --------
-``SLUNG_MJ_HOTPATH=0`` in the environment (read when the first simulator of a process is built) keeps the
-Python callback; so does a build without the compiled library (no C compiler when the package was
-installed: the extension is optional), which :func:`available` reports.
+Read when the first simulator of a process is built, each checked (a bad value raises
+:class:`~slung_mj.config.ConfigError`, exit 2 on the command line):
+
+* ``SLUNG_MJ_HOTPATH``: ``0``, ``false``, ``no`` or ``off`` keeps the Python callback; ``1``, ``true``,
+  ``yes``, ``on`` or unset uses the compiled one where it is built.  A build without the compiled library (no C
+  compiler when the package was installed: the extension is optional) runs in Python, which
+  :func:`available` reports.
+* ``SLUNG_MJ_HOTPATH_LIBRARY``: the path of another build of ``_hotpath.c`` to load instead of the installed
+  one, e.g. the AddressSanitizer build of ``tests/asan/run.sh``; it must load and match this version's layout.
 """
 from __future__ import annotations
 
@@ -39,6 +53,8 @@ import weakref
 from pathlib import Path
 
 import numpy as np
+
+from ..config import ConfigError
 
 _log = logging.getLogger("slung_mj.hotpath")
 
@@ -119,32 +135,81 @@ def _library_path() -> Path | None:
     return None
 
 
+HOTPATH = "SLUNG_MJ_HOTPATH"
+HOTPATH_LIBRARY = "SLUNG_MJ_HOTPATH_LIBRARY"
+#: SLUNG_MJ_HOTPATH's values (stripped, lower case; empty counts as unset, the compiled callback)
+HOTPATH_OFF = ("0", "false", "no", "off")
+HOTPATH_ON = ("1", "true", "yes", "on")
+
+
+def _wanted() -> tuple[bool, Path | None]:
+    """(whether the compiled callback is wanted, the library ``SLUNG_MJ_HOTPATH_LIBRARY`` names or None), from
+    the environment; raises ConfigError for a value it does not know."""
+    raw = os.environ.get(HOTPATH, "")
+    value = raw.strip().lower()
+    if value and value not in HOTPATH_OFF + HOTPATH_ON:
+        raise ConfigError(f"{HOTPATH} = {raw!r}: unknown; allowed: {', '.join(HOTPATH_OFF)} (the Python force "
+                          f"callback) or {', '.join(HOTPATH_ON)} (the compiled one), or unset it")
+    wanted = value not in HOTPATH_OFF
+    raw_lib = os.environ.get(HOTPATH_LIBRARY, "")
+    if not raw_lib.strip():
+        return wanted, None
+    allowed = f"allowed: the path of a shared library built from {Path(__file__).with_name('_hotpath.c')}, or unset"
+    if not wanted:
+        raise ConfigError(f"{HOTPATH_LIBRARY} = {raw_lib!r} with {HOTPATH} = {raw!r}: the one names a compiled "
+                          f"callback to load, the other asks for the Python one; unset one of them")
+    path = Path(raw_lib)
+    if not path.is_file():
+        raise ConfigError(f"{HOTPATH_LIBRARY} = {raw_lib!r}: no such file; {allowed}")
+    return True, path
+
+
 def library() -> ctypes.CDLL | None:
-    """The compiled library, or None (not built, or ``SLUNG_MJ_HOTPATH=0``)."""
+    """The compiled library, or None (not built, or ``SLUNG_MJ_HOTPATH=0``).
+
+    Raises ConfigError for an unknown ``SLUNG_MJ_HOTPATH``, and for a ``SLUNG_MJ_HOTPATH_LIBRARY`` that does
+    not load or does not match (asked for by name, it is not replaced by the Python callback in silence);
+    nothing is remembered then, so every simulator of the process says why.
+    """
     global _LIB, _TRIED
     if _TRIED:
         return _LIB
-    _TRIED = True
-    if os.environ.get("SLUNG_MJ_HOTPATH", "1").strip() in ("0", "false", "no", "off"):
-        return None
-    path = _library_path()
+    wanted, named = _wanted()
+    lib = _load(named) if wanted else None
+    _LIB, _TRIED = lib, True
+    return lib
+
+
+def _load(named: Path | None) -> ctypes.CDLL | None:
+    """The library ``named`` (raising ConfigError where it does not fit), or the installed one (None where it
+    is not built or does not fit this version: the Python callback then runs, with a warning)."""
+    path = named or _library_path()
     if path is None:
         _log.info("the compiled force callback is not built: the force callback runs in Python")
         return None
-    lib = ctypes.CDLL(str(path))
-    lib.slung_sizeof.restype = ctypes.c_size_t
+    try:
+        lib = ctypes.CDLL(str(path))
+        lib.slung_sizeof.restype = ctypes.c_size_t
+    except (OSError, AttributeError) as exc:
+        if named is None:
+            raise
+        raise ConfigError(f"{HOTPATH_LIBRARY} = {str(named)!r}: cannot be loaded as the compiled force callback "
+                          f"({exc})") from None
     if lib.slung_sizeof() != ctypes.sizeof(SlungSim):
-        _log.warning("%s does not match this version of slung_mj (structure size %d, expected %d): "
-                     "the force callback runs in Python; reinstall the package", path, lib.slung_sizeof(),
-                     ctypes.sizeof(SlungSim))
+        text = (f"{path} does not match this version of slung_mj (structure size {lib.slung_sizeof()}, expected "
+                f"{ctypes.sizeof(SlungSim)})")
+        if named is not None:
+            raise ConfigError(f"{HOTPATH_LIBRARY}: {text}; rebuild it from this version's _hotpath.c")
+        _log.warning("%s: the force callback runs in Python; reinstall the package", text)
         return None
     lib.slung_register.argtypes = [ctypes.POINTER(SlungSim)]
     lib.slung_register.restype = ctypes.c_int
     lib.slung_unregister.argtypes = [ctypes.c_void_p]
     lib.slung_wrench.argtypes = [ctypes.POINTER(SlungSim), _P, _P, _P]
     lib.slung_count.restype = ctypes.c_int
+    lib.slung_cb.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+    lib.slung_cb.restype = None
     _OBJECT_VELOCITY["address"] = _object_velocity()
-    _LIB = lib
     return lib
 
 
@@ -268,6 +333,8 @@ def attach(sim) -> SlungSim | None:
         setattr(s, f"mr_{name}", float(getattr(mr, name)))
     if mr._dcp is not None:
         buf = mr._dcp.buffer
+        if len(buf) < 2:  # the C code interpolates between points i and i + 1 with 0 <= i <= n - 2
+            raise ValueError(f"the compressibility table has {len(buf)} points: at least 2 needed")
         s.mr_dcp = _address(buf)
         s.mr_dcp_n = len(buf)
         _TABLES[buf.ctypes.data] = mr._dcp
@@ -286,6 +353,8 @@ def attach(sim) -> SlungSim | None:
     s.af_polynomial = int(bool(af.polynomial))
     from .aero.airframe import _CM_R, _CN_R, _CX_R, _CY_R, _CZ_R
     for k, (xs, ys) in enumerate((_CX_R, _CZ_R, _CM_R, _CY_R, _CN_R)):
+        if not 2 <= len(xs) == len(ys) <= MAX_TABLE:  # the C lookup reads points 0 to n - 1 of MAX_TABLE
+            raise ValueError(f"fuselage table {k}: {len(xs)} points, {len(ys)} values; 2 to {MAX_TABLE} needed")
         s.af_tables[k].x[:len(xs)] = xs
         s.af_tables[k].y[:len(ys)] = ys
         s.af_tables[k].n = len(xs)

@@ -51,6 +51,8 @@ def interp(table, x: float) -> float:
         return ys[0]
     if x >= xs[-1]:
         return ys[-1]
+    if x != x:  # NaN (a sideslip from an infinite airspeed): bisect_right would give len(xs), past the table
+        return x
     i = bisect.bisect_right(xs, x)
     x0, x1 = xs[i - 1], xs[i]
     return ys[i - 1] + (ys[i] - ys[i - 1]) * (x - x0) / (x1 - x0)

@@ -309,10 +309,13 @@ class MainRotorModel:
         p_mach = 0.0
         if self._dcp is not None:
             x = min(mu, _MU_MAX) / _MU_STEP
-            i = min(int(x), len(self._dcp) - 2)
-            t = x - i
-            a, b = self._dcp[i], self._dcp[i + 1]
-            p_mach = self.power_scale * (a + t * (b - a))
+            if x == x:
+                i = min(int(x), len(self._dcp) - 2)
+                t = x - i
+                a, b = self._dcp[i], self._dcp[i + 1]
+                p_mach = self.power_scale * (a + t * (b - a))
+            else:  # a NaN advance ratio (a diverged state): no grid point, a NaN power as every other output
+                p_mach = math.nan
             p_pro += p_mach
         self.compressibility_power = p_mach
         power = p_ind + p_pro + fx * u + fy * v + fz * w
