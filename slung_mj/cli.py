@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
 import os
 import re
@@ -25,7 +24,8 @@ import sys
 from pathlib import Path
 
 from .config import ConfigError
-from .runs.status import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_TERMINATED, RunStatus
+from .files import dumps
+from .runs.status import EXIT_BAD_INPUT, EXIT_FAILED, RunStatus
 from .units import UnitError, parse_quantity
 
 
@@ -330,25 +330,30 @@ def _set_gl(args, render: bool) -> None:
         os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
 
-_TERMINATED = False
+#: the signal (SIGTERM or SIGHUP) that ended the command, if one did
+_TERMINATED: int | None = None
+#: the signals that end a command as Ctrl-C does, with exit status 128 + the signal's number (a closed terminal
+#: sends SIGHUP)
+TERMINATING = (signal.SIGTERM, signal.SIGHUP)
 
 
-def _sigterm(signum, frame):  # a terminated run closes its logs like an interrupted one, then exits 143
+def _sigterm(signum, frame):  # a terminated run closes its logs like an interrupted one, then exits 128 + signum
     global _TERMINATED
-    _TERMINATED = True
+    _TERMINATED = signum
     raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (SIGTERM: 143, as 128 + 15, its files closed)."""
     code = _main(argv)
-    return EXIT_TERMINATED if _TERMINATED else code
+    return 128 + _TERMINATED if _TERMINATED else code
 
 
 def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
     with contextlib.suppress(ValueError):  # not the main thread: no signal handler
-        signal.signal(signal.SIGTERM, _sigterm)
+        for sig in TERMINATING:
+            signal.signal(sig, _sigterm)
     try:
         # nothing but render and run --mp4 renders: the others need no OpenGL library loaded (glfw: 40-70 ms
         # of the start-up)
@@ -416,7 +421,7 @@ def _cmd_run(args) -> int:
                        outputs=outputs, keep_arrays=False)  # streamed to the files: memory stays flat
     s = res.summary
     if args.json:
-        print(json.dumps(s, indent=2))  # the whole summary.json
+        print(dumps(s, indent=2))  # the whole summary.json
     else:
         print(f"{sc.name}: {s['status']} ({s['reason']}); {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s wall "
               f"({s['realtime_factor'] or 0.0:.1f}x real time)")
@@ -430,8 +435,8 @@ def _cmd_run(args) -> int:
         if s["mujoco_warnings"]:
             print("  MuJoCo warnings: " + ", ".join(f"{k} x {n}" for k, n in s["mujoco_warnings"].items()))
         print(f"  written: {s.get('folder')}")
-    if s.get("signal") == "SIGTERM":
-        return EXIT_TERMINATED
+    if s.get("signal") in {sig.name for sig in TERMINATING}:
+        return 128 + signal.Signals[s["signal"]]
     return res.status.exit_code
 
 
@@ -443,7 +448,7 @@ def _cmd_validate(args) -> int:
     out = validation.validate(airframes, speeds)
     misses = [c for entry in out for c in entry["checks"] if not c["pass"]]
     if args.json:
-        print(json.dumps(out, indent=1))
+        print(dumps(out, indent=1))
     else:
         print(validation.report(out))
         total = sum(len(entry["checks"]) for entry in out)
@@ -457,17 +462,17 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_vibration(args) -> int:
-    from .runs.runner import new_run_folder
+    from .runs.runner import study_folder
     from .studies.vibration import run_study
 
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers = {args.workers}: at least 1")
-    folder = new_run_folder(args.out, "vibration")
-    r = run_study(folder, progress=_progress(args), workers=args.workers)
+    with study_folder(args.out, "vibration") as folder:  # no empty folder is left by an interrupted study
+        r = run_study(folder, progress=_progress(args), workers=args.workers)
     if args.json:
         keys = ("summary", "omega_n", "omega_d", "static_deflection", "max_errors", "files")
         # "folder" as in run and stability; "out_dir", its first name, kept for scripts that read it
-        print(json.dumps({k: r[k] for k in keys if k in r} | {"folder": str(folder), "out_dir": str(folder)},
+        print(dumps({k: r[k] for k in keys if k in r} | {"folder": str(folder), "out_dir": str(folder)},
                          indent=1, default=float))
     else:
         print(r.get("summary", "vibration study done"))
@@ -500,7 +505,7 @@ def _cmd_render(args) -> int:
 
 def _cmd_stability(args) -> int:
     from .analysis.trim import flight_config
-    from .runs.runner import new_run_folder
+    from .runs.runner import study_folder
     from .studies import stability
 
     if (args.study is None) == (args.sweep is None):
@@ -512,10 +517,10 @@ def _cmd_stability(args) -> int:
     else:
         study = stability.run_adhoc(flight_config(_assignments(args)), args.sweep, airspeed=args.speed,
                                     model=args.model, progress=_progress(args))
-    folder = new_run_folder(args.out, study.name)
-    files = stability.write(study, folder)
+    with study_folder(args.out, study.name) as folder:
+        files = stability.write(study, folder)
     if args.json:
-        print(json.dumps(study.to_dict() | {"folder": str(folder), "files": [str(f) for f in files]}, indent=1))
+        print(dumps(study.to_dict() | {"folder": str(folder), "files": [str(f) for f in files]}, indent=1))
     else:
         print(stability.table(study))
         print(f"written: {folder}")
@@ -535,7 +540,7 @@ def _cmd_trim(args) -> int:
     sim.close()
     d = tp.as_dict()
     if args.json:
-        print(json.dumps(d, indent=1))
+        print(dumps(d, indent=1))
         return 0
     print(f"trim: {cfg.airframe.name}, true airspeed {kt(tp.airspeed):.1f} kt, climb {tp.climb_rate:.2f} m/s, "
           f"sideslip {math.degrees(tp.sideslip):.1f} deg, turn {math.degrees(tp.turn_rate):.2f} deg/s, "
@@ -565,7 +570,7 @@ def _cmd_linearize(args) -> int:
     if args.save is not None:
         lm.save(args.save)
     if args.json:
-        print(json.dumps(lm.to_dict()))
+        print(dumps(lm.to_dict()))
         return 0
     np.set_printoptions(precision=4, suppress=True, linewidth=160)
     print(f"linear model '{lm.kind}' ({len(lm.states)} states) at {kt(lm.trim.airspeed):.1f} kt, {cfg.airframe.name}")
@@ -629,7 +634,7 @@ def _cmd_autopilot(args) -> int:
     out["files"] = [str(folder / "schedule.json"), *map(str, plots)]
     out["cache"] = str(cached) if cached else None
     if args.json:
-        print(json.dumps(out, indent=1))
+        print(dumps(out, indent=1))
     else:
         print(rep.table(out))
         print(f"  written: {folder}" + (f"; cached as {cached}" if cached else ""))
@@ -674,7 +679,7 @@ def _cmd_sweep(args) -> int:
         if client is not None:
             client.close()
     if args.json:
-        print(json.dumps(rows, indent=1))
+        print(dumps(rows, indent=1))
     else:
         ok = sum(r["status"] == "ok" for r in rows)
         if args.resume or args.extend:  # say what was kept and what was run
@@ -694,7 +699,7 @@ def _cmd_bench(args) -> int:
     from . import bench
 
     res = bench.run(args.quick, args.plots)
-    print(json.dumps(res, indent=1) if args.json else bench.table(res))
+    print(dumps(res, indent=1) if args.json else bench.table(res))
     return 0
 
 

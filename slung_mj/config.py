@@ -523,7 +523,12 @@ def field_unit(cfg: Config, key: str) -> str:
         meta = {f.name: f for f in fields(obj)}[name].metadata
         obj = getattr(obj, name)
         if idx:
-            obj = obj[int(idx.rstrip("]"))]
+            # an element has its vector's unit; a vector whose default is computed (hook.position: None until
+            # the airframe gives it) has no elements to index yet, and needs none for its unit
+            try:
+                obj = None if obj is None else obj[int(idx.rstrip("]"))]
+            except (ValueError, IndexError, TypeError):
+                raise ConfigError(f"{key}: no element [{idx} in {name}") from None
     return meta.get("unit", "dimensionless")
 
 
@@ -822,6 +827,9 @@ def override(cfg: Config, assignments: list[str] | dict[str, str]) -> Config:
         if key == "airframe":
             cfg = dataclasses.replace(cfg, airframe=load_airframe(text.strip()))
             continue
+        if key.startswith("hook.position[") and cfg.hook.position is None:
+            # one element of the hook's position: the others are the airframe's hook, which None stands for
+            cfg = dataclasses.replace(cfg, hook=dataclasses.replace(cfg.hook, position=cfg.airframe.hook_position))
         cfg = _set_path(cfg, key.split("."), text, key, "")
     validate(cfg)
     return cfg

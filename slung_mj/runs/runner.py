@@ -116,6 +116,19 @@ def new_run_folder(out: Path, name: str) -> Path:
     raise ConfigError(f"--out {out}: no new run folder name left for {name}-{stamp}")
 
 
+@contextlib.contextmanager
+def study_folder(out: Path, name: str):
+    """A :func:`new_run_folder` for a study, removed again if the study fails or is interrupted before it
+    writes anything into it (a study that wrote some results keeps them)."""
+    folder = new_run_folder(out, name)
+    try:
+        yield folder
+    except BaseException:
+        with contextlib.suppress(OSError):  # not empty: it holds what the study wrote
+            folder.rmdir()
+        raise
+
+
 def _progress(enabled: bool):
     if not enabled:
         return None

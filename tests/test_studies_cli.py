@@ -1,0 +1,45 @@
+"""Every named study runs from the command line and writes its files; an element of a vector whose default
+is computed (hook.position[2]) can be swept; a study that fails before writing leaves no empty folder."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from slung_mj.cli import main
+from slung_mj.studies import stability
+
+
+@pytest.mark.parametrize("name", sorted(stability.STUDIES))
+def test_every_named_stability_study_runs_and_writes(name, tmp_path, capsys):
+    assert main(["stability", name, "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    (folder,) = tmp_path.iterdir()
+    assert out["folder"] == str(folder)
+    names = {p.name for p in folder.iterdir()}
+    assert {"poles.json", "summary.json"} <= names and any(n.endswith(".csv") for n in names), names
+    assert json.loads((folder / "summary.json").read_text())["conclusion"]
+
+
+def test_sweep_of_one_hook_position_element(tmp_path, capsys):
+    """hook.position defaults to None (the airframe's hook): its element is swept about the airframe's."""
+    assert main(["stability", "--sweep", "hook.position[2]=0.5:2:3", "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    (series,) = out["series"]
+    assert series["values"] == pytest.approx([0.5, 1.25, 2.0])
+
+
+def test_hook_position_element_override_keeps_the_airframes_others():
+    from slung_mj import make_config, override
+
+    cfg = make_config("bo105")
+    moved = override(cfg, ["hook.position[2]=2m"])
+    assert moved.hook_position[:2] == cfg.airframe.hook_position[:2] and moved.hook_position[2] == 2.0
+
+
+def test_interrupted_study_leaves_no_empty_folder(tmp_path, monkeypatch):
+    def interrupted(study, folder):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(stability, "write", interrupted)
+    assert main(["stability", "halas-length", "--out", str(tmp_path)]) == 130
+    assert list(tmp_path.iterdir()) == []
