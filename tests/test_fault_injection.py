@@ -82,25 +82,27 @@ def test_killed_log_writer_leaves_files_that_agree(tmp_path, monkeypatch):
     assert summary["sim_time"] == pytest.approx(arrays["t"][-1])
 
 
+@pytest.mark.parametrize("sink", ["CsvSink", "McapSink", "RerunSink", "NpzSink"])
 @pytest.mark.parametrize("writer_process", [True, False])
-def test_sink_that_breaks_mid_run(tmp_path, monkeypatch, writer_process):
-    """A sink raising a non-OSError part-way through a block (the others have that block, it has not): the
-    error reaches the caller, and the folder's files agree on the blocks every sink wrote."""
+def test_sink_that_breaks_mid_run(tmp_path, monkeypatch, writer_process, sink):
+    """Each sink in turn raising a non-OSError part-way through a block (the sinks before it have that block,
+    those after it have not): the error reaches the caller, and the folder's files agree on the blocks every
+    sink wrote."""
     from faults import GOOD_BLOCKS
 
     specs = runner._sink_specs
 
     def faulty_specs(*args, **kwargs):
         out = specs(*args, **kwargs)
-        return [("faults:FailingMcapSink", a, k) if n.endswith(":McapSink") else (n, a, k) for n, a, k in out]
+        return [(f"faults:Failing{sink}", a, k) if n.endswith(f":{sink}") else (n, a, k) for n, a, k in out]
     monkeypatch.setattr(runner, "_sink_specs", faulty_specs)
-    with pytest.raises(RuntimeError, match="injected encoder fault"):
+    with pytest.raises(RuntimeError, match=f"injected Failing{sink} fault"):
         runner.run_scenario(HOVER, duration=6.0, out=tmp_path, keep_arrays=False,
                             outputs=runner.Outputs(writer_process=writer_process))
     (folder,) = tmp_path.iterdir()
     summary = assert_consistent(folder, "failed")
     assert summary["rows"] == 50 * GOOD_BLOCKS
-    assert "RuntimeError: injected encoder fault" in summary["reason"]
+    assert f"RuntimeError: injected Failing{sink} fault" in summary["reason"]
 
 
 def test_exception_in_the_flight_writes_a_failed_summary(tmp_path):

@@ -19,8 +19,6 @@ import numpy as np
 
 from .record import load_npz, read_channels, rows_of
 
-#: the sink that holds the reference rows
-NPZ_SINK = "slung_mj.io.record:NpzSink"
 #: rows per block, as the run's Record writes them
 BLOCK = 50
 
@@ -57,10 +55,10 @@ def salvage(specs: list[tuple]) -> tuple[int, float | None]:
     """
     from .writer import resolve
 
-    npz_spec = next(s for s in specs if s[0] == NPZ_SINK)
+    npz_spec = next(s for s in specs if _file_of(s) is not None and _file_of(s).suffix == ".npz")
     columns = _reference_rows(_file_of(npz_spec))
     n = len(columns["t"])
-    for spec in (*[s for s in specs if s[0] != NPZ_SINK], npz_spec):
+    for spec in (*[s for s in specs if s is not npz_spec], npz_spec):
         name, args, kwargs = spec
         path = _file_of(spec)
         if path is None:  # a live viewer only: nothing on disk to mend
