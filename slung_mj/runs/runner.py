@@ -28,13 +28,12 @@ from ..analysis.trim import trim as trim_flight
 from ..config import Config, ConfigError, make_config, override, to_dict
 from ..control import Controller, HoverStabiliser, Reference, control_sensitivity
 from ..files import dumps, write_atomic
-from ..io.record import LogWriteError, Record, load_npz
+from ..io.record import Record, load_npz
 from ..io.writer import WriterProcess, preload_for, resolve
 from ..io.writer import available as writer_available
-from ..model.load import make_load
 from ..model.sim import Simulator
-from ..model.sling import make_sling
-from ..model.state import CONTROL_NAMES
+from ..model.sling import start_altitude_for_clearance
+from .effects import End, EnvelopeMonitor, Metrics, ProgressBar, Recording, StopRequest, scenario_effects
 from .metrics import RunMetrics
 from .sampling import sample
 from .scenario import Scenario
@@ -85,15 +84,6 @@ def scenario_config(scenario: Scenario, assignments: Sequence[str] = ()) -> Conf
     """The scenario's configuration with the user's ``--set`` assignments on top."""
     cfg = override(make_config("bo105"), list(scenario.overrides))
     return override(cfg, list(assignments)) if assignments else cfg
-
-
-def start_altitude_for_clearance(cfg: Config, clearance: float) -> float:
-    """CG height [m] that puts the hanging load's lowest point ``clearance`` above the ground (hover, no wind)."""
-    load = make_load(cfg)
-    sling = make_sling(cfg, load)
-    if sling is None:
-        return max(clearance, cfg.airframe.geometry.skid_height + 1.0)
-    return clearance + load.depth + cfg.sling.length + sling.static_stretch() + cfg.hook_position[2]
 
 
 def new_run_folder(out: Path, name: str) -> Path:
@@ -292,9 +282,14 @@ class _Run:
         flight_start = time.time()  # the wall clock at the first physics step (start-up measurements)
         metrics = RunMetrics((self.trim.cable_angle_long, self.trim.cable_angle_lat), scenario.disturbances)
         with _Interrupts() as stop:
+            mode = getattr(getattr(stab, "ap", None), "mode", "position")
+            effects = [StopRequest(stop), *scenario_effects(sim, scenario), Recording(record),
+                       Metrics(metrics, ref, mode), EnvelopeMonitor(sim)]
+            if bar is not None:
+                effects.append(ProgressBar(bar, sim))
             flown = False
             try:
-                status, reason, end = _fly(sim, scenario, stab, ref, record, ticks, bar, stop, metrics)
+                status, reason, end = _fly(sim, _ControlTick(stab, ref, scenario.pilot), effects, ticks)
                 flown = True
             finally:
                 # a second signal while the files are closed aborts (KeyboardInterrupt)
@@ -525,92 +520,48 @@ class _Interrupts:
             signal.signal(sig, handler)
 
 
-def _air_field(sim: Simulator, scenario: Scenario):
-    """The gusts and turbulence of the run as an :class:`~slung_mj.model.atmosphere.AirField`, or None in steady
-    air (then nothing changes the wind during the run)."""
-    cfg = sim.config
-    w = cfg.wind
-    if not (scenario.gusts or w.gust_amplitude > 0 or w.turbulence != "none"):
-        return None
-    from ..model.atmosphere import AirField
-
-    fs = sim.flight_state()
-    depth = None
-    if sim.sling is not None:
-        depth = cfg.sling.length + cfg.hook_position[2]
-    return AirField(cfg, sim.timestep, height=-fs.position[2], airspeed=scenario.airspeed, heading=scenario.heading,
-                    part_offsets=sim.helicopter.part_positions(), gusts=[g.at for g in scenario.gusts],
-                    load_depth=depth)
-
-
-def _fly(sim: Simulator, scenario: Scenario, stab: Controller, ref: Reference, record: Record,
-         ticks: tuple[int, int, int], bar, stop: _Interrupts,
-         metrics: RunMetrics | None = None) -> tuple[RunStatus, str, dict | None]:
-    """The loop: the stabiliser and the pilot at the control rate, the record at the log rate, the physics at
-    every step, until the duration or an end the envelope calls for.  Returns (status, reason, end): ``end``
+def _fly(sim: Simulator, control: _ControlTick, effects: Sequence, ticks: tuple[int, int, int]) -> End:
+    """The loop: each step the effects' ``before_step``, the control tick at the control rate, and at the log
+    rate a row sampled and given to the effects' ``after_sample``; then the physics step.  Runs until the
+    duration or a hook ends it (see :mod:`slung_mj.runs.effects`).  Returns (status, reason, end): ``end``
     names the quantity that ended the run, its value, the limit and the time (None for ok or interrupted)."""
     n_steps, n_ctrl, n_log = ticks
-    envelope = Envelope(sim)
-    d = sim.data
-    ap = dp = (0.0, 0.0, 0.0, 0.0)
-    shown = 0  # steps the progress bar has counted
-    field = _air_field(sim, scenario)
-    part_names = list(sim.helicopter.part_positions())
-    has_load = sim.sling is not None
-    hoist = None
-    if sim.config.sling.hoist and has_load:
-        from ..model.hoist import Hoist
-
-        hoist = Hoist(sim.config.sling)
-        sim.hoist = hoist
-    mass_events = sorted(scenario.load_mass_events)
-    mode = getattr(getattr(stab, "ap", None), "mode", "position")
-    held_load = mode == "load"
-    holds_point = mode in ("position", "load")  # velocity and attitude hold no point: no position error
+    before = [e.before_step for e in effects if hasattr(e, "before_step")]
+    after = [e.after_sample for e in effects if hasattr(e, "after_sample")]
+    m, d = sim.model, sim.data
     try:
         for k in range(n_steps + 1):
-            if stop.signal is not None:
-                return RunStatus.INTERRUPTED, f"interrupted ({stop.signal}) at t = {sim.time:.3f} s", None
-            if hoist is not None:
-                length, rate = hoist.step(sim.time, sim.timestep)
-                sim.sling.set_payout(sim.model, length, rate)
-            while mass_events and sim.time >= mass_events[0][0] - 1e-12:
-                sim.set_load_mass(mass_events.pop(0)[1])
-            if field is not None:
-                field.advance(sim.time)
-                sim.set_wind(field.at("cg"), [field.at(n) for n in part_names],
-                             field.at("load") if has_load else None)
-            st = None
-            if k % n_ctrl == 0:
-                st = sim.flight_state()
-                ap = stab.update(st.t, st, ref).as_tuple()
-                dp = scenario.pilot(st.t)
-                sim.set_controls((ap[0] + dp[0], ap[1] + dp[1], ap[2] + dp[2], ap[3] + dp[3]))
+            for hook in before:
+                if (end := hook(sim)) is not None:
+                    return end
+            st = control.tick(sim) if k % n_ctrl == 0 else None
             if k % n_log == 0 or k == n_steps:
                 sim.forward()
-                row = sample(sim, ap, dp, st)  # st: this step's flight state, where the control tick took it
-                try:
-                    record.append(row)
-                except LogWriteError as exc:  # a full or read-only disk: stop, keep what is written
-                    return (RunStatus.FAILED, f"{exc.strerror} at t = {sim.time:.3f} s",
-                            {"t": sim.time, "quantity": "log_write", "value": exc.strerror, "limit": None})
-                if metrics is not None:
-                    (rn, re_, _), _v = ref.at(row["t"])
-                    px, py = (row["load_x"], row["load_y"]) if held_load else (row["x"], row["y"])
-                    metrics.add(row["t"], (row["cable_angle_long"], row["cable_angle_lat"]),
-                                (row["theta_0"], row["theta_1s"], row["theta_1c"], row["theta_0t"]),
-                                math.hypot(px - rn, py - re_) if holds_point else None)
-                ended = envelope.check(row)
-                if ended is not None:
-                    return (*ended, envelope.end)
-                if bar is not None:
-                    bar.update(k - shown)
-                    shown = k
+                row = sample(sim, control.ap, control.dp, st)  # st: this step's flight state, if the tick took it
+                for hook in after:
+                    if (end := hook(row)) is not None:
+                        return end
             if k < n_steps:
-                mujoco.mj_step(sim.model, d)
+                mujoco.mj_step(m, d)
     except KeyboardInterrupt:
         return RunStatus.INTERRUPTED, f"interrupted at t = {sim.time:.3f} s", None
     return RunStatus.OK, "", None
+
+
+class _ControlTick:
+    """The controller and the pilot at the control rate: the controller's command for the reference, plus the
+    scenario's pilot inputs (:attr:`ap`, :attr:`dp`: the last of each, logged with every row)."""
+
+    def __init__(self, stab: Controller, ref: Reference, pilot: Callable):
+        self.stab, self.ref, self.pilot = stab, ref, pilot
+        self.ap = self.dp = (0.0, 0.0, 0.0, 0.0)
+
+    def tick(self, sim: Simulator):
+        st = sim.flight_state()
+        ap = self.ap = self.stab.update(st.t, st, self.ref).as_tuple()
+        dp = self.dp = self.pilot(st.t)
+        sim.set_controls((ap[0] + dp[0], ap[1] + dp[1], ap[2] + dp[2], ap[3] + dp[3]))
+        return st
 
 
 def _summary(scenario: Scenario, cfg: Config, trim: TrimPoint, status: RunStatus, reason: str,
@@ -640,66 +591,8 @@ def _summary(scenario: Scenario, cfg: Config, trim: TrimPoint, status: RunStatus
     }
 
 
-#: MuJoCo's warnings that say the simulation is unstable (NaN, Inf or huge values)
-_UNSTABLE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC,
-             mujoco.mjtWarning.mjWARN_BADCTRL)
-_UNSTABLE_INDEX = tuple(int(w) for w in _UNSTABLE)
-
-
-class Envelope:
-    """The limits that end a run (``cfg.envelope``), checked at every log tick; :attr:`end` says which
-    quantity ended it, when, and its value against the limit (for ``summary.json``)."""
-
-    def __init__(self, sim: Simulator):
-        cfg = sim.config
-        self.sim = sim
-        self.env = cfg.envelope
-        self.floor = cfg.airframe.geometry.skid_height + self.env.min_skid_clearance
-        self._stop_since: dict[str, float] = {}
-        self.end: dict | None = None
-
-    def _ended(self, status: RunStatus, t: float, quantity: str, value, limit, text: str) -> tuple[RunStatus, str]:
-        self.end = {"t": t, "quantity": quantity, "value": value, "limit": limit}
-        return status, f"{text} at t = {t:.3f} s"
-
-    def check(self, row: dict) -> tuple[RunStatus, str] | None:
-        """The end of the run that this record row calls for, if any: (status, reason)."""
-        t, env, data = row["t"], self.env, self.sim.data
-        for q in ("x", "z", "u", "p", "tension"):
-            if not math.isfinite(row[q]):
-                return self._ended(RunStatus.DIVERGED, t, q, repr(row[q]), "finite", f"non-finite {q}")
-        counts = data.warning.number  # all the warnings' counts at once (one array, not a struct per warning)
-        if any(counts[w] for w in _UNSTABLE_INDEX):
-            bad = [w.name.removeprefix("mjWARN_") for w in _UNSTABLE if counts[int(w)] > 0]
-            return self._ended(RunStatus.DIVERGED, t, "mujoco_warning", bad, "none",
-                               f"MuJoCo found the simulation unstable ({', '.join(bad)})")
-        if -row["z"] < self.floor:
-            return self._ended(RunStatus.CRASHED, t, "height", -row["z"], self.floor,
-                               "the helicopter reached the ground")
-        if self.sim.load_touches_helicopter():
-            return self._ended(RunStatus.CRASHED, t, "load_contact", True, False, "the load struck the helicopter")
-        for q, lim in (("phi", env.max_roll), ("theta", env.max_pitch)):
-            if abs(row[q]) > lim:
-                return self._ended(RunStatus.UPSET, t, q, row[q], lim, f"|{q}| = {math.degrees(abs(row[q])):.1f} deg "
-                                   f"beyond {math.degrees(lim):g} deg (envelope)")
-        for q in ("p", "q", "r"):
-            if abs(row[q]) > env.max_rate:
-                return self._ended(RunStatus.UPSET, t, q, row[q], env.max_rate,
-                                   f"|{q}| = {abs(row[q]):.2f} rad/s beyond {env.max_rate:g} rad/s (envelope.max_rate)")
-        if row["airspeed"] > env.max_airspeed:
-            return self._ended(RunStatus.UPSET, t, "airspeed", row["airspeed"], env.max_airspeed,
-                               f"airspeed beyond {env.max_airspeed:g} m/s (envelope.max_airspeed)")
-        lo, hi = self.sim.control_min, self.sim.control_max
-        for name, v, a, b in zip(CONTROL_NAMES, self.sim.controls.as_tuple(), lo, hi, strict=True):
-            if v <= a or v >= b:
-                since = self._stop_since.setdefault(name, t)
-                if t - since > env.max_saturation:
-                    return self._ended(RunStatus.SATURATED, t, name, v, (a, b),
-                                       f"{name} held at its travel limit for {t - since:.1f} s "
-                                       f"(envelope.max_saturation = {env.max_saturation:g} s)")
-            else:
-                self._stop_since.pop(name, None)
-        return None
+#: the run envelope's monitor, by its earlier name (scripts and the task suite imported it from here)
+Envelope = EnvelopeMonitor
 
 
 def _sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str]) -> list[tuple]:

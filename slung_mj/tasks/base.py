@@ -21,7 +21,7 @@ autopilot then flies the pilot controls at the control rate.
 
 Termination
 -----------
-The run envelope of ``slung-mj run`` (:class:`~slung_mj.runs.runner.Envelope`): a non-finite state or MuJoCo's
+The run envelope of ``slung-mj run`` (:class:`~slung_mj.runs.effects.EnvelopeMonitor`): a non-finite state or MuJoCo's
 instability warnings (diverged), the ground or a load strike (crashed), attitude, rate or airspeed limits
 (upset), a control held at its stop (saturated).  Any of them ends the episode with discount 0; the time limit
 ends it with discount 1.  :attr:`SlungLoadTask.status` names the end.
@@ -40,7 +40,8 @@ from .. import frames
 from ..analysis.trim import TrimPoint, trim
 from ..config import Config, ConfigError, make_config, override
 from ..control.base import Reference
-from ..runs.runner import Envelope, start_altitude_for_clearance
+from ..model.sling import start_altitude_for_clearance
+from ..runs.effects import EnvelopeMonitor, air_field
 from ..runs.status import RunStatus
 from .physics import SlungPhysics
 
@@ -232,19 +233,15 @@ class SlungLoadTask(control.Task):
         sim = physics.rebuild(cfg, altitude)
         position = (0.0, 0.0, -altitude)
         self.trim = trim(sim, ground_velocity=(self.START_SPEED, 0.0, 0.0), position=position, psi=0.0)
-        if cfg.wind.turbulence != "none":
-            from ..model.atmosphere import AirField
-
-            depth = cfg.sling.length + cfg.hook_position[2]
-            physics.field = AirField(cfg, sim.timestep, height=altitude, airspeed=sim.flight_state().airspeed,
-                                     heading=0.0, part_offsets=sim.helicopter.part_positions(), load_depth=depth)
+        # the gusts and turbulence, as a run of slung-mj run composes them
+        physics.field = air_field(sim, airspeed=sim.flight_state().airspeed, heading=0.0)
         # where the trimmed load hangs relative to the CG, earth NED [m] (before the task's start disturbs it)
         self.load_offset = np.asarray(sim.sling_state().load_position) - np.asarray(sim.flight_state().position)
         self.start(physics)
         sim.forward()
         self.reference = self.make_reference(physics)
         self.autopilot = self.make_autopilot(physics) if self.action == "autopilot" else None
-        self._envelope = Envelope(sim)
+        self._envelope = EnvelopeMonitor(sim)
         self._measured = None
         self.status, self.reason = None, ""
 

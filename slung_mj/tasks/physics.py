@@ -27,8 +27,8 @@ class SlungPhysics(control.Physics):
 
     Attributes:
         sim: the :class:`~slung_mj.model.sim.Simulator` of the current episode.
-        field: the episode's gusts and turbulence (:class:`~slung_mj.model.atmosphere.AirField`), or None in
-            steady air.
+        field: the episode's gusts and turbulence (:class:`~slung_mj.runs.effects.AirFieldEffect`, the effect a
+            run of ``slung-mj run`` composes), or None in steady air.
     """
 
     def __init__(self, config: Config, altitude: float = 50.0):
@@ -64,7 +64,6 @@ class SlungPhysics(control.Physics):
         self._release()
         self.sim = Simulator(config, altitude=altitude)
         self.field = None
-        self._parts = list(self.sim.helicopter.part_positions())
         return self.sim
 
     # ------------------------------------------------------------------ dm_control's Physics interface
@@ -77,11 +76,9 @@ class SlungPhysics(control.Physics):
         sim = self._live("step")
         m, d = sim.model, sim.data
         field = self.field
-        load = sim.sling is not None
         for _ in range(n_sub_steps):
             if field is not None:
-                field.advance(d.time)
-                sim.set_wind(field.at("cg"), [field.at(n) for n in self._parts], field.at("load") if load else None)
+                field.before_step(sim)
             mujoco.mj_step(m, d)
 
     def time(self) -> float:

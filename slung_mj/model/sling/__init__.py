@@ -22,5 +22,18 @@ def make_sling(config: Config, load: LoadModel | None) -> SlingBase | None:
     return SLING_KINDS[config.sling.kind](config, load)
 
 
-__all__ = ["SlingModel", "SlingBase", "SLING_KINDS", "make_sling", "RigidSling", "ElasticSling", "TendonSling",
-           "ChainSling", "chain_timestep"]
+def start_altitude_for_clearance(config: Config, clearance: float) -> float:
+    """CG height [m] that puts the hanging load's lowest point ``clearance`` [m] above the ground (hover, no
+    wind: the load straight below the hook, the sling stretched by the load's weight); without a load, the
+    clearance itself, or the skids 1 m above the ground if that is higher."""
+    from ..load import make_load
+
+    load = make_load(config)
+    sling = make_sling(config, load)
+    if sling is None:
+        return max(clearance, config.airframe.geometry.skid_height + 1.0)
+    return clearance + load.depth + config.sling.length + sling.static_stretch() + config.hook_position[2]
+
+
+__all__ = ["start_altitude_for_clearance", "SlingModel", "SlingBase", "SLING_KINDS", "make_sling", "RigidSling",
+           "ElasticSling", "TendonSling", "ChainSling", "chain_timestep"]
