@@ -11,5 +11,8 @@ from setuptools import Extension, setup
 
 FLAGS = [] if sys.platform == "win32" else ["-O2", "-ffp-contract=off", "-fno-fast-math"]
 
+# the header declares the structures for both the C code and hotpath.py, which reads it at import: it is package
+# data (pyproject.toml) and a dependency of the build
 setup(ext_modules=[Extension("slung_mj.model._hotpath", ["slung_mj/model/_hotpath.c"], extra_compile_args=FLAGS,
+                             depends=["slung_mj/model/_hotpath_fields.h"],
                              libraries=[] if sys.platform == "win32" else ["pthread"], optional=True)])

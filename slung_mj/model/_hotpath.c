@@ -23,99 +23,70 @@
    (tests/asan/run.sh runs the property tests on a build with AddressSanitizer and UBSan).
 
    No MuJoCo header is needed: Python passes the addresses of the MjData arrays it reads and writes, which
-   stay fixed for the life of an MjData.  The layout of SlungSim must match hotpath.py's ctypes Structure
-   (slung_sizeof checks the size at load time). */
+   stay fixed for the life of an MjData.  The structures' fields and the constants are declared once, in
+   _hotpath_fields.h, which hotpath.py parses too; slung_layout gives every field's offset and size by name,
+   which hotpath.py compares with its ctypes Structures' at load time. */
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 
+#include "_hotpath_fields.h"
+
 /* Python's math.pi: the double nearest pi */
 #define PI 3.141592653589793
-#define MAX_SURFACES 8
-#define MAX_PARTS (3 + MAX_SURFACES)
-#define MAX_TABLE 16
 
-enum { MODE_AERO = 0, MODE_FROZEN = 1, MODE_APPLIED = 2, MODE_QUIET = 3, MODE_PYTHON = 4 };
-/* what follows the helicopter's part (bit flags): the elastic tendon's tension, a point load's drag, or
-   Python's Simulator._apply_sling_load for any other sling or load */
-enum { REST_ELASTIC = 1, REST_DRAG = 2, REST_PYTHON = 4, REST_BODY_VELOCITY = 8, REST_BOX_DRAG = 16,
-       REST_SWIVEL = 32 };
-enum { MOUNT_FREE = 0, MOUNT_TRANSLATING = 1, MOUNT_FIXED = 2 };
-
+/* the field types of _hotpath_fields.h */
+typedef double *dptr;
+typedef void *vptr;
 typedef void (*python_cb)(void *d);
 typedef void (*table_cb)(double *table, int i);
 /* MuJoCo's mj_objectVelocity(m, d, objtype, objid, res[6], flg_local), from the library the bindings load */
 typedef void (*objvel_fn)(const void *m, const void *d, int objtype, int objid, double *res, int flg_local);
 
+#define DECLARE(type, name) type name;
+#define DECLARE1(type, name, n) type name[n];
+#define DECLARE2(type, name, n, m) type name[n][m];
+
 typedef struct {
-    double x[MAX_TABLE];
-    double y[MAX_TABLE];
-    int n;
-    int pad;
+    SLUNG_TABLE_FIELDS(DECLARE, DECLARE1, DECLARE2)
 } Table;
 
 typedef struct {
-    /* main rotor (MainRotorModel's attributes) */
-    double mr_tip, mr_omega, mr_k_ct, mr_twist, mr_gamma, mr_lb2, mr_s_beta, mr_hub_stiffness, mr_kappa;
-    double mr_delta0, mr_delta2, mr_mirror, mr_force_scale, mr_power_scale, mr_sigma, mr_kx, mr_k_profile;
-    double *mr_dcp;        /* compressibility Delta C_P on the mu grid (NULL: off); NaN = not yet computed */
-    int mr_dcp_n;
-    int pad0;
-    double mu_step, mu_max;
-    /* tail rotor (TailRotorModel's attributes) */
-    double tr_tip, tr_omega, tr_k_ct, tr_twist, tr_kappa, tr_delta0, tr_delta2, tr_torque_sign, tr_blockage;
-    double tr_g, tr_k3, tr_force_scale, tr_power_scale, tr_sigma;
-    /* airframe (AirframeAero's attributes) */
-    double af_fpos[3];
-    double af_table_scale[5];
-    double af_poly[5][4];
-    double af_blend[2];
-    double af_half_rho, af_drag_area;
-    int af_polynomial, af_nsurf;
-    double af_surf[MAX_SURFACES][9];
-    Table af_tables[5];    /* CX, CZ, CM (against alpha), CY, CN (against beta), radians */
-    /* helicopter (Helicopter's attributes) */
-    double hub[3], tail[3], cs[2], rate_c, rate_tilt, yaw_arm;
-    int tail_q;
-    int mode;              /* MODE_* */
-    /* inputs set from Python */
-    double controls[4];
-    double wind_world[3];
-    double applied[6];
-    double frozen[14];
-    int has_part_air, nparts;
-    double part_air[MAX_PARTS][3];   /* NED, relative to the air at the CG */
-    int has_load_air, rest;
-    double load_air[3];    /* world */
-    /* warm starts */
-    double lam, lam_t;
-    /* diagnostics of the last call (MainRotorModel's and TailRotorModel's outputs) */
-    double thrust, ct, inflow, induced_velocity, beta_0, beta_1c, beta_1s, power, induced_power, profile_power;
-    double torque, advance_ratio, compressibility_power;
-    int vortex_ring, pad1;
-    double t_thrust, t_rotor_thrust, t_ct, t_inflow, t_beta_0, t_power, t_torque;
-    /* the MjData arrays */
-    void *d;
-    double *xmat;          /* the helicopter body's 3x3, row-major */
-    double *qvel;
-    double *ctrl;
-    double *xfrc;          /* the load body's row of xfrc_applied (6) */
-    double *ten_length, *ten_velocity;   /* the sling tendon's entries */
-    double *rope;          /* ElasticSling's (L0, L0_rate, c, d) */
-    int mount, ctrl_sling;
-    int load_vadr, pad2;
-    double load_drag, load_cd0;
-    python_cb python_rest;
-    table_cb fill_table;
-    void *object_velocity;  /* objvel_fn, for a load at the end of a chain (REST_BODY_VELOCITY) */
-    int load_bid, obj_body;
-    /* the box load (load.py, BoxLoad.drag_coefficient and apply) */
-    double *load_xmat;     /* the load body's 3x3 */
-    double *heli_xfrc;     /* the helicopter body's row of xfrc_applied (6) */
-    double load_cda, yaw_stiffness, yaw_damping;
+    SLUNG_SIM_FIELDS(DECLARE, DECLARE1, DECLARE2)
 } SlungSim;
 
 size_t slung_sizeof(void) { return sizeof(SlungSim); }
+size_t slung_table_sizeof(void) { return sizeof(Table); }
+
+/* ------------------------------------------------------------------ the layout, for hotpath.py's check */
+
+typedef struct {
+    const char *name;
+    size_t offset, size;
+} Layout;
+
+#define TABLE_LAYOUT(type, name) {#name, offsetof(Table, name), sizeof(((Table *)0)->name)},
+#define TABLE_LAYOUT1(type, name, n) TABLE_LAYOUT(type, name)
+#define TABLE_LAYOUT2(type, name, n, m) TABLE_LAYOUT(type, name)
+#define SIM_LAYOUT(type, name) {#name, offsetof(SlungSim, name), sizeof(((SlungSim *)0)->name)},
+#define SIM_LAYOUT1(type, name, n) SIM_LAYOUT(type, name)
+#define SIM_LAYOUT2(type, name, n, m) SIM_LAYOUT(type, name)
+
+static const Layout table_layout[] = {SLUNG_TABLE_FIELDS(TABLE_LAYOUT, TABLE_LAYOUT1, TABLE_LAYOUT2)};
+static const Layout sim_layout[] = {SLUNG_SIM_FIELDS(SIM_LAYOUT, SIM_LAYOUT1, SIM_LAYOUT2)};
+
+/* Field i of structure `which` (0: SlungSim, 1: Table) as this file was compiled: its name, offset and size
+   [bytes]; 0, or -1 past the last field (or an unknown structure). */
+int slung_layout(int which, int i, const char **name, size_t *offset, size_t *size) {
+    const Layout *t = which == 0 ? sim_layout : table_layout;
+    int n = which == 0 ? (int)(sizeof sim_layout / sizeof *sim_layout)
+                       : (int)(sizeof table_layout / sizeof *table_layout);
+    if ((which != 0 && which != 1) || i < 0 || i >= n) return -1;
+    *name = t[i].name;
+    *offset = t[i].offset;
+    *size = t[i].size;
+    return 0;
+}
 
 /* ------------------------------------------------------------------ Python's min and max */
 
@@ -436,23 +407,23 @@ static void airframe(const SlungSim *s, double u, double v, double w, double p, 
 static void wrench(SlungSim *s, double u, double v, double w, double p, double q, double r,
                    const double (*local)[3], double out[14]) {
     double th0 = s->controls[0], th1s = s->controls[1], th1c = s->controls[2], th0t = s->controls[3];
-    double hx = s->hub[0], hy = s->hub[1], hz = s->hub[2];
+    double hx = s->h_hub[0], hy = s->h_hub[1], hz = s->h_hub[2];
     double uh = u + q * hz - r * hy;
     double vh = v + r * hx - p * hz;
     double wh = w + p * hy - q * hx;
     if (local != NULL) {
         uh = uh - local[0][0]; vh = vh - local[0][1]; wh = wh - local[0][2];
     }
-    double c = s->cs[0], sn = s->cs[1];
+    double c = s->h_cs[0], sn = s->h_cs[1];
     double f[6];
-    main_rotor(s, c * uh + sn * wh, vh, -sn * uh + c * wh, s->rate_c * p + s->rate_tilt * r, q, th0, th1s, th1c, f);
-    if (s->yaw_arm != 0.0) {
-        double dn = s->yaw_arm * f[1];
+    main_rotor(s, c * uh + sn * wh, vh, -sn * uh + c * wh, s->h_rate_c * p + s->h_rate_tilt * r, q, th0, th1s, th1c, f);
+    if (s->h_yaw_arm != 0.0) {
+        double dn = s->h_yaw_arm * f[1];
         f[3] = f[3] + sn * dn;
         f[5] = f[5] + c * dn;
     }
-    double tx = s->tail[0], ty = s->tail[1], tz = s->tail[2];
-    double ut = s->tail_q ? u + q * tz - r * ty : u - r * ty;
+    double tx = s->h_tail[0], ty = s->h_tail[1], tz = s->h_tail[2];
+    double ut = s->h_tail_q ? u + q * tz - r * ty : u - r * ty;
     double vt = v + r * tx - p * tz, wt = w + p * ty - q * tx;
     if (local != NULL) {
         ut = ut - local[1][0]; vt = vt - local[1][1]; wt = wt - local[1][2];
@@ -536,15 +507,15 @@ static void apply_forces(SlungSim *s, const void *m) {
         double r0 = lv[0] - ww0, r1 = lv[1] - ww1, r2 = lv[2] - ww2;
         double sp = sqrt(r0 * r0 + r1 * r1 + r2 * r2);
         if (sp > 1e-6) {
-            double cd = s->load_cd0;
-            if ((s->rest & REST_BOX_DRAG) && s->load_cda != 0.0) {  /* BoxLoad.drag_coefficient */
+            double cd = s->ld_cd0;
+            if ((s->rest & REST_BOX_DRAG) && s->box_cda != 0.0) {  /* BoxLoad.drag_coefficient */
                 const double *lm = s->load_xmat;
                 double bx = lm[0] * r0 + lm[3] * r1 + lm[6] * r2;
                 double bz = lm[2] * r0 + lm[5] * r1 + lm[8] * r2;
                 double alpha = atan2(-bz, fabs(bx));
-                cd += s->load_cda * alpha * alpha;
+                cd += s->box_cda * alpha * alpha;
             }
-            double k = -s->load_drag * cd * sp;
+            double k = -s->ld_drag * cd * sp;
             s->xfrc[0] = k * r0; s->xfrc[1] = k * r1; s->xfrc[2] = k * r2;
         } else {
             s->xfrc[0] = 0.0; s->xfrc[1] = 0.0; s->xfrc[2] = 0.0;
@@ -563,7 +534,7 @@ static void apply_forces(SlungSim *s, const void *m) {
             const double *o = s->qvel + s->load_vadr + 3;
             wz_l = lm[6] * o[0] + lm[7] * o[1] + lm[8] * o[2];
         }
-        double tau = s->yaw_stiffness * dpsi + s->yaw_damping * (wz_h - wz_l);
+        double tau = s->box_kyaw * dpsi + s->box_cyaw * (wz_h - wz_l);
         s->xfrc[5] = tau;
         s->heli_xfrc[5] = -tau;
     }

@@ -1,5 +1,11 @@
 """The helicopter: its MJCF sized from the airframe data, and the wrench of its rotors and airframe.
 
+Compiled twin: ``slung_mj/model/_hotpath.c`` repeats Helicopter.wrench expression by expression, in Python's
+order of evaluation (its wrench). A change here is made there too, in the same order, or
+``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A change that moves
+the numbers on purpose: re-record the golden runs with ``python tests/golden/golden.py --write`` and say so in
+the commit.
+
 The body is ``mjcf/helicopter.xml``: one free body whose rotor and airframe loads are 14 ``motor``
 actuators (main-rotor hub force and moment in shaft axes, tail-rotor thrust and torque, fuselage and
 empennage force and moment at the CG in FRD).  :class:`Helicopter` computes the actuator values from the

@@ -11,12 +11,22 @@ on random states and controls.  It is installed as MuJoCo's ``mjcb_control`` (a 
 step never enters Python), and finds each simulator by its ``MjData`` address, so any number of simulators
 share a process as before. It covers the elastic tendon's tension, the point and box loads' drag and the box's
 swivel torque, for a load on a tendon or a chain (the chain's motion through MuJoCo's own
-``mj_objectVelocity``, as Python calls it); a sling or load kind whose methods are not those it reproduces (a
-new kind) has its Python part called back through a ctypes callback; a simulator it cannot take at all (more
-surfaces than it has room for) runs its whole callback in Python.
+``mj_objectVelocity``, as Python calls it).  Each sling and load class declares the kernel that covers it
+(its own ``compiled`` class attribute: :data:`SLING_KERNELS`, :data:`LOAD_KERNELS`); a class that declares
+none (a new kind, or a subclass of a covered one) has its Python part called back through a ctypes callback;
+a simulator it cannot take at all (more surfaces than it has room for) runs its whole callback in Python.
+
+One declaration
+---------------
+The C structure's fields and the constants (modes, flags, sizes) are declared once, in
+``_hotpath_fields.h`` (X-macros, as MuJoCo's ``mjxmacro.h``): the C code expands it into its typedefs, this
+module parses it (:func:`parse_header`) into the ctypes Structures, and at load every field's offset and
+size is compared, by name, with the library's own table (:func:`layout_mismatches`); a library that differs
+(a stale build) is not used.
 
 The Python models stay the reference and the owners of every parameter: :func:`attach` copies their
-attributes into the C structure, and :func:`sync` copies the C results (the last evaluation's diagnostics
+attributes into the C structure (each field named with a model's prefix, :func:`_models`), and :func:`sync`
+copies the C results (the last evaluation's diagnostics
 and the inflow warm starts) back, so ``Simulator.rotor_state()`` reads the same either way.  The copy is made
 when the simulator is built: a parameter is changed through the configuration (a new simulator), not by
 assigning to a model's attribute afterwards.  What changes during a run reaches the C code as it changes: the
@@ -45,10 +55,12 @@ Read when the first simulator of a process is built, each checked (a bad value r
 """
 from __future__ import annotations
 
+import ast
 import ctypes
 import importlib.machinery
 import logging
 import os
+import re
 import weakref
 from pathlib import Path
 
@@ -58,66 +70,126 @@ from ..config import ConfigError
 
 _log = logging.getLogger("slung_mj.hotpath")
 
-MAX_SURFACES = 8
-MAX_PARTS = 3 + MAX_SURFACES
-MAX_TABLE = 16
-MODE_AERO, MODE_FROZEN, MODE_APPLIED, MODE_QUIET, MODE_PYTHON = range(5)
-REST_ELASTIC, REST_DRAG, REST_PYTHON, REST_BODY_VELOCITY, REST_BOX_DRAG, REST_SWIVEL = 1, 2, 4, 8, 16, 32
-MOUNTS = {"free": 0, "translating": 1, "fixed": 2}
-
 _D = ctypes.c_double
-_I = ctypes.c_int
 _P = ctypes.POINTER(ctypes.c_double)
 PYTHON_CB = ctypes.CFUNCTYPE(None, ctypes.c_void_p)
 TABLE_CB = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int)
 
+# ----------------------------------------------------------------------------- the one declaration
 
-class _Table(ctypes.Structure):
-    _fields_ = [("x", _D * MAX_TABLE), ("y", _D * MAX_TABLE), ("n", _I), ("pad", _I)]
+#: the header both sides are made from: the structures' fields and the constants (installed with the package)
+HEADER = Path(__file__).with_name("_hotpath_fields.h")
+#: the header's field types -> ctypes (``Table`` is the header's own structure)
+FIELD_TYPES = {"double": ctypes.c_double, "int": ctypes.c_int, "dptr": _P, "vptr": ctypes.c_void_p,
+               "python_cb": PYTHON_CB, "table_cb": TABLE_CB}
+_ENTRY = re.compile(r"\b(X|X1|X2)\(([^()]*)\)")
+_NAME = re.compile(r"[A-Za-z_]\w*")
 
 
-def _doubles(*names):
-    return [(n, _D) for n in names]
+class HeaderError(ValueError):
+    """``_hotpath_fields.h`` holds something its Python parser does not read."""
 
 
-class SlungSim(ctypes.Structure):
-    """``SlungSim`` of ``_hotpath.c``, field for field (the library's ``slung_sizeof`` checks the size)."""
+def _integer(text: str, constants: dict[str, int], where: str) -> int:
+    """An integer, or a sum or product of integers and constants (the header's dimensions and #defines)."""
+    def value(node: ast.AST) -> int:
+        if isinstance(node, ast.Constant) and type(node.value) is int:
+            return node.value
+        if isinstance(node, ast.Name) and node.id in constants:
+            return constants[node.id]
+        if isinstance(node, ast.BinOp) and isinstance(node.op, (ast.Add, ast.Mult)):
+            return value(node.left) + value(node.right) if isinstance(node.op, ast.Add) \
+                else value(node.left) * value(node.right)
+        raise HeaderError(f"{where}: {text.strip()!r} is not an integer, a constant defined above, or their sum "
+                          "or product")
+    try:
+        return value(ast.parse(text.strip(), mode="eval").body)
+    except SyntaxError:
+        raise HeaderError(f"{where}: {text.strip()!r} is not an integer expression") from None
 
-    _fields_ = [
-        *_doubles("mr_tip", "mr_omega", "mr_k_ct", "mr_twist", "mr_gamma", "mr_lb2", "mr_s_beta",
-                  "mr_hub_stiffness", "mr_kappa", "mr_delta0", "mr_delta2", "mr_mirror", "mr_force_scale",
-                  "mr_power_scale", "mr_sigma", "mr_kx", "mr_k_profile"),
-        ("mr_dcp", _P), ("mr_dcp_n", _I), ("pad0", _I),
-        *_doubles("mu_step", "mu_max"),
-        *_doubles("tr_tip", "tr_omega", "tr_k_ct", "tr_twist", "tr_kappa", "tr_delta0", "tr_delta2",
-                  "tr_torque_sign", "tr_blockage", "tr_g", "tr_k3", "tr_force_scale", "tr_power_scale",
-                  "tr_sigma"),
-        ("af_fpos", _D * 3), ("af_table_scale", _D * 5), ("af_poly", (_D * 4) * 5), ("af_blend", _D * 2),
-        *_doubles("af_half_rho", "af_drag_area"),
-        ("af_polynomial", _I), ("af_nsurf", _I),
-        ("af_surf", (_D * 9) * MAX_SURFACES),
-        ("af_tables", _Table * 5),
-        ("hub", _D * 3), ("tail", _D * 3), ("cs", _D * 2), *_doubles("rate_c", "rate_tilt", "yaw_arm"),
-        ("tail_q", _I), ("mode", _I),
-        ("controls", _D * 4), ("wind_world", _D * 3), ("applied", _D * 6), ("frozen", _D * 14),
-        ("has_part_air", _I), ("nparts", _I),
-        ("part_air", (_D * 3) * MAX_PARTS),
-        ("has_load_air", _I), ("rest", _I),
-        ("load_air", _D * 3),
-        *_doubles("lam", "lam_t"),
-        *_doubles("thrust", "ct", "inflow", "induced_velocity", "beta_0", "beta_1c", "beta_1s", "power",
-                  "induced_power", "profile_power", "torque", "advance_ratio", "compressibility_power"),
-        ("vortex_ring", _I), ("pad1", _I),
-        *_doubles("t_thrust", "t_rotor_thrust", "t_ct", "t_inflow", "t_beta_0", "t_power", "t_torque"),
-        ("d", ctypes.c_void_p), ("xmat", _P), ("qvel", _P), ("ctrl", _P), ("xfrc", _P),
-        ("ten_length", _P), ("ten_velocity", _P), ("rope", _P),
-        ("mount", _I), ("ctrl_sling", _I),
-        ("load_vadr", _I), ("pad2", _I),
-        *_doubles("load_drag", "load_cd0"),
-        ("python_rest", PYTHON_CB), ("fill_table", TABLE_CB),
-        ("object_velocity", ctypes.c_void_p), ("load_bid", _I), ("obj_body", _I),
-        ("load_xmat", _P), ("heli_xfrc", _P), *_doubles("load_cda", "yaw_stiffness", "yaw_damping"),
-    ]
+
+def parse_header(text: str) -> tuple[dict[str, int], dict[str, list[tuple[str, str, tuple[int, ...]]]]]:
+    """``_hotpath_fields.h`` read: (its integer constants by name, its field lists by macro name, each a list
+    of (type, name, dimensions), dimensions () for a scalar).  Raises HeaderError for what it does not read."""
+    text = re.sub(r"/\*.*?\*/", " ", text.replace("\\\n", " "), flags=re.S)
+    constants: dict[str, int] = {}
+    lists: dict[str, list[tuple[str, str, tuple[int, ...]]]] = {}
+    for line in text.splitlines():
+        line = line.strip()
+        if not line.startswith("#define"):
+            continue
+        m = re.fullmatch(r"#define\s+(\w+)\(X, X1, X2\)\s+(.*)", line)
+        if m:
+            entries, names = [], set()
+            body = m.group(2)
+            for kind, args in _ENTRY.findall(body):
+                parts = [a.strip() for a in args.split(",")]
+                if len(parts) != {"X": 2, "X1": 3, "X2": 4}[kind]:
+                    raise HeaderError(f"{m.group(1)}: {kind}({args}) has {len(parts)} arguments")
+                type_, name, *dims = parts
+                if not _NAME.fullmatch(name) or name in names:
+                    raise HeaderError(f"{m.group(1)}: field name {name!r} is not a C name, or repeated")
+                names.add(name)
+                entries.append((type_, name, tuple(_integer(d, constants, f"{m.group(1)}.{name}") for d in dims)))
+            if _ENTRY.sub("", body).strip():
+                raise HeaderError(f"{m.group(1)}: {(_ENTRY.sub('', body).strip())[:60]!r} is no X, X1 or X2 entry")
+            lists[m.group(1)] = entries
+            continue
+        m = re.fullmatch(r"#define\s+(\w+)\s+(.+)", line)
+        if m:
+            constants[m.group(1)] = _integer(m.group(2), constants, m.group(1))
+    return constants, lists
+
+
+def structure(name: str, entries, types: dict[str, type]) -> type[ctypes.Structure]:
+    """A ctypes Structure of the header's ``entries`` (from :func:`parse_header`), ``types`` the ctypes of the
+    header's type names."""
+    fields = []
+    for type_, field, dims in entries:
+        if type_ not in types:
+            raise HeaderError(f"{name}.{field}: type {type_!r} is none of {', '.join(types)}")
+        t = types[type_]
+        for n in reversed(dims):  # double x[n][m] is (c_double * m) * n
+            t = t * n
+        fields.append((field, t))
+    return type(name, (ctypes.Structure,), {"_fields_": fields, "__doc__": f"``{name}`` of ``_hotpath_fields.h``."})
+
+
+_CONSTANTS, _LISTS = parse_header(HEADER.read_text())
+MAX_SURFACES, MAX_PARTS, MAX_TABLE = (_CONSTANTS[k] for k in ("MAX_SURFACES", "MAX_PARTS", "MAX_TABLE"))
+MODE_AERO, MODE_FROZEN, MODE_APPLIED, MODE_QUIET, MODE_PYTHON = (
+    _CONSTANTS[k] for k in ("MODE_AERO", "MODE_FROZEN", "MODE_APPLIED", "MODE_QUIET", "MODE_PYTHON"))
+REST_ELASTIC, REST_DRAG, REST_PYTHON, REST_BODY_VELOCITY, REST_BOX_DRAG, REST_SWIVEL = (
+    _CONSTANTS[k] for k in ("REST_ELASTIC", "REST_DRAG", "REST_PYTHON", "REST_BODY_VELOCITY", "REST_BOX_DRAG",
+                            "REST_SWIVEL"))
+MOUNTS = {"free": _CONSTANTS["MOUNT_FREE"], "translating": _CONSTANTS["MOUNT_TRANSLATING"],
+          "fixed": _CONSTANTS["MOUNT_FIXED"]}
+
+#: ``Table``: a piecewise-linear table of the C code (x ascending, n points)
+_Table = structure("Table", _LISTS["SLUNG_TABLE_FIELDS"], FIELD_TYPES)
+#: ``SlungSim``: one simulator's parameters, inputs, outputs and MjData addresses, as the C code reads them
+SlungSim = structure("SlungSim", _LISTS["SLUNG_SIM_FIELDS"], {**FIELD_TYPES, "Table": _Table})
+
+
+def layout_mismatches(lib: ctypes.CDLL, which: int, struct: type[ctypes.Structure]) -> list[str]:
+    """What differs between ``struct`` and structure ``which`` (0 ``SlungSim``, 1 ``Table``) as ``lib`` was
+    compiled, field by field by name: an offset or size [bytes], a field only one side has, the total size.
+    Empty where they agree (two fields of one size swapped show as two offsets)."""
+    c_fields = {}
+    name, offset, size = ctypes.c_char_p(), ctypes.c_size_t(), ctypes.c_size_t()
+    i = 0
+    while lib.slung_layout(which, i, ctypes.byref(name), ctypes.byref(offset), ctypes.byref(size)) == 0:
+        c_fields[name.value.decode()] = (offset.value, size.value)
+        i += 1
+    py_fields = {f: (getattr(struct, f).offset, getattr(struct, f).size) for f, _ in struct._fields_}
+    out = [f"{f}: offset {py_fields[f][0]}, size {py_fields[f][1]} here; offset {c_fields[f][0]}, size "
+           f"{c_fields[f][1]} in the library" for f in py_fields if f in c_fields and py_fields[f] != c_fields[f]]
+    out += [f"{f}: only here" for f in py_fields if f not in c_fields]
+    out += [f"{f}: only in the library" for f in c_fields if f not in py_fields]
+    c_size = (lib.slung_sizeof if which == 0 else lib.slung_table_sizeof)()
+    if c_size != ctypes.sizeof(struct):
+        out.append(f"size {ctypes.sizeof(struct)} here, {c_size} in the library")
+    return out
 
 
 # ----------------------------------------------------------------------------- the library
@@ -189,15 +261,22 @@ def _load(named: Path | None) -> ctypes.CDLL | None:
         return None
     try:
         lib = ctypes.CDLL(str(path))
-        lib.slung_sizeof.restype = ctypes.c_size_t
-    except (OSError, AttributeError) as exc:
-        if named is None:
-            raise
-        raise ConfigError(f"{HOTPATH_LIBRARY} = {str(named)!r}: cannot be loaded as the compiled force callback "
-                          f"({exc})") from None
-    if lib.slung_sizeof() != ctypes.sizeof(SlungSim):
-        text = (f"{path} does not match this version of slung_mj (structure size {lib.slung_sizeof()}, expected "
-                f"{ctypes.sizeof(SlungSim)})")
+        lib.slung_sizeof.restype = lib.slung_table_sizeof.restype = ctypes.c_size_t
+        lib.slung_layout.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.POINTER(ctypes.c_char_p),
+                                     ctypes.POINTER(ctypes.c_size_t), ctypes.POINTER(ctypes.c_size_t)]
+        lib.slung_layout.restype = ctypes.c_int
+    except (OSError, AttributeError) as exc:  # not a library, or one older than the layout table
+        if named is not None:
+            raise ConfigError(f"{HOTPATH_LIBRARY} = {str(named)!r}: cannot be loaded as the compiled force "
+                              f"callback ({exc})") from None
+        _log.warning("%s cannot be loaded (%s): the force callback runs in Python; reinstall the package",
+                     path, exc)
+        return None
+    # every field by name, so that two fields of one size swapped, or a stale build, are caught
+    bad = layout_mismatches(lib, 1, _Table) + layout_mismatches(lib, 0, SlungSim)
+    if bad:
+        text = (f"{path} does not match this version of slung_mj's {HEADER.name} ({len(bad)} differences: "
+                f"{'; '.join(bad[:3])})")
         if named is not None:
             raise ConfigError(f"{HOTPATH_LIBRARY}: {text}; rebuild it from this version's _hotpath.c")
         _log.warning("%s: the force callback runs in Python; reinstall the package", text)
@@ -282,33 +361,42 @@ def _address(array: np.ndarray, offset: int = 0) -> ctypes.POINTER(ctypes.c_doub
     return ctypes.cast(array.ctypes.data + 8 * offset, _P)
 
 
+#: the sling kernels of _hotpath.c, by the name a sling class declares (``compiled``): its REST_* flag, and where
+#: the C code reads the load's motion (``joints``: the load's own free joints, as TendonSling.load_velocity and
+#: load_yaw_rate; ``body``: the load body's velocity from mj_objectVelocity, as ChainSling's)
+SLING_KERNELS = {"tendon": (0, "joints"), "elastic": (REST_ELASTIC, "joints"), "chain": (0, "body")}
+#: the load kernels: ``point`` LoadModel.apply with a constant C_D0, ``box`` BoxLoad's (C_D with incidence, the
+#: swivel's yaw spring-damper)
+LOAD_KERNELS = ("point", "box")
+
+
+def kernel(obj) -> str | None:
+    """The compiled kernel that the class of ``obj`` (a sling or a load) declares covering it: its own
+    ``compiled`` attribute, not one it inherits (a subclass may override what the kernel reproduces, so it
+    runs in Python until it declares one itself); None: none."""
+    return type(obj).__dict__.get("compiled")
+
+
 def _covers_sling_load(sim) -> int:
     """The REST_* flags for the simulator's sling and load: what the C code does after the helicopter's part,
-    or REST_PYTHON (Simulator._apply_sling_load) where a kind's methods are not those it reproduces."""
-    from .load import BoxLoad, LoadModel
-    from .sling.base import SlingBase
-    from .sling.chain import ChainSling
-    from .sling.tendon import ElasticSling, TendonSling
-
+    or REST_PYTHON (Simulator._apply_sling_load) where a class declares no kernel."""
     sling, load = sim.sling, sim.load
     if sling is None:
         return 0
-    flags = 0
-    kind, lk = type(sling), type(load)
-    if kind.apply is ElasticSling.apply:
-        flags |= REST_ELASTIC
-    elif kind.apply is not SlingBase.apply:
+    sk, lk = kernel(sling), kernel(load)
+    if sk is None or lk is None:
         return REST_PYTHON
-    box = lk.apply is BoxLoad.apply and lk.drag_coefficient is BoxLoad.drag_coefficient
-    if not box and (lk.apply is not LoadModel.apply or lk.drag_coefficient is not LoadModel.drag_coefficient):
-        return REST_PYTHON
+    if sk not in SLING_KERNELS or lk not in LOAD_KERNELS:
+        raise ValueError(f"{type(sling).__name__}.compiled = {sk!r}, {type(load).__name__}.compiled = {lk!r}: "
+                         f"_hotpath.c has the sling kernels {', '.join(SLING_KERNELS)} and the load kernels "
+                         f"{', '.join(LOAD_KERNELS)} (or declare none: Python)")
+    flags, motion = SLING_KERNELS[sk]
+    box = lk == "box"
     swivel = box and load._swivel
-    if load.has_drag or swivel:  # the load's motion: from its joints on a tendon, from the body on a chain
-        if kind.load_velocity is ChainSling.load_velocity and kind.load_yaw_rate is ChainSling.load_yaw_rate \
-                and _OBJECT_VELOCITY.get("address"):
-            flags |= REST_BODY_VELOCITY
-        elif kind.load_velocity is not TendonSling.load_velocity or kind.load_yaw_rate is not TendonSling.load_yaw_rate:
+    if (load.has_drag or swivel) and motion == "body":  # a chain's load: its body's velocity from MuJoCo
+        if not _OBJECT_VELOCITY.get("address"):
             return REST_PYTHON
+        flags |= REST_BODY_VELOCITY
     if load.has_drag:
         flags |= REST_DRAG | (REST_BOX_DRAG if box else 0)
     if swivel:
@@ -317,6 +405,40 @@ def _covers_sling_load(sim) -> int:
 
 
 _OBJECT_VELOCITY: dict[str, int | None] = {}
+
+#: fields with a model's prefix that attach sets itself: the compressibility table (a buffer shared with
+#: Python), the fuselage tables (the module's), the surfaces (only where they fit)
+_SET_APART = frozenset({"mr_dcp", "mr_dcp_n", "af_nsurf", "af_surf", "af_tables"})
+
+
+def _models(sim, rest: int) -> list[tuple[str, object]]:
+    """(prefix, model): the structure's fields named prefix + name are the model's parameters."""
+    h = sim.helicopter
+    out = [("mr_", h.rotor), ("tr_", h.tail), ("af_", h.airframe_aero), ("h_", h)]
+    if rest & (REST_DRAG | REST_SWIVEL):
+        out.append(("ld_", sim.load))
+    if rest & (REST_BOX_DRAG | REST_SWIVEL):
+        out.append(("box_", sim.load))
+    return out
+
+
+def _copy(s: SlungSim, field: str, value) -> None:
+    """Field ``field`` of ``s`` = ``value``: a float, an int (a bool), a sequence or a sequence of rows of the
+    field's own length."""
+    ctype = dict(SlungSim._fields_)[field]
+    if ctype is ctypes.c_double:
+        setattr(s, field, float(value))
+    elif ctype is ctypes.c_int:
+        setattr(s, field, int(value))
+    else:
+        target = getattr(s, field)
+        if len(value) != len(target):
+            raise ValueError(f"SlungSim.{field}: {len(value)} values for {len(target)}")
+        if isinstance(target[0], ctypes.Array):
+            for row, v in zip(target, value, strict=True):
+                row[:] = [float(x) for x in v]
+        else:
+            target[:] = [float(x) for x in value]
 
 
 def attach(sim) -> SlungSim | None:
@@ -328,9 +450,21 @@ def attach(sim) -> SlungSim | None:
     h = sim.helicopter
     mr, tr, af = h.rotor, h.tail, h.airframe_aero
     s = SlungSim()
-    for name in ("tip", "omega", "k_ct", "twist", "gamma", "lb2", "s_beta", "hub_stiffness", "kappa", "delta0",
-                 "delta2", "mirror", "force_scale", "power_scale", "sigma", "kx", "k_profile"):
-        setattr(s, f"mr_{name}", float(getattr(mr, name)))
+    rest = _covers_sling_load(sim)
+    # the parameters: each field with a model's prefix is that model's attribute, its private _name where it
+    # has one (the value as its hot path uses it)
+    for prefix, model in _models(sim, rest):
+        for field, _ in SlungSim._fields_:
+            if not field.startswith(prefix) or field in _SET_APART:
+                continue
+            name = field[len(prefix):]
+            for attr in (f"_{name}", name):
+                if hasattr(model, attr):
+                    _copy(s, field, getattr(model, attr))
+                    break
+            else:
+                raise AttributeError(f"SlungSim.{field}: {type(model).__name__} has no attribute {name!r} or "
+                                     f"'_{name}' (_hotpath_fields.h names a parameter the model lacks)")
     if mr._dcp is not None:
         buf = mr._dcp.buffer
         if len(buf) < 2:  # the C code interpolates between points i and i + 1 with 0 <= i <= n - 2
@@ -340,17 +474,6 @@ def attach(sim) -> SlungSim | None:
         _TABLES[buf.ctypes.data] = mr._dcp
     from .aero.rotor import _MU_MAX, _MU_STEP
     s.mu_step, s.mu_max = _MU_STEP, _MU_MAX
-    for name in ("tip", "omega", "k_ct", "twist", "kappa", "delta0", "delta2", "torque_sign", "blockage", "g",
-                 "k3", "force_scale", "power_scale", "sigma"):
-        setattr(s, f"tr_{name}", float(getattr(tr, name)))
-    s.af_fpos[:] = af.fpos
-    s.af_table_scale[:] = af._table_scale
-    for k, cs in enumerate(af._poly):
-        s.af_poly[k][:] = cs
-    s.af_blend[:] = af._blend
-    s.af_half_rho = af._half_rho
-    s.af_drag_area = float(af._drag_area or 0.0)
-    s.af_polynomial = int(bool(af.polynomial))
     from .aero.airframe import _CM_R, _CN_R, _CX_R, _CY_R, _CZ_R
     for k, (xs, ys) in enumerate((_CX_R, _CZ_R, _CM_R, _CY_R, _CN_R)):
         if not 2 <= len(xs) == len(ys) <= MAX_TABLE:  # the C lookup reads points 0 to n - 1 of MAX_TABLE
@@ -358,11 +481,6 @@ def attach(sim) -> SlungSim | None:
         s.af_tables[k].x[:len(xs)] = xs
         s.af_tables[k].y[:len(ys)] = ys
         s.af_tables[k].n = len(xs)
-    s.hub[:] = h._hub
-    s.tail[:] = h._tail
-    s.cs[:] = h._cs
-    s.rate_c, s.rate_tilt, s.yaw_arm = h._rate_c, h._rate_tilt, float(h._yaw_arm)
-    s.tail_q = int(bool(h._tail_q))
     s.lam, s.lam_t = mr.lam, tr.lam
     d = sim.data
     s.d = d._address
@@ -370,30 +488,27 @@ def attach(sim) -> SlungSim | None:
     s.qvel = _address(d.qvel)
     s.ctrl = _address(d.ctrl)
     s.mount = MOUNTS[sim.mount]
-    s.rest = _covers_sling_load(sim)
+    s.rest = rest
     sling, load = sim.sling, sim.load
-    if s.rest & REST_ELASTIC:
+    if rest & REST_ELASTIC:
         s.ten_length = _address(d.ten_length, sling.tid)
         s.ten_velocity = _address(d.ten_velocity, sling.tid)
         s.rope = _address(sling._rope)
         from . import names
         s.ctrl_sling = names.CTRL_SLING
-    if s.rest & (REST_DRAG | REST_SWIVEL):
+    if rest & (REST_DRAG | REST_SWIVEL):
         s.xfrc = _address(d.xfrc_applied, 6 * load.bid)
-        s.load_drag, s.load_cd0 = float(load._drag), float(load._cd0)
-        if s.rest & REST_BODY_VELOCITY:
+        if rest & REST_BODY_VELOCITY:
             import mujoco
 
             s.object_velocity = _OBJECT_VELOCITY["address"]
             s.load_bid, s.obj_body = load.bid, int(mujoco.mjtObj.mjOBJ_BODY)
         else:
             s.load_vadr = sling.vadr
-    if s.rest & (REST_BOX_DRAG | REST_SWIVEL):
+    if rest & (REST_BOX_DRAG | REST_SWIVEL):
         s.load_xmat = _address(d.xmat, 9 * load.bid)
-        s.load_cda = float(load._cda)
-    if s.rest & REST_SWIVEL:
+    if rest & REST_SWIVEL:
         s.heli_xfrc = _address(d.xfrc_applied, 6 * load.heli_bid)
-        s.yaw_stiffness, s.yaw_damping = float(load._kyaw), float(load._cyaw)
     s.python_rest = _PYTHON_REST
     s.fill_table = _FILL_TABLE
     if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS:

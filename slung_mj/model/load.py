@@ -1,5 +1,12 @@
 """The slung loads: a point mass (HALAS) and a rigid box (Heli-Dyn+), one class each.
 
+Compiled twin: ``slung_mj/model/_hotpath.c`` repeats LoadModel.apply and drag_coefficient and BoxLoad's
+expression by expression, in Python's order of evaluation (its apply_forces, REST_DRAG, REST_BOX_DRAG and
+REST_SWIVEL; the classes' ``compiled`` attribute names the kernel). A change here is made there too, in the
+same order, or ``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A
+change that moves the numbers on purpose: re-record the golden runs with
+``python tests/golden/golden.py --write`` and say so in the commit.
+
 A load owns its geometry, inertia and contact in the MJCF, where the sling's attachment site sits on it,
 its aerodynamic drag (HALAS eq. 10; Heli-Dyn+ eqs. 8-9) and, for the box, the swivel hook's yaw
 coupling (Heli-Dyn+ eq. 14).  The sling decides how the load's body is jointed (a tendon: free in
@@ -11,7 +18,7 @@ A new load kind is one class here with the :class:`LoadModel` interface, and a c
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import mujoco
 
@@ -39,6 +46,11 @@ class LoadModel:
 
     kind = ""
     has_attitude = False
+    #: the kernel of the compiled force callback that reproduces this class's drag_coefficient and apply
+    #: (slung_mj.model.hotpath.LOAD_KERNELS), or None: the callback calls them in Python.  Read from each
+    #: class's own body, not inherited: a subclass declares it again once it is sure its methods are still
+    #: the kernel's
+    compiled: ClassVar[str | None] = None
 
     def __init__(self, config: Config):
         ld = config.load
@@ -112,6 +124,7 @@ class PointLoad(LoadModel):
     """HALAS point mass: 3 translational DOF on a tendon; a sphere of diameter ``size[0] / 2`` for contact."""
 
     kind = "point"
+    compiled = "point"  # LoadModel's drag_coefficient and apply
 
     def __init__(self, config: Config):
         super().__init__(config)
@@ -148,6 +161,7 @@ class BoxLoad(LoadModel):
 
     kind = "box"
     has_attitude = True
+    compiled = "box"
 
     def __init__(self, config: Config):
         super().__init__(config)

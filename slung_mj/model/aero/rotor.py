@@ -1,5 +1,11 @@
 """Main- and tail-rotor models at the level of Padfield's Helisim level 1.
 
+Compiled twin: ``slung_mj/model/_hotpath.c`` repeats MainRotorModel.compute, _glauert and
+TailRotorModel.compute expression by expression, in Python's order of evaluation (its main_rotor, glauert and
+tail_rotor). A change here is made there too, in the same order, or ``tests/test_hotpath.py`` fails; a
+parameter it reads is a field of ``_hotpath_fields.h``. A change that moves the numbers on purpose: re-record
+the golden runs with ``python tests/golden/golden.py --write`` and say so in the commit.
+
 Main rotor (Padfield 2007, ch. 3.2):
 
 * blade-element thrust with linear twist, integrated in closed form over span

@@ -134,6 +134,11 @@ class SlingBase:
     distributed_mass: ClassVar[bool] = False
     linear_models: tuple[str, ...] = ()
     callback_force: ClassVar[bool] = False
+    #: the kernel of the compiled force callback that reproduces this class's apply, load_velocity and
+    #: load_yaw_rate (slung_mj.model.hotpath.SLING_KERNELS), or None: the callback calls them in Python.  Read
+    #: from each class's own body, not inherited: a subclass declares it again once it is sure its methods
+    #: are still the kernel's
+    compiled: ClassVar[str | None] = None
 
     def __init__(self, config: Config, load: LoadModel):
         self.config = config

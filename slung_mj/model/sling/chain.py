@@ -1,5 +1,12 @@
 """The chain sling (``sling.kind = chain``): N capsule links after Cao's flexible lumped-mass sling.
 
+Compiled twin: ``slung_mj/model/_hotpath.c`` repeats ChainSling.load_velocity and load_yaw_rate expression by
+expression, in Python's order of evaluation (mj_objectVelocity in its apply_forces, REST_BODY_VELOCITY;
+``compiled`` names the kernel). A change here is made there too, in the same order, or
+``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A change that moves
+the numbers on purpose: re-record the golden runs with ``python tests/golden/golden.py --write`` and say so in
+the commit.
+
 Each link hangs from the one above (link 0 from the hook) on a ball joint (free bending) and a slide joint
 along the link with a tension-only axial spring ``N EA / L_0`` (a fixed tendon with a dead band below the
 natural length: a shortened link is slack) and damping ``N d`` (N springs in series make the whole
@@ -79,6 +86,7 @@ class ChainSling(SlingBase):
     """N capsule links with axial spring-dampers and free bending, distributed mass."""
 
     kind = "chain"
+    compiled = "chain"  # no force of its own; the load's motion from its body (mj_objectVelocity)
     distributed_mass = True
     linear_models = ("full",)
 

@@ -1,5 +1,12 @@
 """Tendon slings: a spatial tendon from the hook to the load's attachment site.
 
+Compiled twin: ``slung_mj/model/_hotpath.c`` repeats ElasticSling.apply and TendonSling.load_velocity and
+load_yaw_rate expression by expression, in Python's order of evaluation (its apply_forces, REST_ELASTIC and
+REST_SWIVEL; the classes' ``compiled`` attribute names the kernel). A change here is made there too, in the
+same order, or ``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A
+change that moves the numbers on purpose: re-record the golden runs with
+``python tests/golden/golden.py --write`` and say so in the commit.
+
 * :class:`RigidSling` (``rigid``): the tendon has an upper length limit L_0 and no lower one, i.e. an
   inextensible rope that goes slack in compression.  Tension is the limit constraint force.
 * :class:`ElasticSling` (``elastic``): the same tendon, its tension written every physics step by the force
@@ -163,6 +170,7 @@ class RigidSling(TendonSling):
     """Inextensible, tension-only tendon: a length limit L_0 (``sling.kind = rigid``)."""
 
     kind = "rigid"
+    compiled = "tendon"  # no force of its own (MuJoCo's tendon limit); the load's motion from its joints
 
     def __init__(self, config: Config, load: LoadModel):
         super().__init__(config, load)
@@ -296,6 +304,7 @@ class ElasticSling(TendonSling):
     kind = "elastic"
     linear_models = ("full",)
     callback_force = True  # the tension, through the sling actuator
+    compiled = "elastic"  # apply's tension from the _rope array; the load's motion from its joints
 
     def __init__(self, config: Config, load: LoadModel):
         super().__init__(config, load)

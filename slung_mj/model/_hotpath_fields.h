@@ -1,0 +1,187 @@
+/* The one declaration of the compiled force callback's structures and constants.
+
+   _hotpath.c expands the two field lists into its typedefs (X-macros, as MuJoCo's mjxmacro.h) and into the
+   table of each field's name, offset and size that it exports (slung_layout); slung_mj/model/hotpath.py
+   parses this file into the ctypes Structures' _fields_ and its constants, and at load compares every
+   field's offset and size, by name, with that table.  A field is added, removed or reordered here only; the
+   Python side follows by itself, and the C code that reads it and hotpath.attach name it.
+
+   The Python parser reads exactly this much C (keep to it):
+     - comments, and `#define NAME value` for an integer constant, value an integer or a sum or product of
+       integers and constants defined above it;
+     - the two lists `#define SLUNG_..._FIELDS(X, X1, X2)`, one entry per line:
+           X(type, name)           a scalar
+           X1(type, name, n)       an array of n
+           X2(type, name, n, m)    an n x m array, row-major
+       with type one of double, int, dptr (double *), vptr (void *), python_cb, table_cb, Table.
+
+   The models' parameters that hotpath.attach copies are the fields named with a model's prefix: mr_ the
+   main rotor (MainRotorModel), tr_ the tail rotor (TailRotorModel), af_ the airframe (AirframeAero), h_
+   the helicopter (Helicopter), ld_ the load (LoadModel), box_ the box load (BoxLoad); each the model's
+   attribute of that name, its private `_name` where it has one.  Units: SI, radians; frames as the Python
+   models' (body FRD for the helicopter's parts, MuJoCo's world for the MjData arrays). */
+#ifndef SLUNG_HOTPATH_FIELDS_H
+#define SLUNG_HOTPATH_FIELDS_H
+
+#define MAX_SURFACES 8
+#define MAX_PARTS (3 + MAX_SURFACES)
+#define MAX_TABLE 16
+
+/* SlungSim.mode: the helicopter's part */
+#define MODE_AERO 0
+#define MODE_FROZEN 1
+#define MODE_APPLIED 2
+#define MODE_QUIET 3
+#define MODE_PYTHON 4
+/* SlungSim.rest: what follows the helicopter's part (bit flags): the elastic tendon's tension, a point
+   load's drag, or Python's Simulator._apply_sling_load for any other sling or load */
+#define REST_ELASTIC 1
+#define REST_DRAG 2
+#define REST_PYTHON 4
+#define REST_BODY_VELOCITY 8
+#define REST_BOX_DRAG 16
+#define REST_SWIVEL 32
+/* SlungSim.mount */
+#define MOUNT_FREE 0
+#define MOUNT_TRANSLATING 1
+#define MOUNT_FIXED 2
+
+/* a piecewise-linear table, x ascending, n points (2 <= n <= MAX_TABLE) */
+#define SLUNG_TABLE_FIELDS(X, X1, X2) \
+    X1(double, x, MAX_TABLE) \
+    X1(double, y, MAX_TABLE) \
+    X(int, n) \
+    X(int, pad)
+
+#define SLUNG_SIM_FIELDS(X, X1, X2) \
+    /* main rotor (MainRotorModel's attributes) */ \
+    X(double, mr_tip) \
+    X(double, mr_omega) \
+    X(double, mr_k_ct) \
+    X(double, mr_twist) \
+    X(double, mr_gamma) \
+    X(double, mr_lb2) \
+    X(double, mr_s_beta) \
+    X(double, mr_hub_stiffness) \
+    X(double, mr_kappa) \
+    X(double, mr_delta0) \
+    X(double, mr_delta2) \
+    X(double, mr_mirror) \
+    X(double, mr_force_scale) \
+    X(double, mr_power_scale) \
+    X(double, mr_sigma) \
+    X(double, mr_kx) \
+    X(double, mr_k_profile) \
+    /* compressibility Delta C_P on the mu grid (NULL: off); NaN = not yet computed */ \
+    X(dptr, mr_dcp) \
+    X(int, mr_dcp_n) \
+    X(int, pad0) \
+    X(double, mu_step) \
+    X(double, mu_max) \
+    /* tail rotor (TailRotorModel's attributes) */ \
+    X(double, tr_tip) \
+    X(double, tr_omega) \
+    X(double, tr_k_ct) \
+    X(double, tr_twist) \
+    X(double, tr_kappa) \
+    X(double, tr_delta0) \
+    X(double, tr_delta2) \
+    X(double, tr_torque_sign) \
+    X(double, tr_blockage) \
+    X(double, tr_g) \
+    X(double, tr_k3) \
+    X(double, tr_force_scale) \
+    X(double, tr_power_scale) \
+    X(double, tr_sigma) \
+    /* airframe (AirframeAero's attributes) */ \
+    X1(double, af_fpos, 3) \
+    X1(double, af_table_scale, 5) \
+    X2(double, af_poly, 5, 4) \
+    X1(double, af_blend, 2) \
+    X(double, af_half_rho) \
+    X(double, af_drag_area) \
+    X(int, af_polynomial) \
+    X(int, af_nsurf) \
+    X2(double, af_surf, MAX_SURFACES, 9) \
+    /* CX, CZ, CM (against alpha), CY, CN (against beta), radians */ \
+    X1(Table, af_tables, 5) \
+    /* helicopter (Helicopter's attributes) */ \
+    X1(double, h_hub, 3) \
+    X1(double, h_tail, 3) \
+    X1(double, h_cs, 2) \
+    X(double, h_rate_c) \
+    X(double, h_rate_tilt) \
+    X(double, h_yaw_arm) \
+    X(int, h_tail_q) \
+    X(int, mode) \
+    /* inputs set from Python */ \
+    X1(double, controls, 4) \
+    X1(double, wind_world, 3) \
+    X1(double, applied, 6) \
+    X1(double, frozen, 14) \
+    X(int, has_part_air) \
+    X(int, nparts) \
+    /* NED, relative to the air at the CG */ \
+    X2(double, part_air, MAX_PARTS, 3) \
+    X(int, has_load_air) \
+    X(int, rest) \
+    /* world */ \
+    X1(double, load_air, 3) \
+    /* warm starts */ \
+    X(double, lam) \
+    X(double, lam_t) \
+    /* diagnostics of the last call (MainRotorModel's and TailRotorModel's outputs) */ \
+    X(double, thrust) \
+    X(double, ct) \
+    X(double, inflow) \
+    X(double, induced_velocity) \
+    X(double, beta_0) \
+    X(double, beta_1c) \
+    X(double, beta_1s) \
+    X(double, power) \
+    X(double, induced_power) \
+    X(double, profile_power) \
+    X(double, torque) \
+    X(double, advance_ratio) \
+    X(double, compressibility_power) \
+    X(int, vortex_ring) \
+    X(int, pad1) \
+    X(double, t_thrust) \
+    X(double, t_rotor_thrust) \
+    X(double, t_ct) \
+    X(double, t_inflow) \
+    X(double, t_beta_0) \
+    X(double, t_power) \
+    X(double, t_torque) \
+    /* the MjData arrays: the MjData, the helicopter body's 3x3 (row-major), qvel, ctrl, the load body's row \
+       of xfrc_applied (6), the sling tendon's entries, ElasticSling's (L0, L0_rate, c, d) */ \
+    X(vptr, d) \
+    X(dptr, xmat) \
+    X(dptr, qvel) \
+    X(dptr, ctrl) \
+    X(dptr, xfrc) \
+    X(dptr, ten_length) \
+    X(dptr, ten_velocity) \
+    X(dptr, rope) \
+    X(int, mount) \
+    X(int, ctrl_sling) \
+    X(int, load_vadr) \
+    X(int, pad2) \
+    /* the load (LoadModel's 1/2 rho S_L and C_D0) */ \
+    X(double, ld_drag) \
+    X(double, ld_cd0) \
+    X(python_cb, python_rest) \
+    X(table_cb, fill_table) \
+    /* objvel_fn, for a load at the end of a chain (REST_BODY_VELOCITY) */ \
+    X(vptr, object_velocity) \
+    X(int, load_bid) \
+    X(int, obj_body) \
+    /* the box load (load.py, BoxLoad.drag_coefficient and apply): the load body's 3x3, the helicopter \
+       body's row of xfrc_applied (6), C_D_alpha, the swivel's yaw stiffness and damping */ \
+    X(dptr, load_xmat) \
+    X(dptr, heli_xfrc) \
+    X(double, box_cda) \
+    X(double, box_kyaw) \
+    X(double, box_cyaw)
+
+#endif
