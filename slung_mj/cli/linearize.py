@@ -1,0 +1,83 @@
+"""continuous-time A, B at a trim point, with modes
+
+Linearise the full nonlinear model about a trim point. --model helicopter: 9 states [u w q theta v p phi r psi];
+slung: 13 states with the cable angles and rates (rigid sling, point load); full: the MuJoCo state (elastic or
+chain slings).
+"""
+from __future__ import annotations
+
+import math
+
+from ..files import dumps
+from .options import add_command, add_flight, assignments, condition, new_file
+
+
+def register(sub) -> None:
+    lz = add_command(sub, "linearize", __doc__, execute)
+    add_flight(lz)
+    lz.add_argument("--model", choices=("helicopter", "slung", "full"), default=None,
+                    help="state set (default: helicopter without a load, slung for a rigid point load, else full)")
+    lz.add_argument("--freeze-rotor", action="store_true", help="hold the rotor and airframe loads at trim")
+    lz.add_argument("--freeze-load", action="store_true", help="carry the load rigidly (model helicopter)")
+    lz.add_argument("--derivatives", action="store_true", help="print the Padfield-style derivative table")
+    lz.add_argument("--save", type=new_file(".npz", ".json"), default=None, metavar="FILE.npz|FILE.json",
+                    help="export the model")
+
+
+def execute(args) -> int:
+    import numpy as np
+
+    from ..analysis.linearize import linearize_condition
+    from ..analysis.trim import flight_config
+    from ..units import kt
+
+    cfg = flight_config(assignments(args))
+    lm = linearize_condition(cfg, **condition(args), model=args.model, freeze_rotor=args.freeze_rotor,
+                             freeze_load=args.freeze_load)
+    if args.save is not None:
+        lm.save(args.save)
+    if args.json:
+        print(dumps(lm.to_dict()))
+        return 0
+    np.set_printoptions(precision=4, suppress=True, linewidth=160)
+    print(f"linear model '{lm.kind}' ({len(lm.states)} states) at {kt(lm.trim.airspeed):.1f} kt, {cfg.airframe.name}")
+    print(f"{'mode':24s} {'eigenvalue [1/s]':>22s} {'damping':>8s} {'omega_n [rad/s]':>15s}  period or time")
+    zero = 0
+    for m in lm.modes():
+        if m.name in ("heading", "position"):
+            zero += 1
+            continue
+        print(mode_row(m))
+    if zero:
+        print(f"(and {zero} zero eigenvalues: heading and position, which nothing restores)")
+    if args.derivatives and lm.kind == "full":
+        print("(--derivatives prints Padfield-style tables for the helicopter and slung models only)")
+    if args.derivatives and lm.kind != "full":
+        print("\nderivatives (A: rows d/dt of, columns state; B: controls), SI:")
+        print("\n".join(derivative_table(lm)))
+    if args.save is not None:
+        print(f"saved {args.save}")
+    return 0
+
+
+def derivative_table(lm) -> list[str]:
+    """The lines of A (rows d/dt of each state, columns the states) and B (columns the controls), SI."""
+    lines = ["      " + "".join(f"{s:>10s}" for s in lm.states)]
+    for i, s in enumerate(lm.states):
+        lines.append(f"{s:>6s}" + "".join(f"{v:10.4f}" for v in lm.A[i]))
+    lines.append("      " + "".join(f"{c:>10s}" for c in lm.controls))
+    for i, s in enumerate(lm.states):
+        lines.append(f"{s:>6s}" + "".join(f"{v:10.4f}" for v in lm.B[i]))
+    return lines
+
+
+def mode_row(m) -> str:
+    """One mode's line: an oscillation with its damping ratio, natural frequency and period; a real root with
+    its time constant (stable) or time to double (unstable), since a damping ratio says nothing of it."""
+    ev = m.eigenvalue
+    head = f"{m.name:24s} {ev.real:+10.4f} {ev.imag:+10.4f}j"
+    if abs(ev.imag) > 1e-9:
+        return f"{head} {m.damping:8.3f} {m.frequency:15.4f}  period {2 * math.pi / abs(ev.imag):.3g} s"
+    if ev.real < 0:
+        return f"{head} {'-':>8s} {'-':>15s}  time constant {-1.0 / ev.real:.3g} s"
+    return f"{head} {'-':>8s} {'-':>15s}  time to double {math.log(2.0) / ev.real:.3g} s"

@@ -1,0 +1,140 @@
+"""The command line walked command by command, from its parser (so a new command is walked too): each one's
+``--help`` exits 0, a bad value of each of its checked options exits 2 naming the option; each command is a
+module whose docstring is its help; the shared options read the same everywhere; the package stays small."""
+from __future__ import annotations
+
+import argparse
+import ast
+import subprocess
+import sys
+from importlib.metadata import entry_points
+from pathlib import Path
+
+import pytest
+
+from slung_mj import cli
+from slung_mj.cli import build_parser, main, options
+
+CLI_DIR = Path(cli.__file__).resolve().parent
+#: the value parsers that take any non-empty text, so that no "bad value" exists for them to refuse
+_ANY_TEXT = {None, str, Path, options.folder, options.nonempty}
+
+
+def _commands(parser=None, words=()):
+    """(words, parser) of every command and subcommand, depth first."""
+    parser = parser or build_parser()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield (*words, name), sub
+                yield from _commands(sub, (*words, name))
+
+
+COMMANDS = list(_commands())
+IDS = [" ".join(w) for w, _ in COMMANDS]
+
+
+def _exit_code(argv, capsys) -> tuple[int, str, str]:
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own exits: --help, a refused value
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_every_command_is_walked():
+    names = {w[0] for w, _ in COMMANDS}
+    assert names == {"list", "run", "replay", "render", "trim", "linearize", "stability", "validate", "vibration",
+                     "autopilot", "sweep", "bench"}
+    assert ("autopilot", "design") in [w for w, _ in COMMANDS]
+
+
+@pytest.mark.parametrize(("words", "parser"), COMMANDS, ids=IDS)
+def test_help_exits_0(words, parser, capsys):
+    code, out, err = _exit_code([*words, "--help"], capsys)
+    assert code == 0, err
+    assert out.startswith(f"usage: slung-mj {' '.join(words)}"), out
+
+
+def _bad_values(parser):
+    """(option, bad value, how argparse names the option) for each option of ``parser`` that checks its
+    value."""
+    for action in parser._actions:
+        if not action.option_strings or action.nargs == 0 or isinstance(action, argparse._HelpAction):
+            continue
+        if action.choices is not None or action.type not in _ANY_TEXT:
+            yield action.option_strings[-1], "bogus-value", "/".join(action.option_strings)
+
+
+@pytest.mark.parametrize(("words", "parser"), COMMANDS, ids=IDS)
+def test_a_bad_value_exits_2_naming_the_option(words, parser, capsys):
+    bad = list(_bad_values(parser))
+    if any(isinstance(a, argparse._SubParsersAction) for a in parser._actions):
+        bad.append((None, "no-such-subcommand", None))  # autopilot: its subcommand is its value
+    if not bad:  # list takes nothing: anything after it is refused
+        bad.append((None, "extra-argument", None))
+    for option, value, name in bad:
+        code, _, err = _exit_code([*words, *([option] if option else []), value], capsys)
+        assert code == 2, (option, err)
+        assert value in err and "Traceback" not in err, err
+        if option:
+            assert f"argument {name}: " in err, err
+
+
+def test_each_command_module_s_docstring_is_its_help():
+    top = build_parser().format_help()
+    parsers = dict(COMMANDS)
+    for module in cli.COMMANDS:
+        summary, _, description = module.__doc__.strip().partition("\n\n")
+        (name,) = [w[0] for w in parsers if len(w) == 1 and parsers[w].get_default("handler") is module.execute]
+        assert " ".join(summary.split()) in " ".join(top.split()), name
+        assert parsers[(name,)].description == description, name
+
+
+def test_shared_options_read_the_same_in_every_command():
+    """--airframe, --set, --json, --progress and --out come from one helper each: their help texts differ at
+    most where the command's default, load or output goes."""
+    helps: dict[str, set[str]] = {}
+    for words, parser in COMMANDS:
+        for action in parser._actions:
+            for opt in ("--airframe", "--set", "--json", "--progress", "--out"):
+                if opt in action.option_strings and not (words == ("validate",) and opt == "--airframe"):
+                    helps.setdefault(opt, set()).add(action.help)
+    assert len(helps["--airframe"]) >= 2  # the run's default (the scenario's) and the others' (bo105)
+    assert len({t.split(" (default: ")[0] for t in helps["--airframe"]}) == 1, helps["--airframe"]
+    assert len({t.split(" (repeatable)")[0] for t in helps["--set"]}) == 1, helps["--set"]
+    assert len(helps["--progress"]) == 1, helps["--progress"]
+    assert all(t.startswith("print ") and t.endswith(" as JSON on stdout") for t in helps["--json"]), helps["--json"]
+    parents = {t for t in helps["--out"] if t.startswith("parent folder of the ")}
+    assert all(t.endswith(" folder (default: runs)") for t in parents), parents
+    assert helps["--out"] - parents == {"the sweep folder (default runs/sweep-SCENARIO-TIME)"}, helps["--out"]
+
+
+def test_main_is_the_entry_point_and_python_m_runs_it():
+    (ep,) = entry_points(group="console_scripts", name="slung-mj")
+    assert ep.load() is main
+    for module in ("slung_mj", "slung_mj.cli"):
+        res = subprocess.run([sys.executable, "-m", module, "trim", "--help"], capture_output=True, text=True,
+                             timeout=120)
+        assert res.returncode == 0 and res.stdout.startswith("usage: slung-mj trim"), res.stderr
+
+
+def _functions(tree):
+    return [n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
+
+
+def test_the_cli_modules_and_functions_stay_small():
+    """At most 600 lines a module, 80 a function, and (with radon) cyclomatic complexity 20 a function."""
+    big = []
+    for path in sorted(CLI_DIR.glob("*.py")):
+        text = path.read_text()
+        if len(text.splitlines()) > 600:
+            big.append(f"{path.name}: {len(text.splitlines())} lines")
+        big += [f"{path.name}: {f.name} {f.end_lineno - f.lineno + 1} lines" for f in _functions(ast.parse(text))
+                if f.end_lineno - f.lineno + 1 > 80]
+    assert not big, big
+    radon = pytest.importorskip("radon.complexity")
+    complex_ = [f"{path.name}: {b.name} {b.complexity}" for path in sorted(CLI_DIR.glob("*.py"))
+                for b in radon.cc_visit(path.read_text()) if b.complexity > 20]
+    assert not complex_, complex_
