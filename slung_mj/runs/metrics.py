@@ -4,7 +4,8 @@ the swing's settling, the position error, the control activity.
 * swing: ``sqrt((theta_C - theta_C,trim)^2 + (phi_C - phi_C,trim)^2)``, the cable's departure from its trim
   direction (in forward flight the load trails); it has settled when it stays below 1 deg;
 * ``swing_settling_time_s``: from the first disturbance (or the start) to the last time the swing exceeded
-  1 deg before the next disturbance; 0 if it never did; None if it had not settled by the window's end;
+  1 deg before the next disturbance; 0 if it never did; None if it had not settled by the window's end, or if
+  the run ended before the disturbance (``notes`` says which);
 * ``position_error_m``: the final horizontal distance of the held point (the CG, or the load when the
   autopilot positions the load) from the reference (None in velocity and attitude modes, which hold none);
 * ``control_activity_deg_s``: RMS rate of each applied control [deg/s].
@@ -30,6 +31,8 @@ class RunMetrics:
         self.windows = sorted(disturbances) or [0.0]
         self._last_exceed = [None] * len(self.windows)
         self._exceed_at_end = [False] * len(self.windows)
+        self._seen = [False] * len(self.windows)  # whether a row fell in each window (the run reached it)
+        self._t_end = None
         self._prev_controls = None
         self._prev_t = None
         self._sq = [0.0, 0.0, 0.0, 0.0]
@@ -51,6 +54,7 @@ class RunMetrics:
         if math.isfinite(th) and math.isfinite(ph):
             k = self._window(t)
             if k is not None:
+                self._seen[k] = True
                 swing = math.hypot(th - self.tc, ph - self.pc)
                 if swing > SETTLED:
                     self._last_exceed[k] = t
@@ -65,12 +69,15 @@ class RunMetrics:
         self._prev_controls = tuple(controls)
         self._prev_t = t
         self.position_error = position_error
+        self._t_end = t
 
     def settling_times(self) -> list[float | None]:
         out = []
         for i, t0 in enumerate(self.windows):
             last = self._last_exceed[i]
-            if last is None:
+            if not self._seen[i]:  # the run ended before this disturbance: nothing settled after it
+                out.append(None)
+            elif last is None:
                 out.append(0.0)
             elif self._exceed_at_end[i]:
                 out.append(None)
@@ -84,8 +91,14 @@ class RunMetrics:
         times = self.settling_times()
         rms = {n: (math.degrees(math.sqrt(s / self._time)) if self._time > 0 else 0.0)
                for n, s in zip(CONTROL_NAMES, self._sq, strict=True)}
-        return {"swing_settling_time_s": times[0], "swing_settling_times_s": times,
-                "position_error_m": self.position_error, "control_activity_deg_s": rms}
+        out = {"swing_settling_time_s": times[0], "swing_settling_times_s": times,
+               "position_error_m": self.position_error, "control_activity_deg_s": rms}
+        if times[0] is None:  # a null headline says why
+            t0 = self.windows[0]
+            out["notes"] = {"swing_settling_time_s": (
+                f"the run ended at t = {self._t_end or 0.0:.1f} s, before the disturbance at t = {t0:g} s"
+                if not self._seen[0] else "the swing had not settled to 1 deg by the end of its window")}
+        return out
 
 
 # ------------------------------------------------------------------ helpers for scenario summaries (arrays)

@@ -321,8 +321,11 @@ class _Run:
             summary |= {"rows": len(record) - self.rows_lost, "rows_lost": self.rows_lost,
                         "sim_time": self.files_end or 0.0}
         if summary.get("max_tension_N") is not None and self.cfg.load.kind != "none":
-            # the snatch load of a pick-up, or the peak of a manoeuvre, as a multiple of the load's weight
-            summary["max_tension_over_weight"] = summary["max_tension_N"] / summary["static_tension_N"]
+            # the snatch load of a pick-up, or the peak of a manoeuvre, as a multiple of the weight of the
+            # heaviest load the run carried (a hoist's 10 kg hook before the person is hooked on is not it)
+            mass = max([self.cfg.load_mass, *(m for _, m in scenario.load_mass_events)])
+            summary["max_tension_over_weight"] = summary["max_tension_N"] / (mass * self.cfg.environment.gravity)
+            summary["max_load_mass_kg"] = mass
         if stop.signal is not None:
             summary["signal"] = stop.signal
         return summary
