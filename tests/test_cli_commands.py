@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import ast
+import math
 import subprocess
 import sys
 from importlib.metadata import entry_points
@@ -14,6 +15,7 @@ import pytest
 
 from slung_mj import cli
 from slung_mj.cli import build_parser, main, options
+from slung_mj.units import KNOT
 
 CLI_DIR = Path(cli.__file__).resolve().parent
 #: the value parsers that take any non-empty text, so that no "bad value" exists for them to refuse
@@ -138,3 +140,69 @@ def test_the_cli_modules_and_functions_stay_small():
     complex_ = [f"{path.name}: {b.name} {b.complexity}" for path in sorted(CLI_DIR.glob("*.py"))
                 for b in radon.cc_visit(path.read_text()) if b.complexity > 20]
     assert not complex_, complex_
+
+
+# -- the unit rule: a physical value takes a unit suffix on every option, and a bare number is SI
+
+#: per dimension: a value with a unit suffix other than SI's, its SI value, and the SI suffix
+UNIT_EXAMPLES = {"speed": ("60kt", 60 * KNOT, "m/s"), "angle": ("5deg", math.radians(5), "rad"),
+                 "rate": ("3deg/s", math.radians(3), "rad/s"), "time": ("2min", 120.0, "s"),
+                 "frequency": ("50Hz", 50.0, "Hz")}
+
+
+def _physical_options():
+    """(command words, option, its value parser) of every option that takes a physical value."""
+    for words, parser in COMMANDS:
+        for action in parser._actions:
+            if hasattr(action.type, "dimension"):
+                yield words, action.option_strings[-1], action.type
+
+
+def test_no_option_reads_a_bare_float():
+    """A physical option goes through the unit parser; a plain float would read a bare number in whatever unit
+    its help says."""
+    floats = [(w, a.option_strings) for w, p in COMMANDS for a in p._actions if a.type is float]
+    assert not floats, floats
+    assert len(list(_physical_options())) >= 12
+
+
+@pytest.mark.parametrize(("words", "option", "parse"), list(_physical_options()),
+                         ids=[f"{' '.join(w)} {o}" for w, o, _ in _physical_options()])
+def test_every_physical_option_takes_suffixes_and_reads_a_bare_number_as_si(words, option, parse):
+    (action,) = [a for a in dict(COMMANDS)[words]._actions if option in a.option_strings]
+    assert options.bare_is(parse.dimension) in action.help, "the help does not say what a bare number is"
+    example, si_value, si_suffix = UNIT_EXAMPLES[parse.dimension]
+    with pytest.raises(argparse.ArgumentTypeError):
+        parse("5kg")  # a suffix of another dimension is refused
+    if words == ("validate",):  # a tabulated speed [kt], given in any unit
+        assert parse(example) == 60 and parse(f"{60 * KNOT:.4f}") == 60 == parse(f"{60 * KNOT:.4f}{si_suffix}")
+        return
+    assert parse(example) == pytest.approx(si_value, rel=1e-12)
+    assert parse("2.5") == parse(f"2.5{si_suffix}") == 2.5
+
+
+def test_validate_speed_means_what_trim_speed_means(capsys):
+    """trim --speed 60 is 60 m/s (116.6 kt); validate --speed took bare knots: a bare 60 is refused there with
+    both readings, and 60kt, 20kt, 0 are its speeds."""
+    from slung_mj.cli.validate import TABULATED_KT
+    from slung_mj.studies.validation import SPEEDS_KT
+
+    assert TABULATED_KT == SPEEDS_KT
+    parser = build_parser()
+    assert parser.parse_args(["trim", "--speed", "60"]).speed == 60.0
+    assert parser.parse_args(["trim", "--speed", "60kt"]).speed == pytest.approx(60 * KNOT)
+    speeds = parser.parse_args(["validate", "--speed", "60kt", "--speed", "0", "--speed", "20kt",
+                                "--speed", "120kts", "--speed", "10.29m/s"]).speed
+    assert speeds == [60, 0, 20, 120, 20]
+    code, _, err = _exit_code(["validate", "--speed", "60"], capsys)
+    assert code == 2
+    assert "60 m/s (116.6 kt)" in err and "60 knots (30.87 m/s)" in err and "write 60kt" in err, err
+    code, _, err = _exit_code(["validate", "--speed", "61kt"], capsys)
+    assert code == 2 and "'61kt' (61.0 kt) is not a tabulated speed" in err, err
+    code, _, err = _exit_code(["validate", "--speed", "45"], capsys)
+    assert code == 2 and "45 m/s (87.5 kt)" in err and "45 kt is not a tabulated speed either" in err, err
+
+
+def test_the_top_level_help_states_the_unit_rule(capsys):
+    code, out, _ = _exit_code(["--help"], capsys)
+    assert code == 0 and "a bare number is SI" in " ".join(out.split())

@@ -34,7 +34,10 @@ COMMANDS = (list_, run, replay, trim, linearize, stability, validate, vibration,
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = Parser(prog="slung-mj", description="Helicopter with an external slung load in MuJoCo.")
+    p = Parser(prog="slung-mj", description="Helicopter with an external slung load in MuJoCo.",
+               epilog="Units, the same on every option and in every --set: a physical value takes a unit suffix "
+                      "(60kt, 500ft/min, 15m, 1100lb, 5deg, 3deg/s, 2min, 50Hz), and a bare number is SI (m/s, "
+                      "m, kg, rad, rad/s, s, Hz).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for module in COMMANDS:
         module.register(sub)

@@ -1,6 +1,12 @@
 """What the commands share, each defined once: the parser class, the value parsers, and the options
 ``--airframe``, ``--set``, ``--out``, ``--json``, ``--progress``, the flight condition (``--speed``, ``--climb``,
 ``--sideslip``, ``--turn-rate``) and the video options.
+
+One unit rule for every option and every ``--set``, ``--sweep``, ``--grid`` and ``--sample`` value: a physical
+value takes a unit suffix (``60kt``, ``500ft/min``, ``15m``, ``1100lb``, ``5deg``, ``3deg/s``, ``2min``, ``50Hz``;
+the list is :data:`slung_mj.units.SUFFIXES`), and a bare number is SI (m/s, m, kg, rad, rad/s, s, Hz).  No option
+reads a bare number in another unit: ``validate --speed``, which read bare knots, takes ``60kt`` and refuses a bare
+``60`` (60 m/s, 116.6 kt, is no tabulated speed) with both readings (:func:`slung_mj.cli.validate.tabulated_speed`).
 """
 from __future__ import annotations
 
@@ -11,7 +17,7 @@ import sys
 from pathlib import Path
 
 from ..runs.status import EXIT_BAD_INPUT
-from ..units import UnitError, parse_quantity
+from ..units import SI_UNIT, UnitError, parse_quantity
 
 #: the named airframes (slung_mj/airframes/*.toml); a .toml path names another
 AIRFRAMES = ("bo105", "lynx", "puma")
@@ -67,6 +73,9 @@ def duration(text: str) -> float:
     return value
 
 
+duration.dimension = "time"
+
+
 def rate(text: str) -> float:
     """A positive frequency [Hz]: a bare number or one with the suffix Hz."""
     try:
@@ -76,6 +85,9 @@ def rate(text: str) -> float:
     if not (value > 0 and math.isfinite(value)):
         raise argparse.ArgumentTypeError(f"{text!r}: must be a positive rate in Hz")
     return value
+
+
+rate.dimension = "frequency"
 
 
 def quantity(dim: str):
@@ -90,6 +102,7 @@ def quantity(dim: str):
             raise argparse.ArgumentTypeError(f"{text!r}: must be finite")
         return v
 
+    parse.dimension = dim  # what the option takes, for its help and the tests of the unit rule
     return parse
 
 
@@ -129,6 +142,11 @@ def size(text: str):
 
 
 # -- the shared options
+
+
+def bare_is(dim: str) -> str:
+    """The unit rule in an option's help: 'a bare number is m/s'."""
+    return f"a bare number is {SI_UNIT[dim]}"
 
 
 def add_airframe(p: argparse.ArgumentParser, default: str = "bo105", *, only_named: bool = False) -> None:
@@ -182,11 +200,15 @@ def add_flight(p: argparse.ArgumentParser, study: bool = False) -> None:
     """The flight condition of trim, linearize and stability (``study``: the airspeed only), with ``--airframe``,
     ``--set`` and ``--json``."""
     add_airframe(p)
-    p.add_argument("--speed", type=quantity("speed"), default=0.0, help="airspeed, e.g. 60kt (default 0: hover)")
+    p.add_argument("--speed", type=quantity("speed"), default=0.0,
+                   help=f"airspeed, e.g. 60kt ({bare_is('speed')}; default 0: hover)")
     if not study:
-        p.add_argument("--climb", type=quantity("speed"), default=0.0, help="climb rate, e.g. 500ft/min (up +)")
-        p.add_argument("--sideslip", type=quantity("angle"), default=0.0, help="sideslip, e.g. 5deg")
-        p.add_argument("--turn-rate", type=quantity("rate"), default=0.0, help="coordinated turn rate, e.g. 3deg/s")
+        p.add_argument("--climb", type=quantity("speed"), default=0.0,
+                       help=f"climb rate, e.g. 500ft/min (up +; {bare_is('speed')})")
+        p.add_argument("--sideslip", type=quantity("angle"), default=0.0,
+                       help=f"sideslip, e.g. 5deg ({bare_is('angle')})")
+        p.add_argument("--turn-rate", type=quantity("rate"), default=0.0,
+                       help=f"coordinated turn rate, e.g. 3deg/s ({bare_is('rate')})")
     add_set(p, "the default configuration has no load (load.kind=none)")
     add_json(p)
 

@@ -29,10 +29,12 @@ def register(sub) -> None:
     add_airframe(r, "the scenario's")
     add_out(r, "run")
     r.add_argument("--duration", type=duration, default=None,
-                   help="sim time, e.g. 60 or 2min (default: the scenario's)")
+                   help="sim time, e.g. 60s or 2min (a bare number is s; default: the scenario's)")
     add_set(r)
-    r.add_argument("--log-rate", type=rate, default=50.0, help="record rate in Hz (default 50)")
-    r.add_argument("--control-rate", type=rate, default=100.0, help="controller rate in Hz (default 100)")
+    r.add_argument("--log-rate", type=rate, default=50.0, help="record rate, e.g. 50Hz (a bare number is Hz; "
+                                                               "default 50)")
+    r.add_argument("--control-rate", type=rate, default=100.0, help="controller rate, e.g. 100Hz (a bare number is "
+                                                                    "Hz; default 100)")
     add_json(r, "the summary")
     add_progress(r)
     r.add_argument("--no-mcap", action="store_true", help="do not write trajectory.mcap")

@@ -15,7 +15,8 @@ def register(sub) -> None:
     st = add_command(sub, "stability", __doc__, execute)
     st.add_argument("study", nargs="?", default=None, help="named study")
     st.add_argument("--sweep", default=None, metavar="KEY=START:STOP:COUNT",
-                    help="ad-hoc sweep, e.g. load.mass=200:1000:9")
+                    help="ad-hoc sweep, e.g. load.mass=200:1000:9 or sling.length=10m:30m:5 (values in SI or "
+                         "with a unit suffix)")
     st.add_argument("--model", choices=("slung", "full"), default="slung", help="state set (default slung)")
     st.add_argument("--decoupled", action="store_true",
                     help="the modes of the longitudinal and lateral sub-models separately, as Thanapalan and "

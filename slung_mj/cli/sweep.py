@@ -21,13 +21,15 @@ def register(sub) -> None:
     sw = add_command(sub, "sweep", __doc__, execute)
     sw.add_argument("scenario", help="a scenario name (slung-mj list)")
     sw.add_argument("--grid", action="append", default=[], metavar="KEY=START:STOP:COUNT",
-                    help="a grid axis (repeatable; all combinations), e.g. load.mass=200kg:800kg:4, seed=0:9")
+                    help="a grid axis (repeatable; all combinations), e.g. load.mass=200kg:800kg:4, seed=0:9; "
+                         "values in SI or with a unit suffix")
     sw.add_argument("--sample", action="append", default=[], metavar="KEY=LOW:HIGH",
-                    help="a range for Latin-hypercube sampling (repeatable)")
+                    help="a range for Latin-hypercube sampling (repeatable), e.g. sling.length=10m:20m; values in "
+                         "SI or with a unit suffix")
     sw.add_argument("--samples", type=int, default=0, help="number of Latin-hypercube samples")
     sw.add_argument("--seed", type=int, default=0, help="seed of the Latin hypercube")
     sw.add_argument("--duration", type=quantity("time"), default=None,
-                    help="sim time per case (default the scenario's)")
+                    help="sim time per case, e.g. 60s (a bare number is s; default the scenario's)")
     add_set(sw, "applied to every case")
     par = sw.add_mutually_exclusive_group()
     par.add_argument("--workers", type=int, default=None, help="local worker processes")
