@@ -43,3 +43,19 @@ def test_interrupted_study_leaves_no_empty_folder(tmp_path, monkeypatch):
     monkeypatch.setattr(stability, "write", interrupted)
     assert main(["stability", "halas-length", "--out", str(tmp_path)]) == 130
     assert list(tmp_path.iterdir()) == []
+
+
+def test_conclusion_says_what_its_numbers_say():
+    """halas-length: the sentence on the frozen-loads damping says the aerodynamics take damping away exactly
+    where the frozen damping ratio is the larger, and the least-stable pole is named as the movement table
+    names its branch."""
+    import re
+
+    study = stability.run_study("halas-length")
+    text = study.conclusion
+    why = next(line for line in text.splitlines() if "with the rotor and airframe loads frozen the" in line)
+    z0, z1, f0, f1 = map(float, re.search(r"ratio is (\S+) -> (\S+) \(against (\S+) -> (\S+)\)", why).groups())
+    assert ("take damping away" in why) == (z0 > f0 + 0.001 or z1 > f1 + 0.001), why
+    names = re.search(r"the least-stable pole \((.+?) -> (.+?)\)", text).groups()
+    table = {row["mode"] for s in study.series for row in s.movement}
+    assert set(names) <= table, (names, table)

@@ -159,13 +159,23 @@ def quantity(key: str, value: float) -> str:
     return text
 
 
+def _tracked_name(branches, mode, end: int) -> str:
+    """The name of the tracked branch (the movement table's) that holds ``mode`` at sweep end ``end`` (0 or
+    -1), so that the sentence and the table call a pole the same; the mode's own name if no branch holds it."""
+    for b in branches:
+        if b.modes and b.modes[end] is mode:
+            return b.name
+    return mode.name
+
+
 def conclude(study: Study) -> str:
     """Say from the poles whether they move towards the right half-plane as the parameter grows, which mode,
     and why: the same configurations with the rotor loads frozen show how much of the pendulum's damping
     is aerodynamic (rotor and airframe) rather than the load's own drag."""
     lines = []
     for s in study.series:
-        rows = movement(track(s.modes))
+        branches = track(s.modes)
+        rows = movement(branches)
         s.movement = rows
         lines.append(f"{s.label}: each mode followed along the sweep (MAC), {s.key} "
                      f"{quantity(s.key, s.values[0])} -> {quantity(s.key, s.values[-1])}; a pole moves right when "
@@ -179,7 +189,8 @@ def conclude(study: Study) -> str:
                      for ms in s.modes]
         lines.append(
             f"{s.label}: as {s.key} grows from {quantity(s.key, s.values[0])} to {quantity(s.key, s.values[-1])}, "
-            f"the least-stable pole ({ls[0].name} -> {ls[-1].name}) {describe_move(re[0], re[-1])}. "
+            f"the least-stable pole ({_tracked_name(branches, ls[0], 0)} -> {_tracked_name(branches, ls[-1], -1)}) "
+            f"{describe_move(re[0], re[-1])}. "
             f"The least-stable pendulum pole: Re {pend_re[0]:+.4f} -> {pend_re[-1]:+.4f} 1/s, damping ratio "
             f"{pend_zeta[0]:.3f} -> {pend_zeta[-1]:.3f}.")
         base = getattr(s, "base", None)
@@ -191,7 +202,17 @@ def conclude(study: Study) -> str:
                              "identified, so the aerodynamic share of its damping is not measured here.")
             else:
                 aero = max(abs(z0), abs(z1)) < 0.5 * max(abs(pend_zeta[0]), abs(pend_zeta[-1]))
-                if aero and min(pend_zeta[0], pend_zeta[-1]) < 0:
+                # better damped frozen (by more than the 3 places printed): the aerodynamics take damping away
+                worse = [z > zf + 0.001 for z, zf in ((z0, pend_zeta[0]), (z1, pend_zeta[-1]))]
+                if all(worse):
+                    source = ("so the helicopter's rotor and airframe aerodynamics, acting through the hook, take "
+                              "damping away from the pendulum: it is better damped with them frozen")
+                elif any(worse):
+                    at, other = (s.values[-1], s.values[0]) if worse[1] else (s.values[0], s.values[-1])
+                    source = (f"so at {quantity(s.key, at)} the helicopter's rotor and airframe aerodynamics, acting "
+                              f"through the hook, take damping away from the pendulum (it is better damped with "
+                              f"them frozen), while at {quantity(s.key, other)} they do not")
+                elif aero and min(pend_zeta[0], pend_zeta[-1]) < 0:
                     source = ("so it is the helicopter's rotor and airframe aerodynamics, acting through the hook, "
                               "that destabilise the pendulum")
                 elif aero:
