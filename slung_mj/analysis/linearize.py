@@ -275,7 +275,8 @@ def linearize(sim: Simulator, tp: TrimPoint, *, model: str = "helicopter", freez
         sim.set_controls(u0, check=False)
         mujoco.mj_forward(sim.model, sim.data)
     if model == "full":
-        states = tuple(f"dq{i}" for i in range(sim.model.nv)) + tuple(f"v{i}" for i in range(sim.model.nv))
+        dofs = dof_names(sim.model)
+        states = tuple(f"dq:{n}" for n in dofs) + tuple(f"v:{n}" for n in dofs)
         groups = _full_groups(sim)
     else:
         states = STATES if model == "helicopter" else SLUNG_STATES
@@ -313,6 +314,24 @@ def wind_jacobian(sim: Simulator, tp: TrimPoint, *, model: str = "helicopter", f
         sim.set_controls(u0, check=False)
         mujoco.mj_forward(sim.model, sim.data)
     return np.array(cols).T
+
+
+#: the DOFs of each MuJoCo joint type, as the full model's states name them: a free joint's translation in the
+#: world frame (x north, y west, z up) and its rotation about the body's axes, as MuJoCo's qvel orders them
+_JOINT_DOFS = {mujoco.mjtJoint.mjJNT_FREE: ("x", "y", "z", "rx", "ry", "rz"),
+               mujoco.mjtJoint.mjJNT_BALL: ("rx", "ry", "rz"), mujoco.mjtJoint.mjJNT_SLIDE: ("slide",),
+               mujoco.mjtJoint.mjJNT_HINGE: ("hinge",)}
+
+
+def dof_names(model: mujoco.MjModel) -> tuple[str, ...]:
+    """``joint.dof`` for each of the model's ``nv`` DOFs, in qvel order (e.g. ``helicopter.x``,
+    ``load.rz``, ``link3.rx``); a joint without a name is ``joint<i>``.  The full linear model's states are
+    ``dq:`` (the position deviation, in the tangent space) and ``v:`` (the velocity) of each."""
+    out = []
+    for j in range(model.njnt):
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint{j}"
+        out += [f"{name}.{dof}" for dof in _JOINT_DOFS[mujoco.mjtJoint(model.jnt_type[j])]]
+    return tuple(out)
 
 
 def _full_groups(sim: Simulator) -> dict[int, str]:
