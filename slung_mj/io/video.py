@@ -7,8 +7,9 @@ mujoco; :func:`check_gl` says what to do if that came too late.
 The renderer replays recorded ``qpos`` (no re-simulation): frames fall on exact multiples of
 1/fps, each interpolated between the two recorded rows around it with ``mj_differentiatePos`` and
 ``mj_integratePos`` (exact for free, ball and slide joints).  The camera is a free camera aimed at the
-midpoint of helicopter and load, far enough to keep both in view; presets ``chase`` (behind, above),
-``side`` (from the left) and ``ground`` (a fixed observer on the ground).  The overlay (Pillow) shows
+midpoint of helicopter and load, far enough to keep both in view; presets ``chase`` (behind the tail and
+above the helicopter, looking along its heading), ``side`` (from the helicopter's left, port side) and
+``ground`` (a fixed observer on the ground, 45 m south and 45 m east of the start).  The overlay (Pillow) shows
 time, airspeed, cable angles and tension.
 """
 from __future__ import annotations
@@ -54,7 +55,21 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+#: the free cameras' elevations [deg] (negative: looking down): the chase camera looks down enough to sit
+#: above the helicopter with a load hanging below it, the side camera nearly level
+CHASE_ELEVATION = -25.0
+SIDE_ELEVATION = -5.0
+
+
 def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target):
+    """The free camera of ``preset``, aimed at the midpoint of helicopter and load (world positions [m],
+    MuJoCo world frame: x north, y west, z up).
+
+    ``heading`` [rad] is the helicopter's nose direction in the world frame, counter-clockwise from north seen
+    from above (``atan2`` of its body x axis' y and x), which is the convention of MuJoCo's camera azimuth:
+    the camera looks along azimuth ``a`` and sits ``distance`` back from its target, against that direction.
+    So ``chase`` looks along the nose (azimuth = heading) and sits behind the tail; ``side`` looks towards
+    starboard (heading - 90 deg) and sits to port, the helicopter's left."""
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
     mid = 0.5 * (heli_w + load_w) if load_w is not None else heli_w
@@ -63,14 +78,14 @@ def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target):
     if preset == "chase":
         cam.lookat[:] = mid
         cam.distance = dist
-        cam.azimuth = math.degrees(heading) + 180.0 + 30.0
-        cam.elevation = -12.0
+        cam.azimuth = math.degrees(heading)
+        cam.elevation = CHASE_ELEVATION
     elif preset == "side":
         cam.lookat[:] = mid
         cam.distance = dist
-        cam.azimuth = math.degrees(heading) + 90.0
-        cam.elevation = -3.0
-    else:  # ground observer: fixed spot on the ground, 60 m from the start, looking at the midpoint
+        cam.azimuth = math.degrees(heading) - 90.0
+        cam.elevation = SIDE_ELEVATION
+    else:  # ground observer: fixed spot on the ground, 45 m south and 45 m east of the start, eye 1.8 m high
         eye = np.array([first_target[0] - 45.0, first_target[1] - 45.0, 1.8])
         d = mid - eye
         cam.lookat[:] = mid
