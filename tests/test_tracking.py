@@ -1,5 +1,5 @@
-"""Mode tracking along the Thanapalan-Zhang sweeps, the per-mode movement sentences, and the README's
-statement of the finding (regenerated here and compared with the README's text)."""
+"""Mode tracking along the Thanapalan-Zhang sweeps, the per-mode movement sentences, and the documentation's
+statement of the finding (regenerated here and compared with the table in docs/studies.md)."""
 from __future__ import annotations
 
 import re
@@ -12,7 +12,7 @@ from slung_mj.analysis.modes import Mode
 from slung_mj.studies import stability
 from slung_mj.studies.tracking import MOVE_THRESHOLD, describe_move, mac, movement, moves_right, track
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+README = Path(__file__).resolve().parents[1] / "docs" / "studies.md"  # where the finding's table is
 
 
 @pytest.fixture(scope="module")
@@ -21,10 +21,10 @@ def finding():
 
 
 def test_readme_states_the_computed_finding(finding):
-    """The README's table between the thanapalan-finding markers is what the study computes now."""
+    """The table between the thanapalan-finding markers (docs/studies.md) is what the study computes now."""
     text = README.read_text()
     m = re.search(r"<!-- thanapalan-finding:begin[^>]*-->\n(.*?)\n<!-- thanapalan-finding:end -->", text, re.S)
-    assert m, "the README lost its finding markers"
+    assert m, "docs/studies.md lost its finding markers"
     assert m.group(1).strip() == stability.finding_markdown(finding).strip()
 
 
