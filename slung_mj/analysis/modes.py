@@ -85,11 +85,29 @@ def _groups(roles, part):
     return g, top
 
 
-def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
-    # a pair with damping ratio above 0.995 is two coupled subsidences, not an oscillation
-    osc = abs(lam.imag) > 1e-6 * max(1.0, abs(lam)) and abs(lam.imag) > 0.1 * abs(lam.real)
-    if abs(lam) < 1e-4:
-        return "heading" if top.get("psi", 0) + top.get("yaw", 0) >= max(top.values()) - 1e-9 else "position"
+#: the helicopter's own states, longitudinal and lateral, in the linear models' names (body-axis velocities,
+#: rates and attitudes; the full model's joint DOFs x z pitch / y roll yaw)
+HELI_LONG = LONG + ("x", "z", "pitch")
+HELI_LAT = LAT + ("y", "roll", "yaw")
+
+
+def _is_oscillatory(lam: complex) -> bool:
+    """Whether ``lam`` [1/s] is an oscillation: Im non-zero (against round-off) and more than a tenth of Re.
+
+    A pair with damping ratio above 0.995 is two coupled subsidences, not an oscillation."""
+    return abs(lam.imag) > 1e-6 * max(1.0, abs(lam)) and abs(lam.imag) > 0.1 * abs(lam.real)
+
+
+def _zero_mode_name(top: dict) -> str:
+    """A zero eigenvalue: ``heading`` when yaw angle (psi, or the yaw DOF) carries the largest participation,
+    otherwise ``position`` (the helicopter and load translating together)."""
+    return "heading" if top.get("psi", 0) + top.get("yaw", 0) >= max(top.values()) - 1e-9 else "position"
+
+
+def _sling_load_name(lam: complex, g: dict, top: dict, pend_freq: float | None, osc: bool) -> str | None:
+    """The name of a mode dominated (participation above 0.4) by the sling or the load, or None for the
+    helicopter's own modes. ``pend_freq`` [rad/s] separates the chain's bending near the pendulum from a
+    sling mode well above it."""
     if g["bounce"] > 0.4:
         # an oscillation of the sling's stretch; a real root there is an overdamped axial mode (chain links)
         return "bounce" if osc else "axial subsidence"
@@ -101,33 +119,64 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
         return "sling mode"
     load = g["load_long"] + g["load_lat"] + g["bend"]
     if load > 0.4:
+        # the chain bending about y swings the load fore and aft, about x sideways
         return "longitudinal pendulum" \
             if g["load_long"] + top.get("bend_y", 0) >= g["load_lat"] + top.get("bend_x", 0) else "lateral pendulum"
-    heli_top = max(((k, v) for k, v in top.items() if k in LONG + LAT + ("x", "y", "z", "roll", "pitch", "yaw")),
-                   key=lambda kv: kv[1], default=("", 0.0))[0]
+    return None
+
+
+def _is_pitch_roll_oscillation(lam: complex, top: dict, osc: bool) -> bool:
+    """A fast oscillation (|lambda| > 1 rad/s) mostly in attitude (rates and angles above 0.6 together) with
+    both roll and pitch taking part (each above 0.15)."""
     attitude = sum(top.get(k, 0.0) for k in ("p", "q", "phi", "theta", "roll", "pitch"))
-    if osc and abs(lam) > 1.0 and attitude > 0.6 and min(
-            top.get("p", 0) + top.get("phi", 0) + top.get("roll", 0),
-            top.get("q", 0) + top.get("theta", 0) + top.get("pitch", 0)) > 0.15:
-        # articulated rotors (the Puma) couple their pitch and roll subsidences into one oscillation
-        return "pitch-roll oscillation"
-    long_top = max(((k, top.get(k, 0.0)) for k in LONG + ("x", "z", "pitch")), key=lambda kv: kv[1])[0]
-    lat_top = max(((k, top.get(k, 0.0)) for k in LAT + ("y", "roll", "yaw")), key=lambda kv: kv[1])[0]
-    if g["long"] >= g["lat"]:
-        heli_top = long_top
-        if osc:
-            return "phugoid"
-        if heli_top in ("w", "z"):
-            return "heave"
-        if heli_top in ("q", "theta", "pitch"):
-            return "pitch subsidence"
-        return "surge"
-    heli_top = lat_top
+    return osc and abs(lam) > 1.0 and attitude > 0.6 and min(
+        top.get("p", 0) + top.get("phi", 0) + top.get("roll", 0),
+        top.get("q", 0) + top.get("theta", 0) + top.get("pitch", 0)) > 0.15
+
+
+def _dominant(top: dict, states: tuple[str, ...]) -> str:
+    """The state among ``states`` with the largest participation (the first of them on a tie)."""
+    return max(((k, top.get(k, 0.0)) for k in states), key=lambda kv: kv[1])[0]
+
+
+def _longitudinal_name(top: dict, osc: bool) -> str:
+    """A helicopter mode that is mostly longitudinal: ``phugoid`` if oscillatory, otherwise named by its
+    dominant state: ``heave`` (w, z), ``pitch subsidence`` (q, theta, pitch), ``surge`` (u, x)."""
+    if osc:
+        return "phugoid"
+    heli_top = _dominant(top, HELI_LONG)
+    if heli_top in ("w", "z"):
+        return "heave"
+    if heli_top in ("q", "theta", "pitch"):
+        return "pitch subsidence"
+    return "surge"
+
+
+def _lateral_name(lam: complex, top: dict, osc: bool) -> str:
+    """A helicopter mode that is mostly lateral: ``dutch roll`` if oscillatory, ``roll subsidence`` if real,
+    fast (|lambda| > 1 rad/s) and dominated by roll (p, phi, roll), otherwise ``spiral``."""
     if osc:
         return "dutch roll"
-    if heli_top in ("p", "phi", "roll") and abs(lam) > 1.0:
+    if _dominant(top, HELI_LAT) in ("p", "phi", "roll") and abs(lam) > 1.0:
         return "roll subsidence"
     return "spiral"
+
+
+def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
+    """The physical name of the mode with eigenvalue ``lam`` [1/s], from its participation summed by group
+    (``g``) and by state (``top``); the rules are in the module's docstring."""
+    osc = _is_oscillatory(lam)
+    if abs(lam) < 1e-4:
+        return _zero_mode_name(top)
+    load_name = _sling_load_name(lam, g, top, pend_freq, osc)
+    if load_name is not None:
+        return load_name
+    if _is_pitch_roll_oscillation(lam, top, osc):
+        # articulated rotors (the Puma) couple their pitch and roll subsidences into one oscillation
+        return "pitch-roll oscillation"
+    if g["long"] >= g["lat"]:
+        return _longitudinal_name(top, osc)
+    return _lateral_name(lam, top, osc)
 
 
 def _relative_coordinates(model, roles) -> np.ndarray:
