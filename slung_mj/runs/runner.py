@@ -16,7 +16,6 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, field
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -24,19 +23,19 @@ import mujoco
 import numpy as np
 
 from ..analysis.trim import TrimPoint
-from ..analysis.trim import trim as trim_flight
-from ..config import Config, ConfigError, make_config, override, to_dict
-from ..control import Controller, HoverStabiliser, Reference, control_sensitivity
+from ..config import Config, ConfigError, to_dict
+from ..control import Controller, Reference
 from ..files import dumps, write_atomic
 from ..io.record import Record, load_npz
-from ..io.writer import WriterProcess, preload_for, resolve
-from ..io.writer import available as writer_available
+from ..io.writer import WriterProcess, resolve
 from ..model.sim import Simulator
-from ..model.sling import start_altitude_for_clearance
 from .effects import End, EnvelopeMonitor, Metrics, ProgressBar, Recording, StopRequest, scenario_effects
 from .metrics import RunMetrics
+from .outputs import Outputs, check_viewer, new_run_folder, start_writer, study_folder, video_sink
+from .outputs import sink_specs as _sink_specs
 from .sampling import sample
 from .scenario import Scenario
+from .start import make_controller, scenario_config, start
 from .status import RunStatus
 
 if TYPE_CHECKING:
@@ -80,45 +79,6 @@ def versions() -> dict[str, str]:
     return out
 
 
-def scenario_config(scenario: Scenario, assignments: Sequence[str] = ()) -> Config:
-    """The scenario's configuration with the user's ``--set`` assignments on top."""
-    cfg = override(make_config("bo105"), list(scenario.overrides))
-    return override(cfg, list(assignments)) if assignments else cfg
-
-
-def new_run_folder(out: Path, name: str) -> Path:
-    """A fresh folder ``out/<name>-<UTC time>[-k]``; never reuses one that exists."""
-    out = Path(out)
-    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        for k in range(1000):
-            folder = out / (f"{name}-{stamp}" + (f"-{k}" if k else ""))
-            try:
-                folder.mkdir()
-                return folder
-            except FileExistsError:
-                continue
-    except FileExistsError:
-        raise ConfigError(f"--out {out}: a file, not a folder") from None
-    except OSError as exc:  # a read-only or full disk, no permission, a path too long
-        raise ConfigError(f"--out {out}: cannot create a run folder there ({exc.strerror or exc})") from None
-    raise ConfigError(f"--out {out}: no new run folder name left for {name}-{stamp}")
-
-
-@contextlib.contextmanager
-def study_folder(out: Path, name: str):
-    """A :func:`new_run_folder` for a study, removed again if the study fails or is interrupted before it
-    writes anything into it (a study that wrote some results keeps them)."""
-    folder = new_run_folder(out, name)
-    try:
-        yield folder
-    except BaseException:
-        with contextlib.suppress(OSError):  # not empty: it holds what the study wrote
-            folder.rmdir()
-        raise
-
-
 def _progress(enabled: bool):
     if not enabled:
         return None
@@ -129,29 +89,13 @@ def _progress(enabled: bool):
     return tqdm
 
 
-@dataclass(frozen=True)
-class Outputs:
-    """Which sinks a run writes.  ``mp4_size`` is (width, height); ``rerun_connect`` a viewer URL;
-    ``mcap_precision`` the MCAP record channels' numbers (``float32``, about 7 significant digits, or
-    ``float64``, exact; the time and ``/mujoco/qpos`` are always float64: see :mod:`slung_mj.io.mcap_log`)."""
-
-    csv: bool = True
-    mcap: bool = True
-    mcap_precision: str = "float32"
-    #: write the CSV, MCAP, Rerun and NPZ files in a second process (:mod:`slung_mj.io.writer`), beside the
-    #: physics; False writes them between the steps, in the run's own process (the files are the same)
-    writer_process: bool = True
-    rrd: bool = True
-    mp4: bool = False
-    mp4_size: tuple[int, int] = (1280, 720)
-    mp4_camera: str = "chase"
-    rerun_spawn: bool = False
-    rerun_connect: str | None = None
+#: every log file, written by the log writer process, no video and no live viewer (frozen: shared safely)
+DEFAULT_OUTPUTS = Outputs()
 
 
 def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duration: float | None = None,
                  out: Path | None = Path("runs"), log_rate: float = 50.0, control_rate: float = 100.0,
-                 progress: bool | None = None, outputs: Outputs = Outputs(), keep_arrays: bool = True,
+                 progress: bool | None = None, outputs: Outputs = DEFAULT_OUTPUTS, keep_arrays: bool = True,
                  controller: Controller | Callable | None = None) -> RunResult:
     """Run ``scenario`` headless.
 
@@ -176,13 +120,13 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     cfg = scenario_config(scenario, assignments)
     duration = _checked_duration(scenario, duration, log_rate, control_rate)
     progress = sys.stderr.isatty() if progress is None else progress
-    _check_viewer(outputs)
+    check_viewer(outputs)
     with contextlib.ExitStack() as stack:
         # the log writer starts first, so that it imports its libraries while the run builds and trims
-        writer = _start_writer(outputs) if out is not None else None
+        writer = start_writer(outputs) if out is not None else None
         if writer is not None:  # closed with the other sinks; this closes one whose sinks never opened
             stack.callback(_quietly, writer.close)
-        sim, trim, stab, ref, altitude, shaper_info = _start(scenario, cfg, controller)
+        sim, trim, stab, ref, altitude, shaper_info = start(scenario, cfg, controller)
         stack.callback(sim.close)
         ticks = _ticks(cfg, sim.timestep, duration, log_rate, control_rate)
         run = _Run(scenario, cfg, sim, trim, new_run_folder(out, scenario.name) if out is not None else None,
@@ -212,17 +156,6 @@ def _checked_duration(scenario: Scenario, duration: float | None, log_rate: floa
         if not (rate > 0 and math.isfinite(rate)):
             raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
     return duration
-
-
-def _start_writer(outputs: Outputs) -> WriterProcess | None:
-    """The log writer process, or None where the files are written between the steps."""
-    if not (outputs.writer_process and writer_available()):
-        return None
-    try:
-        return WriterProcess.start(preload_for(outputs.mcap, outputs.rrd, outputs.rerun_spawn, outputs.rerun_connect))
-    except OSError as exc:  # no process to be had (a limit on processes): the files are written here
-        _log.warning("no log writer process (%s): the logs are written between the steps", exc)
-        return None
 
 
 def _quietly(close: Callable[[], None]) -> None:
@@ -262,7 +195,7 @@ class _Run:
                     for name, args, kwargs in self.specs:
                         sinks.append(resolve(name)(*args, **kwargs))
                 if outputs.mp4:  # drawn here: it renders the model
-                    sinks.append(_video_sink(self.folder, outputs, self.sim, duration, progress))
+                    sinks.append(video_sink(self.folder, outputs, self.sim, duration, progress))
                     self.files.append("video.mp4")
             except BaseException:  # close the sinks already opened, so their files end properly
                 for s_ in sinks:
@@ -403,87 +336,6 @@ class _Run:
             self._write_summary(summary)
 
 
-def _check_viewer(outputs: Outputs) -> None:
-    """Before anything runs: a viewer to spawn needs a display, one to connect to must be listening
-    (otherwise the Rerun SDK waits for it for ever).  Raises ViewerError."""
-    if not (outputs.rerun_spawn or outputs.rerun_connect):
-        return
-    from ..io import rerun_log
-
-    if outputs.rerun_spawn:
-        reason = rerun_log.no_display()
-        if reason:
-            raise rerun_log.ViewerError(f"--spawn: cannot open a Rerun viewer: {reason}; run without --spawn "
-                                        "(trajectory.rrd is written anyway) and open it with slung-mj replay "
-                                        "where there is a display")
-    if outputs.rerun_connect:
-        rerun_log.check_viewer_url(outputs.rerun_connect)
-
-
-def make_controller(cfg: Config, sim: Simulator, trim: TrimPoint, scenario: Scenario) -> Controller:
-    """The controller ``cfg.controller`` names, for the trimmed simulator."""
-    if cfg.controller == "autopilot":
-        from ..control.autopilot.law import Autopilot
-        from ..control.autopilot.schedule import load_or_design
-
-        return Autopilot(load_or_design(cfg), sim, cfg, alds=scenario.alds, trim=trim)
-    if cfg.controller == "none":
-        from ..control.autopilot.law import FixedControls
-
-        return FixedControls(trim.controls)
-    return HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
-
-
-def _reference_path(scenario: Scenario, cfg: Config):
-    """The scenario's path, with its shaped part convolved with the shaper of the autopilot's closed-loop
-    pendulum (the linear model without ALDS, at the start's airspeed); (path, shaper or None)."""
-    if scenario.shaped_path is None:
-        return scenario.path, None
-    from ..control.autopilot.schedule import load_or_design
-    from ..control.shaping import shape_path, shaper
-    from .scenario import add_paths
-
-    sched = load_or_design(override(cfg, ["controller=autopilot"]))
-    k = int(np.argmin(np.abs(sched.speeds - scenario.airspeed)))
-    omega, zeta = sched.pendulum_frequency[k], sched.pendulum_damping_open[k]
-    if omega is None:
-        raise ConfigError("scenario shaped_path: the configuration has no pendulum to shape for (no load)")
-    amps, times = shaper(scenario.shaper, omega, zeta)
-    info = {"kind": scenario.shaper, "omega": omega, "zeta": zeta, "amplitudes": list(amps), "times": list(times)}
-    return add_paths(scenario.path, shape_path(scenario.shaped_path, amps, times)), info
-
-
-def _start(scenario: Scenario, cfg: Config, controller=None) -> tuple[Simulator, TrimPoint, Controller, Reference,
-                                                                      float, dict | None]:
-    """The simulator trimmed at the scenario's start, its controller and the reference it holds, the start
-    height [m], and the input shaper applied to the reference (None without one)."""
-    altitude = scenario.altitude
-    if scenario.load_clearance is not None:
-        altitude = start_altitude_for_clearance(cfg, scenario.load_clearance)
-    sim = Simulator(cfg, altitude=altitude)
-    position = (0.0, 0.0, -altitude)
-    try:
-        if scenario.airspeed == 0.0 and any(w != 0.0 for w in cfg.wind.velocity):
-            # hover over the ground in wind: the helicopter holds its position and the air blows past it
-            trim = trim_flight(sim, ground_velocity=(0.0, 0.0, 0.0), position=position, psi=scenario.heading)
-        else:
-            trim = trim_flight(sim, airspeed=scenario.airspeed, position=position, psi=scenario.heading)
-        if controller is None:
-            stab = make_controller(cfg, sim, trim, scenario)
-        elif isinstance(controller, Controller):
-            stab = controller
-        else:
-            stab = controller(sim, trim, cfg)
-        path, shaper_info = _reference_path(scenario, cfg)
-    except BaseException:
-        sim.close()
-        raise
-    v_ground = sim.flight_state().velocity_earth
-    ref = Reference(position=position, psi=scenario.heading, trim=trim.controls, phi=trim.phi, theta=trim.theta,
-                    velocity=tuple(v_ground), path=path, heading=scenario.heading_path, attitude=scenario.attitude)
-    return sim, trim, stab, ref, altitude, shaper_info
-
-
 def _ticks(cfg: Config, dt: float, duration: float, log_rate: float, control_rate: float) -> tuple[int, int, int]:
     """(physics steps, steps per control tick, steps per log tick); the rates must divide the physics rate."""
     n_steps = int(round(duration / dt))
@@ -598,44 +450,13 @@ def _summary(scenario: Scenario, cfg: Config, trim: TrimPoint, status: RunStatus
 Envelope = EnvelopeMonitor
 
 
-def _sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str]) -> list[tuple]:
-    """The file sinks ``outputs`` asks for, as ``("module:Class", args, kwargs)`` (opened here or in the log
-    writer process, which imports the module), the NPZ last; their file names are appended to ``files``."""
-    from ..io.schema import scene_info
-
-    scene = scene_info(cfg)
-    specs: list[tuple] = []
-    if outputs.csv:
-        specs.append(("slung_mj.io.record:CsvSink", (folder / "trajectory.csv",), {}))
-        files.append("trajectory.csv")
-    if outputs.mcap:
-        specs.append(("slung_mj.io.mcap_log:McapSink", (folder / "trajectory.mcap", meta, scene),
-                      {"precision": outputs.mcap_precision}))
-        files.append("trajectory.mcap")
-    if outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
-        path = folder / "trajectory.rrd" if outputs.rrd else None
-        specs.append(("slung_mj.io.rerun_log:RerunSink", (path,), {
-            "spawn": outputs.rerun_spawn, "connect": outputs.rerun_connect, "scene": scene, "meta": meta}))
-        if path is not None:
-            files.append("trajectory.rrd")
-    specs.append(("slung_mj.io.record:NpzSink", (folder / "trajectory.npz", meta), {}))
-    files.append("trajectory.npz")
-    return specs
-
-
-def _video_sink(folder: Path, outputs: Outputs, sim: Simulator, duration: float, progress: bool):
-    from ..io.video import VideoWriter
-
-    _log.warning("--mp4: video.mp4 is drawn while the run goes, in software OpenGL where there is no GPU, so "
-                 "the run takes many times longer; 'slung-mj render RUN' draws it afterwards from the log")
-    return VideoWriter(sim.model, folder / "video.mp4", size=outputs.mp4_size, camera=outputs.mp4_camera,
-                       progress=progress, total_time=duration)
-
-
 def _max_deg(record: Record, names) -> float | None:
     """The largest magnitude of the angle columns ``names`` [deg] (None when all are NaN: no load)."""
     vals = [v for v in (record.max_abs(n) for n in names) if v is not None]
     return float(np.degrees(max(vals))) if vals else None
 
 
-__all__ = ["run_scenario", "RunResult", "RunStatus", "scenario_config", "Outputs", "new_run_folder"]
+# (scenario_config, make_controller, Outputs, new_run_folder and study_folder live in .start and .outputs;
+# they are here too, where scripts, the command line and the task suite imported them from)
+__all__ = ["run_scenario", "RunResult", "RunStatus", "Envelope", "scenario_config", "make_controller", "Outputs",
+           "new_run_folder", "study_folder", "DEFAULT_OUTPUTS"]

@@ -1,0 +1,140 @@
+"""What a run writes and where: the run folder, the sinks the outputs ask for (as specs that the log writer
+process or the run itself opens), the video sink, the live viewer's checks, and the log writer process.
+
+The run (:mod:`slung_mj.runs.runner`) composes these; nothing here steps the physics.
+"""
+from __future__ import annotations
+
+import contextlib
+import logging
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ..config import Config, ConfigError
+from ..io.writer import WriterProcess, preload_for
+from ..io.writer import available as writer_available
+
+if TYPE_CHECKING:
+    from ..model.sim import Simulator
+
+_log = logging.getLogger("slung_mj.runs")
+
+
+def new_run_folder(out: Path, name: str) -> Path:
+    """A fresh folder ``out/<name>-<UTC time>[-k]``; never reuses one that exists."""
+    out = Path(out)
+    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for k in range(1000):
+            folder = out / (f"{name}-{stamp}" + (f"-{k}" if k else ""))
+            try:
+                folder.mkdir()
+                return folder
+            except FileExistsError:
+                continue
+    except FileExistsError:
+        raise ConfigError(f"--out {out}: a file, not a folder") from None
+    except OSError as exc:  # a read-only or full disk, no permission, a path too long
+        raise ConfigError(f"--out {out}: cannot create a run folder there ({exc.strerror or exc})") from None
+    raise ConfigError(f"--out {out}: no new run folder name left for {name}-{stamp}")
+
+
+@contextlib.contextmanager
+def study_folder(out: Path, name: str):
+    """A :func:`new_run_folder` for a study, removed again if the study fails or is interrupted before it
+    writes anything into it (a study that wrote some results keeps them)."""
+    folder = new_run_folder(out, name)
+    try:
+        yield folder
+    except BaseException:
+        with contextlib.suppress(OSError):  # not empty: it holds what the study wrote
+            folder.rmdir()
+        raise
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """Which sinks a run writes.  ``mp4_size`` is (width, height); ``rerun_connect`` a viewer URL;
+    ``mcap_precision`` the MCAP record channels' numbers (``float32``, about 7 significant digits, or
+    ``float64``, exact; the time and ``/mujoco/qpos`` are always float64: see :mod:`slung_mj.io.mcap_log`)."""
+
+    csv: bool = True
+    mcap: bool = True
+    mcap_precision: str = "float32"
+    #: write the CSV, MCAP, Rerun and NPZ files in a second process (:mod:`slung_mj.io.writer`), beside the
+    #: physics; False writes them between the steps, in the run's own process (the files are the same)
+    writer_process: bool = True
+    rrd: bool = True
+    mp4: bool = False
+    mp4_size: tuple[int, int] = (1280, 720)
+    mp4_camera: str = "chase"
+    rerun_spawn: bool = False
+    rerun_connect: str | None = None
+
+
+def start_writer(outputs: Outputs) -> WriterProcess | None:
+    """The log writer process, or None where the files are written between the steps."""
+    if not (outputs.writer_process and writer_available()):
+        return None
+    try:
+        return WriterProcess.start(preload_for(outputs.mcap, outputs.rrd, outputs.rerun_spawn, outputs.rerun_connect))
+    except OSError as exc:  # no process to be had (a limit on processes): the files are written here
+        _log.warning("no log writer process (%s): the logs are written between the steps", exc)
+        return None
+
+
+def check_viewer(outputs: Outputs) -> None:
+    """Before anything runs: a viewer to spawn needs a display, one to connect to must be listening
+    (otherwise the Rerun SDK waits for it for ever).  Raises ViewerError."""
+    if not (outputs.rerun_spawn or outputs.rerun_connect):
+        return
+    from ..io import rerun_log
+
+    if outputs.rerun_spawn:
+        reason = rerun_log.no_display()
+        if reason:
+            raise rerun_log.ViewerError(f"--spawn: cannot open a Rerun viewer: {reason}; run without --spawn "
+                                        "(trajectory.rrd is written anyway) and open it with slung-mj replay "
+                                        "where there is a display")
+    if outputs.rerun_connect:
+        rerun_log.check_viewer_url(outputs.rerun_connect)
+
+
+def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str]) -> list[tuple]:
+    """The file sinks ``outputs`` asks for, as ``("module:Class", args, kwargs)`` (opened here or in the log
+    writer process, which imports the module), the NPZ last; their file names are appended to ``files``."""
+    from ..io.schema import scene_info
+
+    scene = scene_info(cfg)
+    specs: list[tuple] = []
+    if outputs.csv:
+        specs.append(("slung_mj.io.record:CsvSink", (folder / "trajectory.csv",), {}))
+        files.append("trajectory.csv")
+    if outputs.mcap:
+        specs.append(("slung_mj.io.mcap_log:McapSink", (folder / "trajectory.mcap", meta, scene),
+                      {"precision": outputs.mcap_precision}))
+        files.append("trajectory.mcap")
+    if outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
+        path = folder / "trajectory.rrd" if outputs.rrd else None
+        specs.append(("slung_mj.io.rerun_log:RerunSink", (path,), {
+            "spawn": outputs.rerun_spawn, "connect": outputs.rerun_connect, "scene": scene, "meta": meta}))
+        if path is not None:
+            files.append("trajectory.rrd")
+    specs.append(("slung_mj.io.record:NpzSink", (folder / "trajectory.npz", meta), {}))
+    files.append("trajectory.npz")
+    return specs
+
+
+def video_sink(folder: Path, outputs: Outputs, sim: Simulator, duration: float, progress: bool):
+    from ..io.video import VideoWriter
+
+    _log.warning("--mp4: video.mp4 is drawn while the run goes, in software OpenGL where there is no GPU, so "
+                 "the run takes many times longer; 'slung-mj render RUN' draws it afterwards from the log")
+    return VideoWriter(sim.model, folder / "video.mp4", size=outputs.mp4_size, camera=outputs.mp4_camera,
+                       progress=progress, total_time=duration)
+
+
+__all__ = ["new_run_folder", "study_folder", "Outputs", "start_writer", "check_viewer", "sink_specs", "video_sink"]
