@@ -206,3 +206,82 @@ def test_validate_speed_means_what_trim_speed_means(capsys):
 def test_the_top_level_help_states_the_unit_rule(capsys):
     code, out, _ = _exit_code(["--help"], capsys)
     assert code == 0 and "a bare number is SI" in " ".join(out.split())
+
+
+# -- small things: no arguments, --version, the derivative table, the interrupted run's line
+
+
+def test_no_arguments_print_the_help(capsys):
+    code, out, err = _exit_code([], capsys)
+    assert code == 0 and not err
+    assert out == build_parser().format_help() and "{list,run," in out
+    res = subprocess.run([sys.executable, "-m", "slung_mj"], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and res.stdout.startswith("usage: slung-mj") and "error" not in res.stderr
+
+
+def test_version(capsys):
+    import slung_mj
+
+    code, out, _ = _exit_code(["--version"], capsys)
+    assert code == 0 and out == f"slung-mj {slung_mj.__version__}\n"
+    assert slung_mj.__version__ == __import__("importlib.metadata").metadata.version("slung-mj")
+
+
+def _columns_end(line: str) -> list[int]:
+    """Where each whitespace-separated word of ``line`` ends."""
+    ends, i = [], 0
+    for word in line.split():
+        i = line.index(word, i) + len(word)
+        ends.append(i)
+    return ends
+
+
+@pytest.mark.parametrize("sets", [[], ["load.kind=point", "sling.kind=rigid"]], ids=["helicopter", "slung"])
+def test_the_derivative_table_keeps_its_names_apart_and_aligned(sets, capsys):
+    """Each column's name stands apart (the slung model's 'phi_ctheta_c_dot' ran two together) and ends where
+    its numbers end."""
+    argv = ["linearize", "--derivatives", *(a for s in sets for a in ("--set", s))]
+    assert main(argv) == 0
+    lines = capsys.readouterr().out.splitlines()
+    start = lines.index("derivatives (A: rows d/dt of, columns state; B: controls), SI:") + 1
+    states = lines[start].split()
+    assert states[:4] == ["u", "w", "q", "theta"] and len(states) == (13 if sets else 9)
+    a_rows = lines[start + 1:start + 1 + len(states)]
+    b_head = lines[start + 1 + len(states)]
+    b_rows = lines[start + 2 + len(states):start + 2 + 2 * len(states)]
+    assert b_head.split() == ["theta_0", "theta_1s", "theta_1c", "theta_0t"]
+    for head, rows in ((lines[start], a_rows), (b_head, b_rows)):
+        for state, row in zip(states, rows, strict=True):
+            assert row.split()[0] == state
+            assert _columns_end(row)[1:] == _columns_end(head), (head, row)
+
+
+def test_the_run_line_does_not_repeat_its_status():
+    from slung_mj.cli.run import headline
+
+    assert headline("interrupted", "SIGINT at t = 3.000 s") == "interrupted (SIGINT at t = 3.000 s)"
+    assert headline("interrupted", "interrupted at t = 3.000 s") == "interrupted at t = 3.000 s"
+    assert headline("ok", "ran 60 s") == "ok (ran 60 s)"
+    assert headline("upset", "upsetting: |phi| = 80 deg") == "upset (upsetting: |phi| = 80 deg)"
+
+
+def test_an_interrupted_run_says_so_once(tmp_path):
+    """Ctrl-C (SIGINT) during a run: exit 130, and the line says 'interrupted (SIGINT at t = ...)', once."""
+    import re
+    import signal
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "slung_mj", "run", "--duration", "600s", "--no-rrd", "--out",
+                             str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:  # until the run has written some rows
+        csvs = list(tmp_path.glob("*/trajectory.csv"))
+        if csvs and csvs[0].stat().st_size > 20_000:
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    first = out.splitlines()[0]
+    assert re.match(r"hover: interrupted \(SIGINT at t = \d+\.\d{3} s\); ", first), first
+    assert first.count("interrupted") == 1, first

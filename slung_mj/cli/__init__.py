@@ -23,6 +23,7 @@ import os
 import signal
 import sys
 
+from .. import __version__
 from ..config import ConfigError
 from ..runs.status import EXIT_BAD_INPUT, EXIT_FAILED, RunStatus
 from ..units import UnitError
@@ -38,6 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
                epilog="Units, the same on every option and in every --set: a physical value takes a unit suffix "
                       "(60kt, 500ft/min, 15m, 1100lb, 5deg, 3deg/s, 2min, 50Hz), and a bare number is SI (m/s, "
                       "m, kg, rad, rad/s, s, Hz).")
+    p.add_argument("--version", action="version", version=f"slung-mj {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for module in COMMANDS:
         module.register(sub)
@@ -77,7 +79,12 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv: list[str] | None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv:  # nothing asked for: the help, not an error about the missing command
+        parser.print_help()
+        return 0
+    args = parser.parse_args(argv)
     with contextlib.suppress(ValueError):  # not the main thread: no signal handler
         for sig in TERMINATING:
             signal.signal(sig, _sigterm)

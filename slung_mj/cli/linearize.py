@@ -61,13 +61,17 @@ def execute(args) -> int:
 
 
 def derivative_table(lm) -> list[str]:
-    """The lines of A (rows d/dt of each state, columns the states) and B (columns the controls), SI."""
-    lines = ["      " + "".join(f"{s:>10s}" for s in lm.states)]
+    """The lines of A (rows d/dt of each state, columns the states) and B (columns the controls), SI.  The
+    columns are as wide as the longest name needs: the slung model's theta_c_dot, 11 characters, ran into its
+    neighbour in the 10 that fit the helicopter's."""
+    label = max(6, *map(len, lm.states))
+    width = max(10, 2 + max(map(len, [*lm.states, *lm.controls])))
+    lines = [" " * label + "".join(f"{s:>{width}s}" for s in lm.states)]
     for i, s in enumerate(lm.states):
-        lines.append(f"{s:>6s}" + "".join(f"{v:10.4f}" for v in lm.A[i]))
-    lines.append("      " + "".join(f"{c:>10s}" for c in lm.controls))
+        lines.append(f"{s:>{label}s}" + "".join(f"{v:{width}.4f}" for v in lm.A[i]))
+    lines.append(" " * label + "".join(f"{c:>{width}s}" for c in lm.controls))
     for i, s in enumerate(lm.states):
-        lines.append(f"{s:>6s}" + "".join(f"{v:10.4f}" for v in lm.B[i]))
+        lines.append(f"{s:>{label}s}" + "".join(f"{v:{width}.4f}" for v in lm.B[i]))
     return lines
 
 

@@ -81,7 +81,7 @@ def execute(args) -> int:
 
 def print_summary(name: str, s: dict) -> None:
     """The run's summary (summary.json's ``s``) in a few lines."""
-    print(f"{name}: {s['status']} ({s['reason']}); {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s wall "
+    print(f"{name}: {headline(s['status'], s['reason'])}; {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s wall "
           f"({s['realtime_factor'] or 0.0:.1f}x real time)")
     if s["max_cable_angle_deg"] is not None:
         print(f"  max cable angle {s['max_cable_angle_deg']:.2f} deg, max tension {s['max_tension_N']:.0f} N "
@@ -93,3 +93,11 @@ def print_summary(name: str, s: dict) -> None:
     if s["mujoco_warnings"]:
         print("  MuJoCo warnings: " + ", ".join(f"{k} x {n}" for k, n in s["mujoco_warnings"].items()))
     print(f"  written: {s.get('folder')}")
+
+
+def headline(status: str, reason: str) -> str:
+    """'status (reason)', or the reason alone where it starts with the status word, which it would only repeat
+    ('interrupted at t = 3.000 s', not 'interrupted (interrupted at t = 3.000 s)')."""
+    if reason == status or reason.startswith((f"{status} ", f"{status}:")):
+        return reason
+    return f"{status} ({reason})"
