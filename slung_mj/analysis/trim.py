@@ -153,6 +153,136 @@ def set_steady_state(sim: Simulator, controls: Sequence[float] | np.ndarray, phi
     return v_b, rates
 
 
+def _air_relative(sim: Simulator, ground_velocity: Sequence[float], psi: float) -> tuple[float, float, float]:
+    """The air-relative condition of flying at ``ground_velocity`` (earth NED [m/s]) through the configuration's
+    steady wind at heading ``psi`` [rad]: ``(airspeed [m/s], climb rate [m/s] up positive, sideslip [rad])``;
+    the sideslip is 0 when the air velocity is vertical (it has no direction in the horizontal plane)."""
+    v_air = np.asarray(ground_velocity, float) - np.asarray(sim.config.wind.velocity, float)
+    airspeed = float(np.linalg.norm(v_air))
+    climb_rate = float(-v_air[2])
+    vh = math.hypot(v_air[0], v_air[1])
+    sideslip = frames.wrap_angle(math.atan2(v_air[1], v_air[0]) - psi) if vh > 1e-9 else 0.0
+    return airspeed, climb_rate, sideslip
+
+
+def _check_condition(airspeed: float, climb_rate: float, sideslip: float, turn_rate: float, psi: float, *,
+                     free_track: bool) -> None:
+    """ConfigError unless the flight condition is finite and inside the range trimmed: airspeed and climb rate
+    [m/s] within the data's 140 kt, turn rate [rad/s] within ``MAX_TURN_RATE``, and sideslip [rad] within
+    45 deg unless it follows from a ground velocity (``free_track``: hovering or flying sideways in wind)."""
+    for name, v in (("airspeed", airspeed), ("climb_rate", climb_rate), ("sideslip", sideslip),
+                    ("turn_rate", turn_rate), ("psi", psi)):
+        if not math.isfinite(v):
+            raise ConfigError(f"{name} = {v}: must be finite")
+    if airspeed < 0 or airspeed > G_MAX_SPEED:
+        raise ConfigError(f"airspeed = {airspeed:g} m/s: allowed 0 to {G_MAX_SPEED:.1f} m/s (140 kt, the data's range)")
+    if abs(climb_rate) > G_MAX_SPEED:
+        raise ConfigError(f"climb_rate = {climb_rate:g} m/s: allowed -{G_MAX_SPEED:.1f} to {G_MAX_SPEED:.1f} m/s")
+    if abs(turn_rate) > MAX_TURN_RATE:
+        raise ConfigError(f"turn_rate = {math.degrees(turn_rate):g} deg/s: allowed -{math.degrees(MAX_TURN_RATE):.0f} "
+                         f"to {math.degrees(MAX_TURN_RATE):.0f} deg/s")
+    if abs(sideslip) > math.radians(45) and not free_track:
+        raise ConfigError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
+
+
+def _initial_guess(sim: Simulator, speed: float, climb_rate: float, sideslip: float, turn_rate: float,
+                   psi: float) -> tuple[np.ndarray, np.ndarray | None]:
+    """The solver's starting point and the sling's reference cable direction (NED, None without a sling).
+
+    The controls start near a hover (collective 0.2 rad, a little forward cyclic and nose-down pitch
+    growing with ``speed`` [m/s]), the bank at the coordinated-turn angle atan(V psi-dot / g), and the sling
+    at its analytic equilibrium in the flight's air velocity plus the steady wind."""
+    sling = sim.sling
+    v_e0 = steady_kinematics(0.0, 0.0, psi, speed, climb_rate, sideslip, turn_rate)[2]
+    if sling is not None:
+        xs0, reference = sling.trim_guess(v_e0 + np.asarray(sim.config.wind.velocity), turn_rate, psi)
+    else:
+        xs0, reference = np.zeros(0), None
+    g = sim.config.environment.gravity
+    bank = math.atan2(turn_rate * speed, g)
+    x0 = np.concatenate([[0.2, -0.01 * speed / 10, 0.0, 0.05, bank, -0.002 * speed], xs0])
+    return x0, reference
+
+
+def _residual_function(sim: Simulator, condition: dict, reference: np.ndarray | None):
+    """The trim residual as a function of the unknowns ``x`` (four controls [rad], phi, theta [rad], then the
+    sling's): the helicopter's body-axes accelerations [m/s^2, rad/s^2], then the sling's residuals.
+    ``condition``: the keyword arguments of :func:`set_steady_state` that stay fixed (psi, airspeed,
+    climb_rate, sideslip, turn_rate, position)."""
+    sling = sim.sling
+    turn_rate = condition["turn_rate"]
+
+    def fun(x):
+        # probes far outside any physical range (the solver's early steps) are held at +-1.5 rad, so that the
+        # model is never handed a meaningless blade pitch; every real trim lies well inside this box
+        x = np.concatenate([np.clip(x[:6], -1.5, 1.5), x[6:]])
+        v_b, rates = set_steady_state(sim, x[:4], x[4], x[5], **condition, sling_x=x[6:], sling_reference=reference)
+        r = _body_derivatives(sim, v_b, rates)
+        if sling is None:
+            return np.concatenate([r, np.zeros(0)])
+        return np.concatenate([r, sling.trim_residual(sim.data, turn_rate)])
+
+    return fun
+
+
+def _converged(res: np.ndarray) -> bool:
+    """Whether the residual is a trim: finite, the helicopter's within 3e-5 m/s^2 or rad/s^2 and the sling's
+    within 1e-3."""
+    # helicopter: 3e-5 m/s^2 or rad/s^2 (3e-6 g: a chain with a box load leaves a round-off floor of 1.4e-5,
+    # where every solver stops); sling and load DOFs (light chain links amplify round-off): 1e-3
+    return np.all(np.isfinite(res)) and np.max(np.abs(res[:6])) < 3e-5 and (
+        len(res) == 6 or np.max(np.abs(res[6:])) < 1e-3)
+
+
+def _solve(fun, x0: np.ndarray, tol: float):
+    """Solve ``fun(x) = 0`` from ``x0``: MINPACK hybrd, once more from its answer if that is not a trim, then
+    Levenberg-Marquardt from there if still not.  Returns the last ``(solution, residual)``."""
+    sol = root(fun, x0, method="hybr", options={"xtol": tol, "maxfev": 400 * (len(x0) + 1)})
+    res = fun(sol.x)
+    if not _converged(res):
+        # a second start from the first answer often finishes the job (hybrd restarts its Jacobian)
+        sol = root(fun, sol.x if np.all(np.isfinite(sol.x)) else x0, method="hybr", options={"xtol": tol})
+        res = fun(sol.x)
+    if not _converged(res) and np.all(np.isfinite(sol.x)):
+        # hybrd can stall near the answer when the chain's light links make the Jacobian ill-conditioned;
+        # Levenberg-Marquardt (MINPACK lmdif) from there finishes it
+        sol = root(fun, sol.x, method="lm", options={"xtol": tol, "ftol": 1e-14})
+        res = fun(sol.x)
+    return sol, res
+
+
+def _check_solution(sim: Simulator, sol, res: np.ndarray, speed: float) -> float:
+    """The largest |residual| of the answer; TrimError if it did not converge, needs a control outside its
+    travel, or an attitude outside the steady-flight envelope (|phi| > 75 deg, |theta| > 60 deg)."""
+    err = float(np.max(np.abs(res))) if np.all(np.isfinite(res)) else float("inf")
+    if not np.all(np.isfinite(sol.x)) or not _converged(res):
+        hint = sim.sling.trim_hint() if sim.sling is not None else None
+        raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}"
+                        + (f"; {hint}" if hint else ""))
+    for name, v, a, b in zip(CONTROL_NAMES, sol.x[:4], np.array(sim.control_min), np.array(sim.control_max),
+                             strict=True):
+        if v < a or v > b:
+            raise TrimError(f"trim at V = {speed:.1f} m/s needs {name} = {math.degrees(v):.2f} deg, outside its "
+                            f"travel [{math.degrees(a):.1f}, {math.degrees(b):.1f}] deg: control limit")
+    if abs(sol.x[4]) > math.radians(75) or abs(sol.x[5]) > math.radians(60):
+        raise TrimError(f"trim at V = {speed:.1f} m/s needs an attitude of phi = {math.degrees(sol.x[4]):.1f}, "
+                        f"theta = {math.degrees(sol.x[5]):.1f} deg: outside the steady-flight envelope")
+    return err
+
+
+def _engine_power_needed(sim: Simulator, rotor, speed: float) -> float:
+    """The engine power [W] the trimmed rotors need (shaft powers through the transmission, plus the
+    accessories); TrimError if it is more than the airframe's installed power."""
+    af = sim.config.airframe
+    available = af.installed_power
+    need = engine_power(af, rotor.power, rotor.tail_power)
+    if need > available:
+        raise TrimError(f"trim at V = {speed:.1f} m/s needs {need / 1e3:.0f} kW of engine power (rotors, "
+                        f"transmission loss and accessories), more than the {available / 1e3:.0f} kW installed "
+                        f"(airframe.installed_power), short by {(need - available) / 1e3:.0f} kW: power limit")
+    return need
+
+
 def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
          turn_rate: float = 0.0, psi: float = 0.0, position: Sequence[float] = (0.0, 0.0, -300.0), tol: float = 1e-10,
          ground_velocity: Sequence[float] | None = None) -> TrimPoint:
@@ -174,93 +304,21 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
     """
     if sim.mount != "free":
         raise ValueError("trim needs a free-flying helicopter (mount='free')")
-    free_track = False
-    if ground_velocity is not None:
-        v_air = np.asarray(ground_velocity, float) - np.asarray(sim.config.wind.velocity, float)
-        airspeed = float(np.linalg.norm(v_air))
-        climb_rate = float(-v_air[2])
-        vh = math.hypot(v_air[0], v_air[1])
-        sideslip = frames.wrap_angle(math.atan2(v_air[1], v_air[0]) - psi) if vh > 1e-9 else 0.0
-        free_track = True
-    for name, v in (("airspeed", airspeed), ("climb_rate", climb_rate), ("sideslip", sideslip),
-                    ("turn_rate", turn_rate), ("psi", psi)):
-        if not math.isfinite(v):
-            raise ConfigError(f"{name} = {v}: must be finite")
-    if airspeed < 0 or airspeed > G_MAX_SPEED:
-        raise ConfigError(f"airspeed = {airspeed:g} m/s: allowed 0 to {G_MAX_SPEED:.1f} m/s (140 kt, the data's range)")
-    if abs(climb_rate) > G_MAX_SPEED:
-        raise ConfigError(f"climb_rate = {climb_rate:g} m/s: allowed -{G_MAX_SPEED:.1f} to {G_MAX_SPEED:.1f} m/s")
-    if abs(turn_rate) > MAX_TURN_RATE:
-        raise ConfigError(f"turn_rate = {math.degrees(turn_rate):g} deg/s: allowed -{math.degrees(MAX_TURN_RATE):.0f} "
-                         f"to {math.degrees(MAX_TURN_RATE):.0f} deg/s")
-    if abs(sideslip) > math.radians(45) and not free_track:
-        raise ConfigError(f"sideslip = {math.degrees(sideslip):g} deg: allowed -45 to 45 deg")
+    free_track = ground_velocity is not None
+    if free_track:
+        airspeed, climb_rate, sideslip = _air_relative(sim, ground_velocity, psi)
+    _check_condition(airspeed, climb_rate, sideslip, turn_rate, psi, free_track=free_track)
+    # a hover-climb may give |climb_rate| above the airspeed (0): the speed through the air is then |climb_rate|
     speed = max(airspeed, abs(climb_rate))
-    sling = sim.sling
-    v_e0 = steady_kinematics(0.0, 0.0, psi, speed, climb_rate, sideslip, turn_rate)[2]
-    if sling is not None:
-        xs0, reference = sling.trim_guess(v_e0 + np.asarray(sim.config.wind.velocity), turn_rate, psi)
-    else:
-        xs0, reference = np.zeros(0), None
-    n_s = len(xs0)
-    g = sim.config.environment.gravity
-    bank = math.atan2(turn_rate * speed, g)
-    x0 = np.concatenate([[0.2, -0.01 * speed / 10, 0.0, 0.05, bank, -0.002 * speed], xs0])
-    lo = np.array(sim.control_min)
-    hi = np.array(sim.control_max)
-
-    def fun(x):
-        # probes far outside any physical range (the solver's early steps) are held at +-1.5 rad, so that the
-        # model is never handed a meaningless blade pitch; every real trim lies well inside this box
-        x = np.concatenate([np.clip(x[:6], -1.5, 1.5), x[6:]])
-        v_b, rates = set_steady_state(sim, x[:4], x[4], x[5], psi=psi, airspeed=speed, climb_rate=climb_rate,
-                                      sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=x[6:],
-                                      sling_reference=reference)
-        r = _body_derivatives(sim, v_b, rates)
-        if sling is None:
-            return np.concatenate([r, np.zeros(0)])
-        return np.concatenate([r, sling.trim_residual(sim.data, turn_rate)])
-
-    def converged(res):
-        # helicopter: 3e-5 m/s^2 or rad/s^2 (3e-6 g: a chain with a box load leaves a round-off floor of 1.4e-5,
-        # where every solver stops); sling and load DOFs (light chain links amplify round-off): 1e-3
-        return np.all(np.isfinite(res)) and np.max(np.abs(res[:6])) < 3e-5 and (
-            len(res) == 6 or np.max(np.abs(res[6:])) < 1e-3)
-
-    sol = root(fun, x0, method="hybr", options={"xtol": tol, "maxfev": 400 * (len(x0) + 1)})
-    res = fun(sol.x)
-    if not converged(res):
-        # a second start from the first answer often finishes the job (hybrd restarts its Jacobian)
-        sol = root(fun, sol.x if np.all(np.isfinite(sol.x)) else x0, method="hybr", options={"xtol": tol})
-        res = fun(sol.x)
-    if not converged(res) and np.all(np.isfinite(sol.x)):
-        # hybrd can stall near the answer when the chain's light links make the Jacobian ill-conditioned;
-        # Levenberg-Marquardt (MINPACK lmdif) from there finishes it
-        sol = root(fun, sol.x, method="lm", options={"xtol": tol, "ftol": 1e-14})
-        res = fun(sol.x)
-    err = float(np.max(np.abs(res))) if np.all(np.isfinite(res)) else float("inf")
-    if not np.all(np.isfinite(sol.x)) or not converged(res):
-        hint = sim.sling.trim_hint() if sim.sling is not None else None
-        raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}"
-                        + (f"; {hint}" if hint else ""))
-    for name, v, a, b in zip(CONTROL_NAMES, sol.x[:4], lo, hi, strict=True):
-        if v < a or v > b:
-            raise TrimError(f"trim at V = {speed:.1f} m/s needs {name} = {math.degrees(v):.2f} deg, outside its "
-                            f"travel [{math.degrees(a):.1f}, {math.degrees(b):.1f}] deg: control limit")
-    if abs(sol.x[4]) > math.radians(75) or abs(sol.x[5]) > math.radians(60):
-        raise TrimError(f"trim at V = {speed:.1f} m/s needs an attitude of phi = {math.degrees(sol.x[4]):.1f}, "
-                        f"theta = {math.degrees(sol.x[5]):.1f} deg: outside the steady-flight envelope")
-    v_b, rates = set_steady_state(sim, sol.x[:4], sol.x[4], sol.x[5], psi=psi, airspeed=speed, climb_rate=climb_rate,
-                                  sideslip=sideslip, turn_rate=turn_rate, position=position, sling_x=sol.x[6:],
+    x0, reference = _initial_guess(sim, speed, climb_rate, sideslip, turn_rate, psi)
+    condition = dict(psi=psi, airspeed=speed, climb_rate=climb_rate, sideslip=sideslip, turn_rate=turn_rate,
+                     position=position)
+    sol, res = _solve(_residual_function(sim, condition, reference), x0, tol)
+    err = _check_solution(sim, sol, res, speed)
+    v_b, rates = set_steady_state(sim, sol.x[:4], sol.x[4], sol.x[5], **condition, sling_x=sol.x[6:],
                                   sling_reference=reference)
     r = sim.rotor_state()
-    af = sim.config.airframe
-    available = af.installed_power
-    need = engine_power(af, r.power, r.tail_power)
-    if need > available:
-        raise TrimError(f"trim at V = {speed:.1f} m/s needs {need / 1e3:.0f} kW of engine power (rotors, "
-                        f"transmission loss and accessories), more than the {available / 1e3:.0f} kW installed "
-                        f"(airframe.installed_power), short by {(need - available) / 1e3:.0f} kW: power limit")
+    need = _engine_power_needed(sim, r, speed)
     ss = sim.sling_state()
     c = PilotControls(*(float(v) for v in sol.x[:4]))
     return TrimPoint(controls=c, phi=float(sol.x[4]), theta=float(sol.x[5]), psi=psi, airspeed=speed,
@@ -269,8 +327,8 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
                      position=tuple(position), thrust=r.thrust, power=r.power, tail_power=r.tail_power,
                      residual=err, sling=sol.x[6:].copy(), sling_reference=reference,
                      cable_angle_long=ss.cable_angle_long, cable_angle_lat=ss.cable_angle_lat,
-                     tension=ss.tension if n_s else float("nan"), power_accessory=af.accessory_power,
-                     power_total=need)
+                     tension=ss.tension if len(x0) > 6 else float("nan"),
+                     power_accessory=sim.config.airframe.accessory_power, power_total=need)
 
 
 def hover_trim(sim: Simulator, *, position: Sequence[float] = (0.0, 0.0, -30.0), psi: float = 0.0,
