@@ -131,8 +131,10 @@ def test_airframe_assignment_applies_first():
 def test_one_element_of_a_vector_field_can_be_set():
     cfg = override(make_config(), ["hook.position=0,0,1", "hook.position[2]=5ft"])
     assert cfg.hook_position == (0.0, 0.0, 5 * 0.3048)
-    with pytest.raises(ConfigError, match="set the whole vector first"):
-        override(make_config(), ["hook.position[2]=1"])
+    # the hook's position defaults to the airframe's hook (None): one element starts from it (a sweep of
+    # hook.position[2] moves the hook down, keeping the airframe's x and y)
+    moved = override(make_config(), ["hook.position[2]=1"])
+    assert moved.hook_position == (*make_config().airframe.hook_position[:2], 1.0)
     with pytest.raises(ConfigError, match="length"):
         override(make_config(), ["hook.position=0,0,1", "hook.position[2]=3kg"])
 
