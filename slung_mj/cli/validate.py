@@ -59,7 +59,7 @@ def register(sub) -> None:
                          "is m/s, as on every option, so a bare 60 is refused; repeatable; default all)")
     va.add_argument("--plots", type=folder, default=None, metavar="DIR",
                     help="also write the charts trim_vs_airspeed.png and eigenvalues_vs_padfield.png into DIR "
-                         "(the README's come from --plots docs)")
+                         "(the documentation's come from --plots docs)")
     va.add_argument("--strict", action="store_true", help="exit 1 if any check misses its tolerance")
 
 

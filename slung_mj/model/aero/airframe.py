@@ -24,7 +24,7 @@ with alpha = atan2(w, u), beta = asin(v / V) of the airspeed at the aerodynamic 
 moments about the CG (the tabulated moment plus the moment of the force at the reference point).
 ``drag_area`` adds a drag ``q f`` along the local airflow for the parts the fuselage data leave out (hub,
 mast, skids).  No rotor downwash on the fuselage (weak: it matters for the hover heave damping and the
-download, see README).
+download: see the Validation page of the documentation).
 
 Surfaces (tailplane halves, fin): lift ``q S a (alpha + incidence)``, |C_L|
 capped at cl_max, normal to the local airflow in the surface's plane of
