@@ -422,13 +422,13 @@ def run_study(name: str, *, airspeed: float = 0.0, model: str = "slung", progres
     return st
 
 
-#: the configurations of the documentation's statement of the Thanapalan-Zhang finding (docs/studies.md): the Lynx, hover, 13 states
+#: the configurations of the documented Thanapalan-Zhang finding (docs/studies.md): the Lynx, hover, 13 states
 FINDING_MODES = ("longitudinal pendulum", "lateral pendulum", "phugoid", "dutch roll")
 
 
 def finding_series(n: int = 16) -> list[Series]:
-    """The Lynx sweeps behind the documented finding (docs/studies.md): load 500-2000 lb on 15 ft, and sling 10-20 ft with
-    500 lb, each with the hook at :data:`HOOK_DEPTHS` below the CG."""
+    """The Lynx sweeps behind the documented finding (docs/studies.md): load 500-2000 lb on 15 ft, and sling
+    10-20 ft with 500 lb, each with the hook at :data:`HOOK_DEPTHS` below the CG."""
     lynx = override(make_config("lynx"), list(DEFAULT_LOAD))
     out = []
     for h in HOOK_DEPTHS:
