@@ -327,6 +327,46 @@ def _linear(cfg: Config, speed: float, freeze_load: bool):
         sim.close()
 
 
+def _design_variants(lm, frozen, tau: float, hook, length: float | None, speed: float, *,
+                     has_load: bool) -> tuple[dict, dict, tuple[str, ...]]:
+    """The LQR design of every variant at airspeed ``speed`` [m/s].
+
+    ``lm`` is the linear model with the load swinging, ``frozen`` with it frozen (its weight and inertia
+    carried); ``tau`` [s] the actuator lag, ``hook`` and ``length`` [m] the sling's geometry.  A variant
+    with ALDS is designed on the full plant; one without (and every variant without a load) on the frozen
+    model's, so that its gain has no cable-angle columns.  Returns ``(gains, plants, states)``: each
+    variant's gain K with the states it is on, each variant's full plant (what its analysis closes the
+    loop on), and the longest state list of the full plants (the one every gain is expanded onto)."""
+    full_states = None
+    gains, plants = {}, {}
+    for variant in VARIANTS:
+        base = variant.removesuffix("-noalds")
+        if variant == "load" and not has_load:
+            continue
+        plant_full = augment(lm, base, tau, hook, length)
+        if full_states is None or len(plant_full.states) > len(full_states):
+            full_states = plant_full.states
+        if variant.endswith("-noalds") or not has_load:
+            plant_design = augment(frozen, base, tau, hook, length)
+        else:
+            plant_design = plant_full
+        k = lqr(plant_design, speed, variant)
+        gains[variant] = (k, plant_design.states)
+        plants[variant] = plant_full
+    return gains, plants, full_states
+
+
+def _pendulum_without_alds(analysis: dict) -> tuple[float, float] | None:
+    """The least-damped oscillatory pendulum mode of a closed-loop analysis (the position variant's without
+    ALDS): ``(|lambda| [rad/s], damping ratio)``, or None when no pendulum mode oscillates."""
+    pend = [(complex(*e), z) for e, n, z in zip(analysis["eigenvalues"], analysis["names"], analysis["damping"],
+                                                strict=True) if n.endswith("pendulum") and e[1] > 1e-6]
+    if not pend:
+        return None
+    lam, z = min(pend, key=lambda p: p[1])
+    return abs(lam), z
+
+
 def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     """Trim, linearise and design every variant at airspeed ``speed`` [m/s] (``cfg`` as flown: the design
     model is :func:`design_config` of it)."""
@@ -336,22 +376,8 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     lm, tp, length = _linear(dcfg, speed, freeze_load=False)
     hook = dcfg.hook_position
     frozen = _linear(dcfg, speed, freeze_load=True)[0] if has_load else lm
-    full_states = None
-    gains, plants = {}, {}
-    for variant in VARIANTS:
-        base = variant.removesuffix("-noalds")
-        if variant == "load" and not has_load:
-            continue
-        plant_full = augment(lm, base, ap.actuator_lag, hook, length)
-        if full_states is None or len(plant_full.states) > len(full_states):
-            full_states = plant_full.states
-        if variant.endswith("-noalds") or not has_load:
-            plant_design = augment(frozen, base, ap.actuator_lag, hook, length)
-        else:
-            plant_design = plant_full
-        k = lqr(plant_design, speed, variant)
-        gains[variant] = (k, plant_design.states)
-        plants[variant] = plant_full
+    gains, plants, full_states = _design_variants(lm, frozen, ap.actuator_lag, hook, length, speed,
+                                                  has_load=has_load)
     # one state list for every variant: the position variant's (the load variant has the same names)
     states = full_states
     out_gains = {v: expand(k, s, states) for v, (k, s) in gains.items()}
@@ -365,11 +391,7 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
                         states=states, gains=out_gains, analysis=analysis,
                         plants={v: p for v, p in plants.items() if not v.endswith("-noalds")})
     if has_load:
-        a_pos = analysis["position-noalds"]
-        pend = [(complex(*e), z) for e, n, z in zip(a_pos["eigenvalues"], a_pos["names"], a_pos["damping"],
-                                                    strict=True) if n.endswith("pendulum") and e[1] > 1e-6]
-        if pend:
-            lam, z = min(pend, key=lambda p: p[1])
-            point.pendulum_frequency = abs(lam)
-            point.pendulum_damping_open = z
+        pendulum = _pendulum_without_alds(analysis["position-noalds"])
+        if pendulum is not None:
+            point.pendulum_frequency, point.pendulum_damping_open = pendulum
     return point
