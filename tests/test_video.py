@@ -69,3 +69,123 @@ def test_the_ground_camera_stays_on_the_ground_where_the_run_started():
     # world frame: x north, y west, z up; 45 m south and 45 m east of the start, 1.8 m up
     np.testing.assert_allclose(eye0, [-45.0, -45.0, 1.8], atol=1e-6)
     np.testing.assert_allclose(eye1, eye0, atol=1e-6)
+
+
+def test_the_drawn_copy_casts_no_shadow_and_has_a_buffer_the_frame_s_size():
+    """The shadow pass tripled a frame's time and put no shadow in view; the 1920 x 1080 buffer was allocated
+    for every frame size.  The caller's model keeps both."""
+    from slung_mj.io.video import SceneRenderer
+
+    sim = _sim()
+    assert sim.model.light_castshadow.any() and sim.model.vis.global_.offwidth == 1920
+    r = SceneRenderer(sim.model, (96, 64), "chase")
+    try:
+        assert not r.model.light_castshadow.any()
+        assert (r.model.vis.global_.offwidth, r.model.vis.global_.offheight) == (96, 64)
+        assert r.render(sim.data.qpos.copy()).shape == (64, 96, 3)
+    finally:
+        r.close()
+    assert sim.model.light_castshadow.any() and sim.model.vis.global_.offwidth == 1920
+
+
+def test_a_chain_s_links_are_drawn_in_alternating_colours_a_tendon_in_one():
+    """In the side camera's frame the chain's pixels are of two colours, the rope's yellow and a dark band,
+    each over a good part of its length; the elastic tendon's are all one colour."""
+    import mujoco
+
+    from slung_mj.io.video import LINK_COLOURS, SceneRenderer
+
+    shares = {}
+    for sling in ("chain", "elastic"):
+        sim = _sim(f"sling.kind={sling}")
+        r = SceneRenderer(sim.model, (160, 240), "side")
+        try:
+            img = r.render(sim.data.qpos.copy()).astype(float)
+            r.renderer.enable_segmentation_rendering()
+            seg = r.renderer.render()
+            r.renderer.disable_segmentation_rendering()
+        finally:
+            r.close()
+        ids, types = seg[..., 0], seg[..., 1]
+        if sling == "chain":
+            links = [g for g in range(sim.model.ngeom) if (mujoco.mj_id2name(sim.model, mujoco.mjtObj.mjOBJ_GEOM, g)
+                                                          or "").startswith("sling_")]
+            mask = (types == mujoco.mjtObj.mjOBJ_GEOM) & np.isin(ids, links)
+        else:
+            mask = types == mujoco.mjtObj.mjOBJ_TENDON
+        px = img[mask]
+        assert len(px) > 40, (sling, len(px))
+        dark = px.mean(axis=1) < 255 * 0.5 * (np.mean(LINK_COLOURS[0]) + np.mean(LINK_COLOURS[1]))
+        shares[sling] = dark.mean()
+    assert 0.25 < shares["chain"] < 0.75, shares  # two bands of colour, about half each
+    assert shares["elastic"] < 0.05, shares
+
+
+def test_the_overlay_gives_height_heading_airspeed_and_the_four_controls():
+    from slung_mj.io.video import overlay_lines
+    from slung_mj.units import KNOT
+
+    row = {"t": 12.5, "z": -31.25, "psi": math.radians(-90.0), "airspeed": 60 * KNOT, "cable_angle_long": 0.1,
+           "cable_angle_lat": -0.05, "tension": 5000.0, "theta_0": math.radians(12.0),
+           "theta_1s": math.radians(-1.5), "theta_1c": math.radians(0.75), "theta_0t": math.radians(8.0)}
+    left, right = (dict(pairs) for pairs in overlay_lines(row, speed=4))
+    assert left["t"] == "12.50 s (x4)" and left["height"] == "31.2 m" and left["heading"] == "270.0 deg"
+    assert left["airspeed"] == "60.0 kt" and left["tension"] == "5.00 kN"
+    assert left["cable angle long"] == "+5.73 deg" and left["cable angle lat"] == "-2.86 deg"
+    assert right == {"collective": "+12.00 deg", "long. cyclic": "-1.50 deg", "lat. cyclic": "+0.75 deg",
+                     "tail rotor": "+8.00 deg"}
+    # no load: no sling lines; a column a log of an earlier version lacks: "--"
+    left, right = (dict(p) for p in overlay_lines({"t": 0.0, "z": -30.0, "psi": 0.0, "airspeed": 0.0,
+                                                   "cable_angle_long": math.nan}))
+    assert "tension" not in left and left["heading"] == "0.0 deg" and right["collective"] == "-- deg"
+
+
+def _mp4_frames(path):
+    import imageio_ffmpeg
+
+    gen = imageio_ffmpeg.read_frames(str(path))
+    meta = next(gen)
+    return meta, sum(1 for _ in gen)
+
+
+@pytest.fixture(scope="module")
+def one_run(tmp_path_factory):
+    from slung_mj.runs.runner import Outputs, run_scenario
+    from slung_mj.runs.scenario import get
+
+    res = run_scenario(get("hover"), duration=3.0, out=tmp_path_factory.mktemp("runs"), progress=False,
+                       outputs=Outputs(rrd=False, csv=False))
+    assert res.status == "ok"
+    return res.folder
+
+
+def test_render_takes_a_part_of_the_run_at_a_frame_rate_and_speed_with_a_progress_bar(one_run, tmp_path, capsys):
+    """--start 1 --end 2.5 --fps 10 --speed 2: frames at 1, 1.2, ..., 2.4 s of sim time (8), a bar that counts
+    them to the end; an end past the log's is its end."""
+    from slung_mj.cli import main
+    from slung_mj.io.video import frame_count
+
+    out = tmp_path / "part.mp4"
+    code = main(["render", str(one_run), "-o", str(out), "--size", "64x48", "--start", "1", "--end", "2.5",
+                 "--fps", "10", "--speed", "2x", "--progress"])
+    _, err = capsys.readouterr()
+    assert code == 0
+    meta, n = _mp4_frames(out)
+    assert n == frame_count(1.0, 2.5, 10, 2.0) == 8 and abs(meta["fps"] - 10) < 1e-9
+    assert "8/8" in err  # the progress bar, finished
+    code = main(["render", str(one_run), "-o", str(tmp_path / "tail.mp4"), "--size", "64x48", "--start", "2.5",
+                 "--end", "1min", "--no-progress"])
+    assert code == 0 and _mp4_frames(tmp_path / "tail.mp4")[1] == frame_count(2.5, 3.0) == 16
+
+
+@pytest.mark.parametrize(("args", "says"), [(["--start", "5"], "--start 5 s: after the end of the log"),
+                                            (["--start", "2", "--end", "1"], "--end 1.0"),
+                                            (["--fps", "0"], "--fps 0"), (["--speed", "1e9"], "--speed")])
+def test_render_refuses_a_part_or_rate_it_cannot_draw(one_run, tmp_path, capsys, args, says):
+    from slung_mj.cli import main
+
+    out = tmp_path / "bad.mp4"
+    code = main(["render", str(one_run), "-o", str(out), "--size", "64x48", "--no-progress", *args])
+    _, err = capsys.readouterr()
+    assert code == 2 and says in err, err
+    assert not out.exists()

@@ -9,8 +9,15 @@ The renderer replays recorded ``qpos`` (no re-simulation): frames fall on exact 
 ``mj_integratePos`` (exact for free, ball and slide joints).  The camera is a free camera aimed at the
 midpoint of helicopter and load, far enough to keep both in view; presets ``chase`` (behind the tail and
 above the helicopter, looking along its heading), ``side`` (from the helicopter's left, port side) and
-``ground`` (a fixed observer on the ground, 45 m south and 45 m east of the start).  The overlay (Pillow) shows
-time, airspeed, cable angles and tension.
+``ground`` (a fixed observer on the ground, 45 m south and 45 m east of the start).  The overlay (Pillow)
+shows, bottom left, the time, height, heading and airspeed, the cable angles and the tension, and bottom right
+the four controls.  A time-lapse (``speed`` > 1) or slow motion (< 1) and a part of the run (``start``,
+``end``) take their frames at ``start + k speed / fps`` of sim time.
+
+The drawn copy of the model differs from the simulated one in how it looks only: no shadow pass (the sun's
+shadow map fell nowhere in view and took two thirds of each frame's time), an offscreen buffer the size of the
+frame, a rope drawn thick enough to see, and a chain sling's links in alternating colours (a solid rope is
+a tendon; bands are links).
 """
 from __future__ import annotations
 
@@ -25,6 +32,11 @@ from .record import SinkBase
 CAMERAS = ("chase", "side", "ground")
 MAX_SIZE = (1920, 1080)
 FPS = 30
+#: the frame rates and speeds a video may have (frames per second of video; sim seconds per video second)
+FPS_RANGE = (1, 120)
+SPEED_RANGE = (0.01, 10000.0)
+#: the chain links' colours, alternating from the hook (RGB 0..1): the rope's yellow and a dark band
+LINK_COLOURS = ((0.95, 0.8, 0.2), (0.12, 0.12, 0.14))
 
 
 class VideoError(ValueError):
@@ -61,6 +73,27 @@ CHASE_ELEVATION = -25.0
 SIDE_ELEVATION = -5.0
 
 
+def check_timing(*, fps: int = FPS, speed: float = 1.0, start: float = 0.0, end: float | None = None) -> None:
+    """Raise VideoError (naming the option) unless ``fps`` is a whole number of frames per second in
+    :data:`FPS_RANGE`, ``speed`` (sim seconds per video second) is in :data:`SPEED_RANGE`, and ``start`` and
+    ``end`` [s of sim time] are finite, ``start`` >= 0 and ``end`` > ``start``."""
+    if isinstance(fps, bool) or not isinstance(fps, (int, np.integer)) or not FPS_RANGE[0] <= fps <= FPS_RANGE[1]:
+        raise VideoError(f"--fps {fps!r}: a whole number of frames per second, {FPS_RANGE[0]}..{FPS_RANGE[1]}")
+    if not (isinstance(speed, (int, float)) and SPEED_RANGE[0] <= speed <= SPEED_RANGE[1]):
+        raise VideoError(f"--speed {speed!r}: sim seconds per video second, {SPEED_RANGE[0]:g}..{SPEED_RANGE[1]:g} "
+                         "(4: a 4x time-lapse, 0.5: half speed)")
+    if not (isinstance(start, (int, float)) and math.isfinite(start) and start >= 0):
+        raise VideoError(f"--start {start!r}: a sim time >= 0 s")
+    if end is not None and not (isinstance(end, (int, float)) and math.isfinite(end) and end > start):
+        raise VideoError(f"--end {end!r}: a sim time after --start ({start:g} s)")
+
+
+def frame_count(start: float, end: float, fps: int = FPS, speed: float = 1.0) -> int:
+    """How many frames a video of sim time ``start``..``end`` [s] has: one at ``start`` and one every
+    ``speed / fps`` s of sim time up to ``end`` (the tolerance keeps a frame that lands on ``end``)."""
+    return int(math.floor((end - start) * fps / speed + 1e-6)) + 1 if end >= start else 0
+
+
 def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target):
     """The free camera of ``preset``, aimed at the midpoint of helicopter and load (world positions [m],
     MuJoCo world frame: x north, y west, z up).
@@ -95,32 +128,105 @@ def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target):
     return cam
 
 
-def _overlay(img: np.ndarray, row: dict) -> np.ndarray:
-    from PIL import Image, ImageDraw, ImageFont
+def _num(row: dict, name: str) -> float:
+    """``row[name]`` as a float, NaN when the row has no such column (a log of an earlier version)."""
+    v = row.get(name, math.nan)
+    return float(v) if v is not None else math.nan
 
+
+def _fmt(value: float, spec: str, unit: str) -> str:
+    """``value`` formatted, with its unit, or ``--`` where it is not finite (no load, no record)."""
+    return f"{value:{spec}} {unit}" if math.isfinite(value) else f"-- {unit}"
+
+
+def overlay_lines(row: dict, speed: float = 1.0) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    """The overlay's text as (label, value) pairs, (bottom left, bottom right), for a record row (SI, earth
+    NED, Euler 3-2-1).
+
+    Left: sim time (and the time-lapse factor), height above the ground (``-z``: the ground plane is at the
+    NED origin's height), heading (``psi``, 0..360 deg from north, clockwise), true airspeed [kt]; with a
+    load, the cable angles [deg] and the sling tension [kN].  Right: the four controls applied [deg]."""
     from ..units import kt
 
-    h = img.shape[0]
+    psi = _num(row, "psi")
+    left = [("t", _fmt(_num(row, "t"), ".2f", "s") + (f" (x{speed:g})" if speed != 1 else "")),
+            ("height", _fmt(-_num(row, "z"), ".1f", "m")),
+            ("heading", _fmt(math.degrees(psi) % 360.0 if math.isfinite(psi) else psi, ".1f", "deg")),
+            ("airspeed", _fmt(kt(_num(row, "airspeed")), ".1f", "kt"))]
+    if math.isfinite(_num(row, "cable_angle_long")):
+        left += [("cable angle long", _fmt(math.degrees(_num(row, "cable_angle_long")), "+.2f", "deg")),
+                 ("cable angle lat", _fmt(math.degrees(_num(row, "cable_angle_lat")), "+.2f", "deg")),
+                 ("tension", _fmt(_num(row, "tension") / 1000.0, ".2f", "kN"))]
+    right = [(label, _fmt(math.degrees(_num(row, name)), "+.2f", "deg"))
+             for label, name in (("collective", "theta_0"), ("long. cyclic", "theta_1s"),
+                                 ("lat. cyclic", "theta_1c"), ("tail rotor", "theta_0t"))]
+    return left, right
+
+
+def _font(size: int):
+    from PIL import ImageFont
+
+    try:
+        return ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1
+        return ImageFont.load_default()
+
+
+def _overlay(img: np.ndarray, row: dict, speed: float = 1.0) -> np.ndarray:
+    """``img`` with the overlay's two text boxes drawn in its bottom corners (:func:`overlay_lines`), labels
+    left-aligned and values right-aligned: the cameras keep the helicopter in the upper half and the load
+    near the centre."""
+    from PIL import Image, ImageDraw
+
+    h, w = img.shape[:2]
     pil = Image.fromarray(img)
     draw = ImageDraw.Draw(pil)
-    size = max(12, h // 32)
-    try:
-        font = ImageFont.load_default(size=size)
-    except TypeError:  # Pillow < 10.1
-        font = ImageFont.load_default()
-    lines = [f"t = {row['t']:6.2f} s", f"airspeed {kt(row['airspeed']):5.1f} kt"]
-    if math.isfinite(row["cable_angle_long"]):
-        lines += [f"cable angle long {math.degrees(row['cable_angle_long']):+6.2f} deg",
-                  f"cable angle lat  {math.degrees(row['cable_angle_lat']):+6.2f} deg",
-                  f"tension {row['tension'] / 1000.0:6.2f} kN"]
-    pad = size // 2
-    box_h = (size + 4) * len(lines) + pad
-    # bottom left: the cameras keep the helicopter in the upper half and the load near the centre
-    y0 = h - box_h
-    draw.rectangle([0, y0, int(size * 16), h], fill=(0, 0, 0))
-    for i, line in enumerate(lines):
-        draw.text((pad, y0 + pad // 2 + i * (size + 4)), line, fill=(255, 255, 255), font=font)
+    size = max(10, h // 36)
+    font = _font(size)
+    pad, step = size // 2, size + 3
+    for pairs, right in zip(overlay_lines(row, speed), (False, True), strict=True):
+        label_w = max(draw.textlength(label, font=font) for label, _ in pairs)
+        value_w = max(draw.textlength(value, font=font) for _, value in pairs)
+        box_w = int(label_w + value_w) + 3 * pad
+        box_h = step * len(pairs) + pad
+        x0 = w - box_w if right else 0
+        draw.rectangle([x0, h - box_h, x0 + box_w, h], fill=(0, 0, 0))
+        for i, (label, value) in enumerate(pairs):
+            y = h - box_h + pad // 2 + i * step
+            draw.text((x0 + pad, y), label, fill=(255, 255, 255), font=font)
+            draw.text((x0 + box_w - pad, y), value, fill=(255, 255, 255), font=font, anchor="ra")
     return np.asarray(pil)
+
+
+def drawn_copy(model, size: tuple[int, int]):
+    """A copy of MjModel ``model`` as the videos draw it; nothing that the physics reads changes.
+
+    * No light casts a shadow: the scene's sun did, at two thirds of each frame's time (OSMesa), and its
+      shadow map, spread over the whole scene, put no shadow anywhere in the cameras' views.
+    * The offscreen buffer is ``size`` (width, height) [pixels]: the scene's is 1920 x 1080 for every video.
+    * The rope is drawn at least 0.1 m wide (a 16 mm rope is under a pixel wide at 30 m), a chain's links
+      at least 0.06 m in radius and in alternating colours (:data:`LINK_COLOURS`), hook first, so that a
+      chain does not look like a tendon; each keeps its transparency.
+    """
+    import copy
+    import re
+
+    import mujoco
+
+    model = copy.copy(model)
+    model.light_castshadow[:] = 0
+    model.vis.global_.offwidth, model.vis.global_.offheight = size
+    model.tendon_width[:] = np.maximum(model.tendon_width, 0.1)
+    for g in range(model.ngeom):
+        link = re.fullmatch(r"sling_(\d+)", mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or "")
+        if link is None:
+            continue
+        model.geom_size[g, 0] = max(model.geom_size[g, 0], 0.06)
+        mat = model.geom_matid[g]
+        alpha = model.mat_rgba[mat, 3] if mat >= 0 else model.geom_rgba[g, 3]
+        model.geom_matid[g] = -1  # the geom's own colour, not the rope material's
+        model.geom_rgba[g] = (*LINK_COLOURS[int(link.group(1)) % 2], alpha)
+    return model
 
 
 class SceneRenderer:
@@ -128,31 +234,22 @@ class SceneRenderer:
     suite's ``Physics.render``).
 
     Args:
-        model: the MjModel (a copy is drawn, with a rope thick enough to see; the caller's is not touched).
-        size: (width, height), up to the model's offscreen buffer.
+        model: the MjModel (a copy is drawn, see :func:`drawn_copy`; the caller's is not touched).
+        size: (width, height) [pixels], up to 1920 x 1080; the offscreen buffer is made this size.
         camera: ``chase``, ``side`` or ``ground``.
     """
 
     def __init__(self, model, size=(1280, 720), camera: str = "chase"):
         check_gl()
-        import copy
-
         import mujoco
 
         if camera not in CAMERAS:
             raise VideoError(f"--camera {camera!r}: allowed {', '.join(CAMERAS)}")
-        w, h = size
-        if w > model.vis.global_.offwidth or h > model.vis.global_.offheight:
-            raise VideoError(f"--size {w}x{h}: above the model's offscreen buffer "
-                             f"{model.vis.global_.offwidth}x{model.vis.global_.offheight}")
+        w, h = (int(v) for v in size)
+        if not (1 <= w <= MAX_SIZE[0] and 1 <= h <= MAX_SIZE[1]):
+            raise VideoError(f"--size {w}x{h}: width and height 1..{MAX_SIZE[0]} x 1..{MAX_SIZE[1]}")
         self.mujoco = mujoco
-        # a copy, drawn with a thicker rope (a 16 mm rope is under a pixel wide at 30 m)
-        model = copy.copy(model)
-        model.tendon_width[:] = np.maximum(model.tendon_width, 0.1)
-        for g in range(model.ngeom):
-            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
-            if name.startswith("sling_"):
-                model.geom_size[g, 0] = max(model.geom_size[g, 0], 0.06)
+        model = drawn_copy(model, (w, h))
         self.model = model
         self.data = mujoco.MjData(model)
         self.renderer = mujoco.Renderer(model, height=h, width=w)
@@ -198,12 +295,19 @@ class VideoWriter(SinkBase):
         path: new .mp4 file.
         size: (width, height), even, up to 1920 x 1080.
         camera: ``chase``, ``side`` or ``ground``.
+        fps: frames per second of video.
+        speed: sim seconds per video second (4: a 4x time-lapse).
+        start, end: the sim times [s] of the first frame and the latest one (None: as long as rows come).
+        progress: a progress bar on stderr (tqdm), when ``end`` or ``total_time`` says how many frames come.
+        total_time: the sim time [s] the rows are expected to reach (a run's duration), for the bar.
     """
 
     def __init__(self, model, path: Path, *, size=(1280, 720), camera: str = "chase", fps: int = FPS,
-                 progress: bool = False, total_time: float | None = None):
+                 speed: float = 1.0, start: float = 0.0, end: float | None = None, progress: bool = False,
+                 total_time: float | None = None):
         import imageio_ffmpeg
 
+        check_timing(fps=fps, speed=speed, start=start, end=end)
         self.frames_source = SceneRenderer(model, size, camera)
         self.model = self.frames_source.model
         self.path = Path(path)
@@ -215,33 +319,36 @@ class VideoWriter(SinkBase):
             self.frames_source.close()
             raise
         w, h = size
-        self.fps = fps
+        self.fps, self.speed, self.start = int(fps), float(speed), float(start)
+        self.end = math.inf if end is None else float(end)
         self.frames = 0
-        self._next = 0.0
+        self._next = self.start  # the sim time of the next frame [s]
         self._prev = None
-        self._gen = imageio_ffmpeg.write_frames(str(self.path), (w, h), fps=fps, codec="libx264",
+        self._gen = imageio_ffmpeg.write_frames(str(self.path), (w, h), fps=self.fps, codec="libx264",
                                                 pix_fmt_out="yuv420p", quality=7, macro_block_size=2)
         self._gen.send(None)
         self._bar = None
-        if progress and total_time:
+        last = self.end if end is not None else total_time
+        if progress and last:
             try:
                 from tqdm import tqdm
 
-                self._bar = tqdm(total=int(total_time * fps) + 1, unit="frame", desc="render", leave=False)
+                self._bar = tqdm(total=frame_count(self.start, last, self.fps, self.speed), unit="frame",
+                                 desc="render", leave=False)
             except ImportError:
                 pass
         self._closed = False
 
     def write(self, row: dict) -> None:
-        """Add every frame whose time falls between the previous row and this one."""
+        """Add every frame whose time falls between the previous row and this one (and not after ``end``)."""
         prev = self._prev
         self._prev = row
         if prev is None:
-            if row["t"] >= self._next - 1e-9:
+            if self._next - 1e-9 <= row["t"] <= self.end + 1e-9:
                 self._frame(row, row["qpos"])
             return
         t0, t1 = prev["t"], row["t"]
-        while self._next <= t1 + 1e-9:
+        while self._next <= min(t1, self.end) + 1e-9:
             a = 0.0 if t1 <= t0 else (self._next - t0) / (t1 - t0)
             self._frame(row if a > 0.5 else prev, self._interp(prev["qpos"], row["qpos"], min(max(a, 0.0), 1.0)))
 
@@ -263,10 +370,11 @@ class VideoWriter(SinkBase):
         return self.frames_source.renderer
 
     def _frame(self, row, qpos) -> None:
-        img = _overlay(self.frames_source.render(qpos), row)
+        img = _overlay(self.frames_source.render(qpos), row, self.speed)
         self._gen.send(np.ascontiguousarray(img))
         self.frames += 1
-        self._next = self.frames / self.fps
+        # from the frame count, not by adding: no drift over a long video
+        self._next = self.start + self.frames * self.speed / self.fps
         if self._bar is not None:
             self._bar.update(1)
 
@@ -287,12 +395,26 @@ def _has_body(model, name: str) -> bool:
         return False
 
 
-def render_arrays(model, arrays: dict, path: Path, **kwargs) -> int:
-    """Render a whole recorded trajectory (``Record.arrays()`` layout); returns the number of frames."""
+def render_arrays(model, arrays: dict, path: Path, *, start: float = 0.0, end: float | None = None,
+                  **kwargs) -> int:
+    """Render a recorded trajectory (``Record.arrays()`` layout), sim times ``start``..``end`` [s] (default
+    the whole of it); ``kwargs`` as :class:`VideoWriter`'s.  Returns the number of frames."""
     names = [k for k in arrays if k != "qpos" and np.ndim(arrays[k]) == 1]
-    vw = VideoWriter(model, path, total_time=float(arrays["t"][-1]) if len(arrays["t"]) else 0.0, **kwargs)
+    t = np.asarray(arrays["t"], dtype=float)
+    last = float(t[-1]) if len(t) else 0.0
+    check_timing(start=start, end=end)  # before the comparisons with the log, which need numbers
+    if not len(t):
+        raise VideoError("no recorded rows to render")
+    if start > last:
+        raise VideoError(f"--start {start:g} s: after the end of the log ({last:g} s)")
+    end = last if end is None else min(float(end), last)
+    vw = VideoWriter(model, path, start=start, end=end, total_time=last, **kwargs)
+    # the rows from the last one at or before start to the first one at or after end: the frames between
+    # them are interpolated, and the rows outside are never read
+    first = max(int(np.searchsorted(t, start, side="right")) - 1, 0)
+    stop = min(int(np.searchsorted(t, end, side="left")) + 1, len(t))
     try:
-        for i in range(len(arrays["t"])):
+        for i in range(first, stop):
             row = {k: float(arrays[k][i]) for k in names}
             row["qpos"] = arrays["qpos"][i]
             vw.write(row)

@@ -133,15 +133,20 @@ def rerun_recording(source: Path, save: Path | None = None) -> Path:
     return src
 
 
-def render_log(source: Path, output: Path, **video) -> int:
+def render_log(source: Path, output: Path, *, start: float = 0.0, end: float | None = None, fps: int = 30,
+               speed: float = 1.0, **video) -> int:
     """Render the recorded states of run ``source`` (folder, .mcap or .npz) to the MP4 ``output``.
 
-    ``video``: ``size``, ``camera``, ``progress`` (see :func:`slung_mj.io.video.render_arrays`).  Returns the
-    number of frames.
+    ``start``, ``end``: the part of the run [s of sim time] (default all of it; an ``end`` past the log's is
+    its end); ``fps``: frames per second of video; ``speed``: sim seconds per video second (4: a 4x
+    time-lapse, 0.5: half speed).  ``video``: ``size``, ``camera``, ``progress`` (a bar counting the frames;
+    see :class:`slung_mj.io.video.VideoWriter`).  Raises VideoError naming a bad value.  Returns the number
+    of frames.
     """
-    from ..io.video import render_arrays
+    from ..io.video import check_timing, render_arrays
     from ..model.build import build_model
 
+    check_timing(fps=fps, speed=speed, start=start, end=end)  # before the log is read
     src = find_log(source, (".mcap", ".npz"))
     arrays, meta = read_log(src)
     cfg = logged_config(src, meta)  # first: a log of another tool is told as such, not as a log without rows
@@ -154,4 +159,4 @@ def render_log(source: Path, output: Path, **video) -> int:
                           "free, fixed or translating and a finite altitude in m")
     model = build_model(cfg, mount=mount, position_world=(0.0, 0.0, float(altitude)))
     _check_rows(src, arrays, cfg, nq=model.nq)
-    return render_arrays(model, arrays, output, **video)
+    return render_arrays(model, arrays, output, start=start, end=end, fps=fps, speed=speed, **video)
