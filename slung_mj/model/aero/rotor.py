@@ -1,10 +1,12 @@
 """Main- and tail-rotor models at the level of Padfield's Helisim level 1.
 
-Compiled twin: ``slung_mj/model/_hotpath.c`` repeats MainRotorModel.compute, _glauert and
-TailRotorModel.compute expression by expression, in Python's order of evaluation (its main_rotor, glauert and
-tail_rotor). A change here is made there too, in the same order, or ``tests/test_hotpath.py`` fails; a
-parameter it reads is a field of ``_hotpath_fields.h``. A change that moves the numbers on purpose: re-record
-the golden runs with ``python tests/golden/golden.py --write`` and say so in the commit.
+Compiled twin: ``slung_mj/model/_hotpath.c`` repeats MainRotorModel.compute (with the steps it calls:
+_hub_wind, _inflow, _vortex_ring_inflow, _flapping, _compressibility_power), _glauert and
+TailRotorModel.compute expression by expression, in Python's order of evaluation (its main_rotor, which
+inlines those steps in the same sequence, glauert and tail_rotor). A change here is made there too, in the
+same order, or ``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``.
+A change that moves the numbers on purpose: re-record the golden runs with
+``python tests/golden/golden.py --write`` and say so in the commit.
 
 Main rotor (Padfield 2007, ch. 3.2):
 
@@ -120,6 +122,27 @@ def _newton_inflow(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float)
     return lam
 
 
+def _vortex_ring_inflow(ct0: float, kl: float, lam: float, ct: float, mu: float, muz: float) -> tuple[float, float]:
+    """Induced inflow ratio lambda_0 [-] and C_T [-] in the vortex-ring state, blending Leishman's empirical
+    axial-descent curve (``_VRS_K``) into the momentum solution ``lam`` (with its ``ct``).
+
+    A relaxed fixed point on (lambda_0, C_T = ct0 - kl lambda_0), 12 steps, kept inside [0, 3 lambda_h]
+    (lambda_h the hover inflow of the current C_T) so that it cannot run away.  The empirical curve's weight
+    rises smoothly from 0 at a descent rate of 0.25 v_h to 1 at 0.75 v_h and falls with mu / lambda_h (it is
+    an axial-flow curve)."""
+    lam_b = lam
+    for _ in range(12):
+        lam_h = math.sqrt(max(0.5 * ct, 1e-10))
+        x = max(-2.0, min(0.0, -muz / lam_h))
+        ramp = min(1.0, max(0.0, (-x - 0.25) / 0.5))
+        wgt = ramp * ramp * (3.0 - 2.0 * ramp) * max(0.0, 1.0 - (mu / lam_h) ** 2)
+        ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
+        target = wgt * ratio * lam_h + (1.0 - wgt) * lam
+        lam_b = min(3.0 * lam_h, max(0.0, 0.5 * (lam_b + target)))
+        ct = ct0 - kl * lam_b
+    return lam_b, ct
+
+
 def compressibility_power(solidity: float, tip_mach: float, drag_divergence_mach: float,
                           advance_ratios: np.ndarray) -> np.ndarray:
     """Profile-power coefficient increment Delta C_P [-] from compressibility at each advance ratio (see the
@@ -214,31 +237,25 @@ class MainRotorModel:
         self.advance_ratio = 0.0
         self.vortex_ring = False
 
-    def compute(self, u: float, v: float, w: float, p: float, q: float,
-                theta_0: float, theta_1s: float, theta_1c: float):
-        """Rotor loads for the hub moving at (u, v, w) [m/s] relative to the air, rates (p, q) [rad/s].
-
-        All inputs are in shaft axes (FRD tilted by the shaft tilt); controls in rad.
-        Returns ``(Fx, Fy, Fz, Mx, My, Mz)`` on the airframe at the hub, shaft axes [N, N m].
-        """
-        m = self.mirror
-        v *= m
-        p *= m
-        tip = self.tip
-        mux, muy, muz = u / tip, v / tip, w / tip
-        mu2 = mux * mux + muy * muy
-        mu = math.sqrt(mu2)
-        if mu > 1e-9:
-            cx, sx = mux / mu, muy / mu
-        else:
-            cx, sx = 1.0, 0.0
-        # to hub-wind axes (x_w along the in-plane airspeed); psi_w = psi + chi
+    def _hub_wind(self, p: float, q: float, theta_1s: float, theta_1c: float, cx: float,
+                  sx: float) -> tuple[float, float, float, float]:
+        """The body rates normalised by Omega (p_w, q_w [-]) and the cyclic pitch (theta_1sw, theta_1cw [rad])
+        in hub-wind axes: x_w along the in-plane airspeed, whose direction is (cos chi, sin chi) = (cx, sx) in
+        shaft axes; psi_w = psi + chi."""
         pb = p / self.omega
         qb = q / self.omega
         pw = pb * cx + qb * sx
         qw = -pb * sx + qb * cx
         t1sw = theta_1c * sx + theta_1s * cx
         t1cw = theta_1c * cx - theta_1s * sx
+        return pw, qw, t1sw, t1cw
+
+    def _inflow(self, theta_0: float, t1sw: float, pw: float, mu: float, mu2: float,
+                muz: float) -> tuple[float, float]:
+        """The uniform induced inflow ratio lambda_0 [-] and the thrust coefficient C_T [-]: blade-element
+        thrust (linear in lambda_0) with Glauert's momentum inflow, warm-started from the last call, and in
+        the vortex-ring state the empirical curve blended in.  Keeps lambda_0 as the next warm start and
+        sets :attr:`vortex_ring`."""
         tw = self.twist
         # C_T = k [A - lambda_0 / 2]
         k = self.k_ct
@@ -254,20 +271,17 @@ class MainRotorModel:
         if ct > 0.0 and muz > 0.0:
             lam_h = math.sqrt(0.5 * ct)
             if muz > 0.25 * lam_h and muz < 2.0 * lam_h and mu < lam_h:
-                # relaxed fixed point on (lambda_0, C_T); kept inside [0, 3 v_h] so it cannot run away
-                lam_b = lam
-                for _ in range(12):
-                    lam_h = math.sqrt(max(0.5 * ct, 1e-10))
-                    x = max(-2.0, min(0.0, -muz / lam_h))
-                    ramp = min(1.0, max(0.0, (-x - 0.25) / 0.5))
-                    wgt = ramp * ramp * (3.0 - 2.0 * ramp) * max(0.0, 1.0 - (mu / lam_h) ** 2)
-                    ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
-                    target = wgt * ratio * lam_h + (1.0 - wgt) * lam
-                    lam_b = min(3.0 * lam_h, max(0.0, 0.5 * (lam_b + target)))
-                    ct = ct0 - kl * lam_b
-                lam = lam_b
+                lam, ct = _vortex_ring_inflow(ct0, kl, lam, ct, mu, muz)
                 self.vortex_ring = True
         self.lam = lam
+        return lam, ct
+
+    def _flapping(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, lam: float, mu: float,
+                  mu2: float, muz: float, cx: float, sx: float) -> tuple[float, float, float]:
+        """Quasi-steady flapping [rad]: coning beta_0 and the disc tilts beta_1c, beta_1s in shaft axes (each
+        held within the flap stops, 0.35 rad), from the harmonic balance of the flap equation in hub-wind
+        axes (see the module docstring) with the skewed wake's first-harmonic inflow."""
+        tw = self.twist
         lam_up = muz - lam  # U_P constant part (upflow positive)
         # first-harmonic inflow from the skewed wake (Glauert/Coleman): lambda_1cw = lambda_0 tan(chi/2),
         # chi = wake skew angle from the disc normal (Padfield 2007, sec. 3.2.1); more downwash at the rear
@@ -294,6 +308,41 @@ class MainRotorModel:
         # the blades reach their flap stops near 0.35 rad: beyond that the quasi-steady solution is meaningless
         b1c = max(-0.35, min(0.35, b1c))
         b1s = max(-0.35, min(0.35, b1s))
+        return beta0, b1c, b1s
+
+    def _compressibility_power(self, mu: float) -> float:
+        """The compressibility share of the profile power [W] at advance ratio ``mu``: Delta C_P interpolated
+        linearly on the table's grid (computing the grid points on first use), NaN for a NaN ``mu``."""
+        x = min(mu, _MU_MAX) / _MU_STEP
+        if x == x:
+            i = min(int(x), len(self._dcp) - 2)
+            t = x - i
+            a, b = self._dcp[i], self._dcp[i + 1]
+            return self.power_scale * (a + t * (b - a))
+        # a NaN advance ratio (a diverged state): no grid point, a NaN power as every other output
+        return math.nan
+
+    def compute(self, u: float, v: float, w: float, p: float, q: float,
+                theta_0: float, theta_1s: float, theta_1c: float):
+        """Rotor loads for the hub moving at (u, v, w) [m/s] relative to the air, rates (p, q) [rad/s].
+
+        All inputs are in shaft axes (FRD tilted by the shaft tilt); controls in rad.
+        Returns ``(Fx, Fy, Fz, Mx, My, Mz)`` on the airframe at the hub, shaft axes [N, N m].
+        """
+        m = self.mirror
+        v *= m
+        p *= m
+        tip = self.tip
+        mux, muy, muz = u / tip, v / tip, w / tip
+        mu2 = mux * mux + muy * muy
+        mu = math.sqrt(mu2)
+        if mu > 1e-9:
+            cx, sx = mux / mu, muy / mu
+        else:
+            cx, sx = 1.0, 0.0
+        pw, qw, t1sw, t1cw = self._hub_wind(p, q, theta_1s, theta_1c, cx, sx)
+        lam, ct = self._inflow(theta_0, t1sw, pw, mu, mu2, muz)
+        beta0, b1c, b1s = self._flapping(theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx)
         thrust = ct * self.force_scale
         # thrust normal to the tip-path plane
         nx, ny = b1c, -b1s
@@ -314,14 +363,7 @@ class MainRotorModel:
         p_pro = self.power_scale * self.sigma * delta * (1.0 + self.k_profile * mu2) / 8.0
         p_mach = 0.0
         if self._dcp is not None:
-            x = min(mu, _MU_MAX) / _MU_STEP
-            if x == x:
-                i = min(int(x), len(self._dcp) - 2)
-                t = x - i
-                a, b = self._dcp[i], self._dcp[i + 1]
-                p_mach = self.power_scale * (a + t * (b - a))
-            else:  # a NaN advance ratio (a diverged state): no grid point, a NaN power as every other output
-                p_mach = math.nan
+            p_mach = self._compressibility_power(mu)
             p_pro += p_mach
         self.compressibility_power = p_mach
         power = p_ind + p_pro + fx * u + fy * v + fz * w
