@@ -18,6 +18,13 @@ POUND = 0.45359237  # kg per avoirdupois pound (exact)
 DEG = math.pi / 180.0  # rad per degree
 G0 = 9.80665  # standard gravity [m/s^2] (CGPM 1901)
 
+
+def knots(speed_kt: float) -> float:
+    """``speed_kt`` knots in m/s, rounded once (``speed_kt * 1852 / 3600``; ``speed_kt * KNOT`` rounds twice and
+    for some speeds, 100 kt among them, differs from it in the last bit)."""
+    return speed_kt * 1852.0 / 3600.0
+
+
 #: suffix -> (dimension, factor to SI)
 SUFFIXES: dict[str, tuple[str, float]] = {
     "m": ("length", 1.0),

@@ -1,0 +1,117 @@
+"""The run: who flies (the autopilot's configuration), the physics step, the envelope that ends a run, and
+:class:`Config`, everything a run needs.  SI throughout."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..units import knots
+from .air import Environment, Wind
+from .airframe import Airframe
+from .base import ConfigError, _f
+from .sling import Hook, Load, Sling
+
+
+@dataclass(frozen=True)
+class Autopilot:
+    """The autopilot (``controller = "autopilot"``): an LQR design on the linear model with the load, gain
+    scheduled on airspeed (see :mod:`slung_mj.control.autopilot`), its actuators and its cable-angle sensor."""
+
+    mode: str = _f(choices=("position", "velocity", "load", "attitude"), default="position",
+                   doc="position: hold a point (hover) or a point moving at the reference velocity; velocity: "
+                       "hold the ground velocity, height and heading; load: hold the load over a point (ALPS); "
+                       "attitude: follow the scenario's attitude references (ACAH), height held")
+    alds: bool = _f(default=True, doc="automatic load damping: feed the cable angles and rates back (HALAS)")
+    # knots(), not kt * KNOT: that rounds twice, and 100 kt would move by a bit (and the cached designs with it)
+    schedule_speeds: tuple[float, ...] = _f("speed", ge=0, le=80,
+                                            default=tuple(knots(kt) for kt in (0, 20, 40, 60, 80, 100, 120)),
+                                            doc="airspeeds of the gain schedule (design points)")
+    actuator_lag: float = _f("time", gt=0, le=1, default=0.05, doc="first-order lag of every actuator")
+    actuator_rate: float = _f("rate", gt=0, le=10, default=0.35,
+                              doc="rate limit of the main-rotor actuators, of blade pitch (0.35 rad/s = 20 deg/s)")
+    tail_actuator_rate: float = _f("rate", gt=0, le=10, default=0.7, doc="rate limit of the tail-rotor actuator")
+    velocity_time_constant: float = _f("time", gt=0, le=30, default=2.5,
+                                       doc="first-order command model of velocity commands (ADS-33 TRC: 2.5-5 s)")
+    heading_time_constant: float = _f("time", gt=0, le=30, default=3.0,
+                                      doc="first-order command model of heading commands")
+    max_heading_rate: float = _f("rate", gt=0, le=1, default=0.1,
+                                 doc="turn-rate limit of the command model (0.1 rad/s = 5.7 deg/s, twice a "
+                                     "standard-rate turn)")
+    sensor_noise: float = _f("angle", ge=0, le=0.5, default=0.0, doc="cable-angle sensor noise, 1 sigma")
+    sensor_rate_noise: float = _f("rate", ge=0, le=1, default=0.0, doc="cable-angle-rate noise, 1 sigma")
+    sensor_bias: float = _f("angle", ge=-0.5, le=0.5, default=0.0, doc="cable-angle sensor bias (both angles)")
+    sensor_delay: float = _f("time", ge=0, le=1, default=0.0, doc="cable-angle sensor latency")
+    sensor_rate: float = _f("frequency", ge=0, le=1000, default=0.0,
+                            doc="cable-angle sensor update rate (0: every control tick)")
+
+    def _check(self, path: str) -> None:
+        """Each design point of the schedule once."""
+        if len(set(self.schedule_speeds)) < len(self.schedule_speeds):
+            raise ConfigError(f"{path}schedule_speeds = {self.schedule_speeds}: a speed given twice (the gains are "
+                              f"interpolated between design points); allowed: each speed once")
+
+
+@dataclass(frozen=True)
+class Physics:
+    """MuJoCo's step and integrator."""
+
+    timestep: float = _f("time", ge=1e-5, le=0.02, default=0.002, doc="physics step (chain slings may use less)")
+    integrator: str = _f(choices=("euler", "implicitfast", "rk4"), default="implicitfast", doc="MuJoCo integrator")
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """The limits that end a run (status ``upset`` or ``crashed``), checked at every log tick."""
+
+    max_roll: float = _f("angle", gt=0, le=math.pi, default=math.radians(80.0), doc="|phi| beyond this: upset")
+    max_pitch: float = _f("angle", gt=0, le=math.pi / 2, default=math.radians(80.0), doc="|theta| beyond this: upset")
+    max_airspeed: float = _f("speed", gt=0, le=200, default=100.0,
+                             doc="true airspeed beyond this: upset (the airframe data cover 0-140 kt = 72 m/s)")
+    min_skid_clearance: float = _f("length", ge=-5, le=100, default=0.0,
+                                   doc="skids this high above the ground or lower (CG height - skid height): crashed")
+    max_rate: float = _f("rate", gt=0, le=50, default=2.0, doc="|p|, |q| or |r| beyond this: upset")
+    max_saturation: float = _f("time", gt=0, default=5.0,
+                               doc="a pilot control held at its travel limit longer than this: saturated")
+
+
+@dataclass(frozen=True)
+class Config:
+    """Everything a run needs, SI throughout."""
+
+    airframe: Airframe
+    sling: Sling = Sling()
+    load: Load = Load()
+    hook: Hook = Hook()
+    wind: Wind = Wind()
+    environment: Environment = Environment()
+    physics: Physics = Physics()
+    envelope: Envelope = Envelope()
+    autopilot: Autopilot = Autopilot()
+    controller: str = _f(choices=("stabiliser", "autopilot", "none"), default="stabiliser",
+                         doc="who flies: the hover stabiliser, the autopilot, or nobody (fixed trim controls)")
+    seed: int = _f(ge=0, default=0, doc="random seed for anything random in a run")
+
+    @property
+    def hook_position(self) -> tuple[float, float, float]:
+        return self.hook.position if self.hook.position is not None else self.airframe.hook_position
+
+    @property
+    def load_mass(self) -> float:
+        return 0.0 if self.load.kind == "none" else self.load.mass
+
+    def _check(self, path: str) -> None:
+        """The hook within the airframe: inside the fuselage's length and width (an explicit ``hook.position`` up
+        to 1.5 m outboard, on a hoist boom), and from the top of the cabin down to 1.5 m below the skids (a hook
+        on a short strop).  Body FRD from the CG [m]."""
+        g = self.airframe.geometry
+        x, y, z = self.hook_position
+        name = f"{path}hook.position" if self.hook.position is not None else f"{path}airframe.hook_position"
+        # a hook placed explicitly may sit on a boom beside the cabin door (HALAS's rescue hoist): up to 1.5 m
+        # outboard
+        boom = 1.5 if self.hook.position is not None else 0.0
+        for i, v, lo, hi in ((0, x, -g.fuselage_length / 2, g.fuselage_length / 2),
+                             (1, y, -g.fuselage_width / 2 - boom, g.fuselage_width / 2 + boom),
+                             (2, z, -g.fuselage_height, g.skid_height + 1.5)):
+            if not lo <= v <= hi:
+                raise ConfigError(f"{name}[{i}] = {v:g} m: outside the airframe, allowed {lo:g} to {hi:g} m "
+                                  f"(body FRD from the CG)")

@@ -1,0 +1,137 @@
+"""What hangs under the helicopter: the sling, the load and the cargo hook.
+
+SI throughout; the hook position is body axes FRD relative to the CG.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..units import FOOT
+from .base import ConfigError, _f
+
+#: Default longline: 15 m of 16 mm (5/8 in) 12-strand HMPE rope, the common
+#: synthetic external-load longline.  Linear density 0.17 kg/m and axial
+#: stiffness EA = 6.5 MN (about 1 % strain at a quarter of the 25 t minimum
+#: breaking load) are representative of manufacturers' data sheets for 5/8 in
+#: HMPE 12-strand rope; treat them as typical values, not a specific product.
+DEFAULT_SLING_LENGTH = 15.0
+DEFAULT_SLING_MASS_PER_LENGTH = 0.17
+DEFAULT_SLING_EA = 6.5e6
+
+# ``only`` of the fields that one kind of sling or load alone uses
+CHAIN = ("kind", "chain")
+ELASTIC = ("kind", "elastic")
+BOX = ("kind", "box")
+POINT_OR_BOX = ("kind", "point", "box")
+
+
+@dataclass(frozen=True)
+class Sling:
+    """The sling between the cargo hook and the load.
+
+    kinds: ``rigid`` (inextensible, tension-only tendon), ``elastic`` (HALAS
+    appendix eqs. 11-20 spring-damper, tension only), ``chain`` (N capsule links
+    with axial spring-dampers and free bending, after Cao's flexible sling).
+    """
+
+    kind: str = _f(choices=("rigid", "elastic", "chain"), default="elastic", doc="sling model")
+    length: float = _f("length", ge=0.1, le=200, default=DEFAULT_SLING_LENGTH, doc="unstretched length L_0")
+    mass_per_length: float = _f("linear_density", ge=0, le=50, default=DEFAULT_SLING_MASS_PER_LENGTH,
+                                only=CHAIN, doc="linear density (chain: distributed; rigid/elastic: massless)")
+    axial_stiffness: float = _f("force", ge=1e3, le=1e12, default=DEFAULT_SLING_EA,
+                                doc="EA; spring constant c = EA / L_0")
+    damping_ratio: float = _f(ge=0, le=2, default=0.05, doc="D in d = 2 D sqrt(c m_L) (HALAS eq. 18)")
+    segments: int = _f(ge=2, le=200, default=8, only=CHAIN, doc="chain: number of capsule links N")
+    bend_damping_ratio: float = _f(ge=0, le=2, default=0.1, only=CHAIN,
+                                   doc="chain: bending damping as a damping ratio of one free link's own swing")
+    diameter: float = _f("length", ge=1e-3, le=0.5, default=0.016, doc="rope diameter (capsule radius = d/2)")
+    hoist: bool = _f(default=False, only=ELASTIC,
+                     doc="a rescue hoist pays the sling out and in (elastic sling): its rest length follows "
+                         "hoist_schedule within hoist_speed and hoist_acceleration")
+    hoist_schedule: tuple[float, ...] = _f(default=(0.0, DEFAULT_SLING_LENGTH), only=ELASTIC,
+                                           doc="commanded length: time [s], length [m] pairs, t0, L0, t1, L1, ... "
+                                               "(linear between, held after the last)")
+    hoist_speed: float = _f("speed", gt=0, le=5, default=1.0, only=ELASTIC,
+                            doc="the winch's largest cable speed (rescue hoists: about 1-1.5 m/s)")
+    hoist_acceleration: float = _f("acceleration", gt=0, le=20, default=0.5, only=ELASTIC,
+                                   doc="the winch's largest acceleration")
+
+    @property
+    def stiffness(self) -> float:
+        """Spring constant c = EA / L_0 [N/m]."""
+        return self.axial_stiffness / self.length
+
+    def _check(self, path: str) -> None:
+        """The hoist's schedule (time, length pairs, times increasing), and a sling it can pay out."""
+        if not self.hoist:
+            return
+        sch = self.hoist_schedule
+        if len(sch) < 2 or len(sch) % 2:
+            raise ConfigError(f"{path}hoist_schedule = {sch}: expected time, length pairs (an even count)")
+        times, lengths = sch[0::2], sch[1::2]
+        if any(b <= a for a, b in zip(times, times[1:], strict=False)) or times[0] < 0:
+            raise ConfigError(f"{path}hoist_schedule times {times}: must start at >= 0 s and increase")
+        if any(not (0.5 <= v <= 200) for v in lengths):
+            raise ConfigError(f"{path}hoist_schedule lengths {lengths}: allowed 0.5 to 200 m")
+        if self.kind != "elastic":
+            why = ("a chain's links are fixed when the model is built" if self.kind == "chain" else
+                   "a rigid sling's length limit is a one-sided constraint that cannot follow a winch paying "
+                   "out (the load would free-fall in steps)")
+            raise ConfigError(f"{path}hoist = true with sling.kind = {self.kind}: {why}; the hoist pays out the "
+                              f"elastic tendon's rest length (sling.kind = elastic)")
+
+
+#: 8 x 6 x 6 ft cargo container (the Thanapalan seed's references; Heli-Dyn+'s rigid load)
+CONTAINER_SIZE = (8 * FOOT, 6 * FOOT, 6 * FOOT)
+
+
+@dataclass(frozen=True)
+class Load:
+    """The slung load: none, a point mass (HALAS) or a rigid box (Heli-Dyn+).
+
+    Drag (HALAS eq. 10, Heli-Dyn+ eqs. 8-9): F = -1/2 rho S C_D |V| V on the
+    airspeed V of the load, C_D = C_D0 + C_Dalpha alpha^2 (box; alpha from the
+    load-axis airflow), C_D = C_D0 for the point mass.
+    """
+
+    kind: str = _f(choices=("none", "point", "box"), default="point", doc="load model")
+    mass: float = _f("mass", ge=0.1, le=50000, default=500.0, only=POINT_OR_BOX, doc="load mass m_L")
+    size: tuple[float, float, float] = _f("length", ge=0.01, le=50, length=3, default=CONTAINER_SIZE,
+                                          only=POINT_OR_BOX,
+                                          doc="box length, width, height (point: sphere diameter = size[0] / 2)")
+    drag_area: float | None = _f("area", ge=0, default=None, only=POINT_OR_BOX,
+                                 doc="reference area S_L; None = the load's frontal area (box: width x height; "
+                                     "point: the sphere's cross-section)")
+    cd0: float = _f(ge=0, le=5, default=1.0, only=POINT_OR_BOX, doc="C_D0")
+    cd_alpha: float = _f(ge=-5, le=5, default=0.0, only=BOX, doc="C_Dalpha [1/rad^2]")
+    swivel: bool = _f(default=True, only=BOX,
+                      doc="box: its yaw is tied to the helicopter's by the yaw spring-damper of Heli-Dyn+ eq. 14 "
+                          "(the swivel hook's residual coupling); false: free in yaw")
+    yaw_stiffness: float = _f("moment_stiffness", ge=0, default=100.0, only=BOX, doc="K in Heli-Dyn+ eq. 14")
+    yaw_damping: float = _f("moment_damping", ge=0, default=200.0, only=BOX, doc="C in Heli-Dyn+ eq. 14")
+
+    @property
+    def reference_area(self) -> float:
+        """S_L [m^2]: ``drag_area`` if given, else the frontal area of the box or of the sphere."""
+        if self.drag_area is not None:
+            return self.drag_area
+        if self.kind == "box":
+            return self.size[1] * self.size[2]
+        return math.pi * (self.size[0] / 4) ** 2
+
+    def _check(self, path: str) -> None:
+        """The dimensions the kind of load is built from are positive."""
+        if self.kind == "box" and min(self.size) <= 0:
+            raise ConfigError(f"{path}size = {self.size}: all three dimensions must be > 0 m")
+        if self.kind == "point" and self.size[0] <= 0:
+            raise ConfigError(f"{path}size[0] = {self.size[0]}: must be > 0 m")
+
+
+@dataclass(frozen=True)
+class Hook:
+    """The cargo hook.  ``position`` None = the airframe's hook position."""
+
+    position: tuple[float, float, float] | None = _f("length", length=3, default=None,
+                                                     doc="hook relative to CG, body FRD (HALAS r_HSP)")
+
