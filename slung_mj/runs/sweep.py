@@ -11,7 +11,9 @@ Sampling: ``key=START:STOP:COUNT`` grids (all combinations), ``key=LOW:HIGH`` ra
 Latin hypercube (``scipy.stats.qmc.LatinHypercube``, seeded), and ``seed=FIRST:LAST`` for Monte Carlo over
 the run's random seed (turbulence, sensor noise).  The cases are counted before any is built (at most
 :data:`MAX_CASES` unless ``max_cases`` says more, never more than :data:`MAX_CASES_CEILING`), and every
-distinct grid value is checked against its field's declared range before anything runs.
+distinct grid value is checked against its field's declared range before anything runs.  They are built by
+:mod:`slung_mj.runs.sweep_cases` (``Case``, ``grid``, ``latin_hypercube``, ``make_cases`` and the
+limits), imported here so that ``from slung_mj.runs.sweep import ...`` finds them.
 
 Provenance.  ``OUT/sweep.json`` records the sweep (scenario, ``--set`` assignments and the hash of the
 configuration they give, duration, every case's inputs); ``OUT/case-NNNN/case.json`` records the case
@@ -26,7 +28,6 @@ from __future__ import annotations
 import contextlib
 import csv
 import hashlib
-import itertools
 import json
 import math
 import os
@@ -37,22 +38,24 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
-from ..config import ConfigError, field_unit, override, to_dict
-from ..units import UnitError, parse_quantity
+from ..config import ConfigError, override, to_dict
+from .sweep_cases import (  # noqa: F401 - the sweep's public names, re-exported
+    MAX_AXIS,
+    MAX_CASES,
+    MAX_CASES_CEILING,
+    Case,
+    case_difference,
+    checked_cases,
+    extended_cases,
+    grid,
+    latin_hypercube,
+    make_cases,
+)
 
 #: the summary entries the table keeps
 METRICS = ("sim_time", "realtime_factor", "max_cable_angle_deg", "max_tension_N", "max_tension_over_weight",
            "swing_settling_time_s", "position_error_m")
 
-#: the most cases a sweep builds unless asked for more (``max_cases``, ``--max-cases``)
-MAX_CASES = 10_000
-#: the most ``max_cases`` may allow: each case costs about 1 kB of memory and of ``sweep.json`` before any runs,
-#: and 10^5 cases of a few seconds each are already days of CPU time; split a larger study over folders
-MAX_CASES_CEILING = 100_000
-#: the most values one grid axis may have
-MAX_AXIS = 10_000
 #: seconds a sweep waits for a Dask scheduler to answer before giving up: with the command's own start-up,
 #: an unreachable scheduler is reported within 10 s
 SCHEDULER_TIMEOUT = 8.0
@@ -60,211 +63,6 @@ SCHEDULER_TIMEOUT = 8.0
 MANIFEST = "sweep.json"
 CASE_RECORD = "case.json"
 _FORMAT = 1
-
-
-@dataclass(frozen=True)
-class Case:
-    """One run of a sweep: its index (input order, and its folder ``case-NNNN``) and inputs (``key -> SI
-    value``)."""
-
-    index: int
-    inputs: dict
-
-    @property
-    def assignments(self) -> list[str]:
-        return [_assignment(k, v) for k, v in self.inputs.items()]
-
-
-def _assignment(key: str, value: float) -> str:
-    return f"{key}={int(value) if key == 'seed' else repr(float(value))}"
-
-
-# ----------------------------------------------------------------------------- cases
-
-
-def _value(cfg, key: str, text: str, option: str) -> float:
-    """``text`` as an SI value [the field's unit] of field ``key``; ConfigError naming ``option`` if it is not
-    a finite quantity of the field's dimension."""
-    if key == "seed":
-        try:
-            return float(int(text))
-        except ValueError:
-            raise ConfigError(f"{option}: seed {text!r} is not a whole number") from None
-    try:
-        dim = field_unit(cfg, key)
-    except ConfigError as exc:
-        raise ConfigError(f"{option}: {exc}") from None
-    try:
-        value = parse_quantity(text, None if dim in ("dimensionless", "1/rad") else dim)
-    except UnitError as exc:
-        raise ConfigError(f"{option}: {exc}") from None
-    if not math.isfinite(value):
-        raise ConfigError(f"{option}: {key} = {text!r}: must be a finite number")
-    return value
-
-
-def _current(cfg, key: str):
-    """The value of dotted field ``key`` (``load.mass``, ``hook.position[2]``) in ``cfg``, or None where the
-    path holds none (an unset vector)."""
-    obj = cfg
-    for part in key.split("."):
-        name, _, idx = part.partition("[")
-        obj = getattr(obj, name, None)
-        if idx and obj is not None:
-            i = int(idx.rstrip("]"))
-            obj = obj[i] if isinstance(obj, tuple) and 0 <= i < len(obj) else None
-    return obj
-
-
-def _check_values(cfg, key: str, values, option: str) -> None:
-    """Each distinct value of ``key`` set on ``cfg`` and the configuration validated: a value outside the
-    field's declared range (or of the wrong kind) is refused here, before any case exists, with the field's
-    own message.  The two ends first: a range that overshoots fails at once."""
-    values = list(values)
-    for v in dict.fromkeys([*values[:1], *values[-1:], *values]):
-        try:
-            override(cfg, [_assignment(key, v)])
-        except ConfigError as exc:
-            raise ConfigError(f"{option}: {str(exc).removeprefix('--set ')}") from None
-
-
-def _grid_axis(cfg, spec: str) -> tuple[str, int, Callable[[], list[float]]]:
-    """One ``--grid`` spec: (key, number of values, a function that builds the values [SI]).  The values are
-    not built here, so that the cases can be counted first."""
-    key, eq, rng = spec.partition("=")
-    option = f"--grid {spec}"
-    parts = rng.split(":")
-    if not eq or not key:
-        raise ConfigError(f"{option}: expected key=START:STOP:COUNT (seed=FIRST:LAST for seeds)")
-    if key == "seed" and len(parts) == 2:
-        a, b = (int(_value(cfg, key, p, option)) for p in parts)
-        if b < a:
-            raise ConfigError(f"{option}: seeds FIRST:LAST need LAST >= FIRST")
-        return key, b - a + 1, lambda: [float(s) for s in range(a, b + 1)]
-    if len(parts) != 3:
-        raise ConfigError(f"{option}: expected key=START:STOP:COUNT (seed=FIRST:LAST for seeds)")
-    try:
-        n = int(parts[2])
-    except ValueError:
-        raise ConfigError(f"{option}: COUNT {parts[2]!r} is not a whole number") from None
-    if not 1 <= n <= MAX_AXIS:
-        raise ConfigError(f"{option}: COUNT = {n}, allowed 1 to {MAX_AXIS}")
-    lo, hi = _value(cfg, key, parts[0], option), _value(cfg, key, parts[1], option)
-    return key, n, lambda: [float(v) for v in np.linspace(lo, hi, n)]
-
-
-def _check_count(count: int, max_cases: int, what: str) -> None:
-    if not 1 <= max_cases <= MAX_CASES_CEILING:
-        raise ConfigError(f"--max-cases = {max_cases}: allowed 1 to {MAX_CASES_CEILING:,}")
-    if count > max_cases:
-        raise ConfigError(f"{what} = {count:,} cases, more than the limit of {max_cases:,} (--max-cases raises "
-                          f"it, up to {MAX_CASES_CEILING:,})")
-
-
-def _grid_values(cfg, axes) -> list[tuple[str, list[float]]]:
-    out = []
-    for key, spec, _, make in axes:
-        values = make()
-        option = f"--grid {spec}"
-        if key == "seed" and any(v != int(v) for v in values):
-            raise ConfigError(f"{option}: the seeds {', '.join(f'{v:g}' for v in values[:4])} ... are not all "
-                              f"whole numbers (seed=FIRST:LAST gives every seed between)")
-        # the seed is a whole number >= 0 that no other field constrains: whole-number seeds between two
-        # allowed ones are allowed, and a Monte Carlo of 10^4 seeds need not build 10^4 configurations here
-        _check_values(cfg, key, [values[0], values[-1]] if key == "seed" else values, option)
-        out.append((key, values))
-    return out
-
-
-def _parse_grid(cfg, specs: Sequence[str]) -> list[tuple[str, str, int, Callable[[], list[float]]]]:
-    axes = []
-    for spec in specs:
-        key, n, make = _grid_axis(cfg, spec)
-        if key in [a[0] for a in axes]:
-            raise ConfigError(f"--grid {spec}: {key} has another --grid axis already")
-        axes.append((key, spec, n, make))
-    return axes
-
-
-def grid(cfg, specs: Sequence[str], max_cases: int = MAX_CASES) -> list[dict]:
-    """All combinations of ``key=START:STOP:COUNT`` (``seed=FIRST:LAST`` for seeds); [{}] without specs.
-
-    Counted before they are built (ConfigError beyond ``max_cases``); each distinct value is checked against
-    its field's range on ``cfg``.
-    """
-    axes = _parse_grid(cfg, specs)
-    _check_count(math.prod(a[2] for a in axes), max_cases, "--grid " + " x ".join(str(a[2]) for a in axes))
-    if not axes:
-        return [{}]
-    values = _grid_values(cfg, axes)
-    keys = [k for k, _ in values]
-    return [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*[v for _, v in values])]
-
-
-def _parse_samples(cfg, specs: Sequence[str]) -> tuple[list[str], list[float], list[float]]:
-    keys, lo, hi = [], [], []
-    for spec in specs:
-        key, eq, rng = spec.partition("=")
-        option = f"--sample {spec}"
-        parts = rng.split(":")
-        if not eq or not key or len(parts) != 2:
-            raise ConfigError(f"{option}: expected key=LOW:HIGH")
-        if key in keys:
-            raise ConfigError(f"{option}: {key} has another --sample range already")
-        a, b = _value(cfg, key, parts[0], option), _value(cfg, key, parts[1], option)
-        current = _current(cfg, key)
-        if key == "seed" or (isinstance(current, int) and not isinstance(current, bool)):
-            raise ConfigError(f"{option}: {key} takes whole numbers, which a Latin hypercube does not give; "
-                              f"use --grid {key}=...")
-        # a field's declared range is an interval (or, where other fields bound it, still one interval), so
-        # a range whose two ends are allowed has every sample allowed
-        _check_values(cfg, key, (a, b), option)
-        keys.append(key)
-        lo.append(a)
-        hi.append(b)
-    return keys, lo, hi
-
-
-def latin_hypercube(cfg, specs: Sequence[str], n: int, seed: int = 0, max_cases: int = MAX_CASES) -> list[dict]:
-    """``n`` Latin-hypercube samples of the ``key=LOW:HIGH`` ranges (scipy.stats.qmc, seeded)."""
-    from scipy.stats import qmc
-
-    if not specs:
-        return [{}]
-    keys, lo, hi = _parse_samples(cfg, specs)
-    if n < 1:
-        raise ConfigError(f"--samples = {n}: at least 1")
-    _check_count(n, max_cases, "--samples")
-    u = qmc.LatinHypercube(d=len(keys), seed=seed).random(n)
-    x = qmc.scale(u, lo, hi) if any(a != b for a, b in zip(lo, hi, strict=True)) else np.tile(lo, (n, 1))
-    return [dict(zip(keys, (float(v) for v in row), strict=True)) for row in x]
-
-
-def make_cases(cfg, grid_specs: Sequence[str] = (), sample_specs: Sequence[str] = (), samples: int = 0,
-               seed: int = 0, max_cases: int = MAX_CASES) -> list[Case]:
-    """The sweep's cases in input order: every grid point crossed with every sample.
-
-    ``cfg`` is the configuration the cases start from (the scenario's, with the sweep's ``--set``).  Raises
-    ConfigError, before building any case, for more than ``max_cases`` cases, and for a grid value or sample
-    range outside its field's range.
-    """
-    axes = _parse_grid(cfg, grid_specs)
-    if samples and not sample_specs:
-        raise ConfigError(f"--samples = {samples}: give the ranges to sample with --sample key=LOW:HIGH")
-    if sample_specs and samples < 1:
-        raise ConfigError(f"--samples = {samples}: at least 1 with --sample")
-    n_grid = math.prod(a[2] for a in axes)
-    what = " x ".join([*([f"--grid {' x '.join(str(a[2]) for a in axes)}"] if axes else []),
-                       *([f"--samples {samples}"] if sample_specs else [])])
-    _check_count(n_grid * (samples if sample_specs else 1), max_cases, what)
-    clash = {a[0] for a in axes} & {s.partition("=")[0] for s in sample_specs}
-    if clash:
-        raise ConfigError(f"--sample {sorted(clash)[0]}: also a --grid axis; give each field one of them")
-    values = _grid_values(cfg, axes)
-    keys = [k for k, _ in values]
-    g = [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*[v for _, v in values])] or [{}]
-    s = latin_hypercube(cfg, sample_specs, samples, seed, max_cases) if sample_specs else [{}]
-    return [Case(i, {**a, **b}) for i, (a, b) in enumerate(itertools.product(g, s))]
 
 
 # ----------------------------------------------------------------------------- provenance
@@ -382,6 +180,41 @@ def run_case(scenario: str, assignments: Sequence[str], duration: float, folder:
     return row
 
 
+def _candidate_runs(folder: Path, rec: dict) -> list:
+    """The names of the run folders that may hold the case's result: the record's run, or, where the sweep
+    stopped between the run's end and the record's update, the runs in ``folder`` that the record's attempt
+    made (those not listed as earlier); none where the record can tell neither."""
+    earlier = rec.get("earlier_runs") if isinstance(rec.get("earlier_runs"), list) else None
+    if rec.get("run"):
+        return [rec["run"]]
+    if earlier is not None:
+        return [n for n in _runs(folder) if n not in earlier]
+    return []
+
+
+def _finished_run_row(folder: Path, name, expect: dict, config_hash: str) -> dict | None:
+    """The row of run folder ``folder/name`` if its ``config.json`` records the scenario and version
+    ``expect`` asks for and a configuration hashing to ``config_hash``, and its ``summary.json`` status ok;
+    else None (also for a name that is not a plain folder name: a record is not trusted to point elsewhere)."""
+    if not isinstance(name, str) or Path(name).name != name or name in (".", ".."):
+        return None
+    run = folder / name
+    meta, summary = _read_json(run / "config.json"), _read_json(run / "summary.json")
+    if not (isinstance(meta, dict) and isinstance(summary, dict) and isinstance(meta.get("config"), dict)):
+        return None
+    try:
+        ran = config_sha256(meta["config"])
+    except ValueError:  # a non-finite number: not a configuration slung-mj accepts
+        return None
+    versions = meta.get("versions") if isinstance(meta.get("versions"), dict) else {}
+    if (meta.get("scenario"), ran, versions.get("slung-mj", expect["slung_mj"])) \
+            != (expect["scenario"], config_hash, expect["slung_mj"]):
+        return None
+    if summary.get("status") == "ok":
+        return _row(summary, run)
+    return None
+
+
 def _kept_row(folder: Path, expect: dict, resolve: Callable[[], tuple[str, int] | None]) -> dict | None:
     """The row of case folder ``folder`` if it holds the very case asked for, finished ok; else None.
 
@@ -398,30 +231,10 @@ def _kept_row(folder: Path, expect: dict, resolve: Callable[[], tuple[str, int] 
     want = resolve()
     if want is None or (rec.get("config_sha256"), rec.get("seed")) != want:
         return None
-    earlier = rec.get("earlier_runs") if isinstance(rec.get("earlier_runs"), list) else None
-    if rec.get("run"):
-        names = [rec["run"]]
-    elif earlier is not None:
-        names = [n for n in _runs(folder) if n not in earlier]
-    else:
-        return None
-    for name in names:
-        if not isinstance(name, str) or Path(name).name != name or name in (".", ".."):
-            continue
-        run = folder / name
-        meta, summary = _read_json(run / "config.json"), _read_json(run / "summary.json")
-        if not (isinstance(meta, dict) and isinstance(summary, dict) and isinstance(meta.get("config"), dict)):
-            continue
-        try:
-            ran = config_sha256(meta["config"])
-        except ValueError:  # a non-finite number: not a configuration slung-mj accepts
-            continue
-        versions = meta.get("versions") if isinstance(meta.get("versions"), dict) else {}
-        if (meta.get("scenario"), ran, versions.get("slung-mj", expect["slung_mj"])) \
-                != (expect["scenario"], want[0], expect["slung_mj"]):
-            continue
-        if summary.get("status") == "ok":
-            return _row(summary, run)
+    for name in _candidate_runs(folder, rec):
+        row = _finished_run_row(folder, name, expect, want[0])
+        if row is not None:
+            return row
     return None
 
 
@@ -456,10 +269,6 @@ class SweepPlan:
                 "cases": [{"case": c.index, "inputs": c.inputs} for c in self.cases]}
 
 
-def _fmt(inputs: dict) -> str:
-    return ", ".join(f"{k}={v:g}" for k, v in inputs.items()) or "no inputs"
-
-
 def _read_manifest(out: Path) -> tuple[dict, list[Case]]:
     man = _read_json(out / MANIFEST)
     if man is None:
@@ -492,12 +301,52 @@ def _check_same_base(man: dict, out: Path, scenario: str, duration: float, sets:
                           f"{' '.join(sets) or '(none)'}: another starting configuration; give another --out")
 
 
-def _differ(held: list[Case], cases: list[Case]) -> str:
-    text = f"{len(held)} case{'s' * (len(held) != 1)}"
-    for h, c in zip(held, cases, strict=False):
-        if (h.index, h.inputs) != (c.index, c.inputs):
-            return f"{text}; its case {h.index} is {_fmt(h.inputs)}, this sweep's {c.index} is {_fmt(c.inputs)}"
-    return f"{text}, this sweep {len(cases)}"
+def _folder_cases(out: Path, cases: list[Case], base, *, scenario: str, duration: float, sets: tuple[str, ...],
+                  base_sha: str, resume: bool, extend: bool) -> tuple[list[Case], list[Case], dict]:
+    """What ``out`` makes of this sweep's ``cases``: ``(cases the table lists, cases the folder held before,
+    defaults of an extended table)``.  An empty or missing folder holds none; one that is not empty needs
+    ``resume`` (its cases must be these, case for case) or ``extend`` (these are added), and a sweep of the
+    same scenario, duration [s] and starting configuration; ConfigError otherwise."""
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: a file, not a folder")
+    if not (out.is_dir() and any(out.iterdir())):
+        return cases, [], {}
+    if not (resume or extend):
+        what = f"a sweep of {len(m.get('cases', []))} cases" if isinstance(m := _read_json(out / MANIFEST), dict) \
+            else "files"
+        raise ConfigError(f"--out {out}: not empty (holds {what}); --resume finishes the sweep there, --extend "
+                          f"adds cases to it, or give another --out")
+    man, held = _read_manifest(out)
+    _check_same_base(man, out, scenario, duration, sets, base_sha)
+    if extend:
+        union, defaults = extended_cases(held, cases, base)
+        return union, held, defaults
+    if len(held) != len(cases) or any((h.index, h.inputs) != (c.index, c.inputs)
+                                      for h, c in zip(held, cases, strict=True)):
+        raise ConfigError(f"--out {out}: holds another sweep ({case_difference(held, cases)}); --extend adds this "
+                          f"sweep's cases to it, or give another --out")
+    return cases, held, {}
+
+
+def _kept_and_todo(cases: list[Case], out: Path, base, expect: dict, *,
+               held: bool) -> tuple[dict[int, dict], list[Case]]:
+    """The rows kept from the folder's case folders (by case index) and the cases to run: a case is kept
+    only where the folder ``held`` cases and its folder shows it finished ok (:func:`_kept_row`)."""
+    kept, todo = {}, []
+    for c in cases:
+        def resolve(c: Case = c) -> tuple[str, int] | None:
+            try:
+                cfg = override(base, c.assignments)
+            except ConfigError:  # a case that cannot be configured never finished
+                return None
+            return config_sha256(to_dict(cfg)), cfg.seed
+
+        row = _kept_row(out / f"case-{c.index:04d}", expect, resolve) if held else None
+        if row is None:
+            todo.append(c)
+        else:
+            kept[c.index] = row
+    return kept, todo
 
 
 def plan_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: float | None = None,
@@ -521,60 +370,12 @@ def plan_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: flo
     sets = tuple(sets)
     base = scenario_config(sc, list(sets))
     base_sha = config_sha256(to_dict(base))
-    cases = list(cases)
-    if len({c.index for c in cases}) != len(cases):
-        raise ConfigError("sweep cases: two cases share an index (each names its own case folder)")
-    for c in cases:
-        bad = [k for k, v in c.inputs.items() if not (isinstance(v, (int, float)) and math.isfinite(v))]
-        if bad:
-            raise ConfigError(f"case {c.index}: {bad[0]} = {c.inputs[bad[0]]!r}: expected a finite number")
+    cases = checked_cases(cases)
     out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {out}: a file, not a folder")
-    held: list[Case] = []
-    defaults: dict = {}
-    if out.is_dir() and any(out.iterdir()):
-        if not (resume or extend):
-            what = f"a sweep of {len(m.get('cases', []))} cases" if isinstance(m := _read_json(out / MANIFEST), dict) \
-                else "files"
-            raise ConfigError(f"--out {out}: not empty (holds {what}); --resume finishes the sweep there, --extend "
-                              f"adds cases to it, or give another --out")
-        man, held = _read_manifest(out)
-        _check_same_base(man, out, scenario, duration, sets, base_sha)
-        if extend:
-            keys = list(dict.fromkeys(k for c in [*held, *cases] for k in c.inputs))
-            defaults = {k: _current(base, k) for k in keys}
-
-            def signature(c: Case) -> tuple:
-                return tuple(c.inputs.get(k, defaults[k]) for k in keys)
-
-            seen = {signature(h) for h in held}
-            union, nxt = list(held), max((h.index for h in held), default=-1) + 1
-            for c in cases:
-                if (s := signature(c)) not in seen:
-                    seen.add(s)
-                    union.append(Case(nxt, c.inputs))
-                    nxt += 1
-            cases = union
-        elif len(held) != len(cases) or any((h.index, h.inputs) != (c.index, c.inputs)
-                                            for h, c in zip(held, cases, strict=True)):
-            raise ConfigError(f"--out {out}: holds another sweep ({_differ(held, cases)}); --extend adds this "
-                              f"sweep's cases to it, or give another --out")
+    cases, held, defaults = _folder_cases(out, cases, base, scenario=scenario, duration=duration, sets=sets,
+                                          base_sha=base_sha, resume=resume, extend=extend)
     expect = {"format": _FORMAT, "scenario": scenario, "duration_s": duration, "slung_mj": package_version()}
-    kept, todo = {}, []
-    for c in cases:
-        def resolve(c: Case = c) -> tuple[str, int] | None:
-            try:
-                cfg = override(base, c.assignments)
-            except ConfigError:  # a case that cannot be configured never finished
-                return None
-            return config_sha256(to_dict(cfg)), cfg.seed
-
-        row = _kept_row(out / f"case-{c.index:04d}", expect, resolve) if held else None
-        if row is None:
-            todo.append(c)
-        else:
-            kept[c.index] = row
+    kept, todo = _kept_and_todo(cases, out, base, expect, held=bool(held))
     return SweepPlan(scenario, out, duration, sets, base_sha, cases, kept, todo, len(held), defaults)
 
 
@@ -658,49 +459,80 @@ def connect_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT):
         raise ConfigError(f"{option}: no Dask scheduler answered within {timeout:g} s ({exc})") from None
 
 
-def execute(plan: SweepPlan, *, workers: int | None = None, client=None,
-            progress: Callable[[int], None] | None = None) -> list[dict]:
-    """Carry out ``plan``: write ``sweep.json``, run ``plan.todo`` (serially; ``workers`` > 1: a local
-    process pool; ``client``: a Dask cluster), write ``sweep.csv`` and ``sweep.parquet``.  Returns the rows in
-    the table's order; ``progress(1)`` after each case run."""
+def _write_manifest(plan: SweepPlan) -> None:
+    """``sweep.json`` in the plan's folder (made if missing); ConfigError if the folder cannot be written."""
     try:
         plan.out.mkdir(parents=True, exist_ok=True)
         _write_json(plan.out / MANIFEST, plan.manifest())
     except OSError as exc:
         raise ConfigError(f"--out {plan.out}: cannot write the sweep there ({exc.strerror or exc})") from None
-    args = [(plan.scenario, [*plan.sets, *c.assignments], plan.duration, str(plan.out / f"case-{c.index:04d}"),
-             c.inputs) for c in plan.todo]
-    if client is not None:
-        from dask.distributed import as_completed
 
-        futures = client.map(run_case, *zip(*args, strict=True), pure=False) if args else []
-        if progress:
-            for _ in as_completed(futures):
-                progress(1)
-        results = client.gather(futures)
-    elif workers and workers > 1 and len(args) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=min(workers, len(args)),
-                                 mp_context=multiprocessing.get_context("spawn")) as pool:
-            results = []
-            for r in pool.map(run_case, *zip(*args, strict=True)):
-                results.append(r)
-                if progress:
-                    progress(1)
-    else:
+def _run_on_cluster(client, args: list[tuple], progress: Callable[[int], None] | None) -> list[dict]:
+    """:func:`run_case` of each argument tuple on a Dask cluster; the rows in the order of ``args``
+    (``progress(1)`` as each case finishes, in whatever order they do)."""
+    from dask.distributed import as_completed
+
+    futures = client.map(run_case, *zip(*args, strict=True), pure=False) if args else []
+    if progress:
+        for _ in as_completed(futures):
+            progress(1)
+    return client.gather(futures)
+
+
+def _run_in_pool(args: list[tuple], workers: int, progress: Callable[[int], None] | None) -> list[dict]:
+    """:func:`run_case` of each argument tuple on a pool of up to ``workers`` spawned processes (each with
+    its own MuJoCo callback); the rows in the order of ``args``."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=min(workers, len(args)),
+                             mp_context=multiprocessing.get_context("spawn")) as pool:
         results = []
-        for a in args:
-            results.append(run_case(*a))
+        for r in pool.map(run_case, *zip(*args, strict=True)):
+            results.append(r)
             if progress:
                 progress(1)
+    return results
+
+
+def _run_serially(args: list[tuple], progress: Callable[[int], None] | None) -> list[dict]:
+    """:func:`run_case` of each argument tuple in this process, in order."""
+    results = []
+    for a in args:
+        results.append(run_case(*a))
+        if progress:
+            progress(1)
+    return results
+
+
+def _table(plan: SweepPlan, results: list[dict]) -> list[dict]:
+    """The sweep's table in case order: each case's number, inputs (an extended sweep's defaults for the keys
+    a case leaves alone, in one column order on every row) and its row, kept or just run."""
     rows = dict(plan.kept) | {c.index: r for c, r in zip(plan.todo, results, strict=True)}
     table = [_strict({"case": c.index, **{k: v for k, v in plan.defaults.items() if k not in c.inputs}, **c.inputs,
                       **rows[c.index]}) for c in plan.cases]
     if plan.defaults:  # the inputs in one order on every row
         order = ["case", *plan.defaults]
         table = [{k: r[k] for k in order} | r for r in table]
+    return table
+
+
+def execute(plan: SweepPlan, *, workers: int | None = None, client=None,
+            progress: Callable[[int], None] | None = None) -> list[dict]:
+    """Carry out ``plan``: write ``sweep.json``, run ``plan.todo`` (serially; ``workers`` > 1: a local
+    process pool; ``client``: a Dask cluster), write ``sweep.csv`` and ``sweep.parquet``.  Returns the rows in
+    the table's order; ``progress(1)`` after each case run."""
+    _write_manifest(plan)
+    args = [(plan.scenario, [*plan.sets, *c.assignments], plan.duration, str(plan.out / f"case-{c.index:04d}"),
+             c.inputs) for c in plan.todo]
+    if client is not None:
+        results = _run_on_cluster(client, args, progress)
+    elif workers and workers > 1 and len(args) > 1:
+        results = _run_in_pool(args, workers, progress)
+    else:
+        results = _run_serially(args, progress)
+    table = _table(plan, results)
     _write_table(plan.out / "sweep.csv", table)
     _write_parquet(plan.out / "sweep.parquet", table)
     return table
