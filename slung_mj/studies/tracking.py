@@ -77,6 +77,65 @@ def _oscillatory(m) -> bool:
     return abs(m.eigenvalue.imag) > 1e-6
 
 
+#: the cost of a pairing that cannot be compared (eigenvectors missing or of different lengths); a pairing
+#: costing this much or more is no join
+_NO_MATCH = 10.0
+_MAX_JOIN_COST = 5.0
+
+
+def _join_cost(prev, m) -> float:
+    """The cost of continuing a branch from mode ``prev`` with mode ``m`` of the next sweep point: ``1 - MAC``
+    of their eigenvectors plus half the change of the eigenvalue relative to ``|lambda_prev|`` (at least
+    0.05 1/s, so that near-zero roots are not made all distinct); :data:`_NO_MATCH` for shapes that cannot
+    be compared."""
+    if prev.vector is None or m.vector is None or len(prev.vector) != len(m.vector):
+        return _NO_MATCH
+    dl = abs(m.eigenvalue - prev.eigenvalue) / max(abs(prev.eigenvalue), 0.05)
+    return (1.0 - mac(prev.vector, m.vector)) + 0.5 * dl
+
+
+def _extend_branches(branches: list[list], cand: list, k: int, n: int) -> None:
+    """Join the modes ``cand`` of sweep point ``k`` (of ``n``) to the branches alive at point ``k - 1`` by an
+    optimal assignment on :func:`_join_cost`; a mode joined to none starts a branch of its own (a pair
+    splitting into two real roots)."""
+    live = [b for b in branches if b[k - 1] is not None]
+    cost = np.ones((len(live), len(cand))) * _NO_MATCH
+    for i, b in enumerate(live):
+        for j, m in enumerate(cand):
+            cost[i, j] = _join_cost(b[k - 1], m)
+    rows, cols = linear_sum_assignment(cost)
+    taken = set()
+    for i, j in zip(rows, cols, strict=True):
+        if cost[i, j] < _MAX_JOIN_COST:
+            live[i][k] = cand[j]
+            taken.add(j)
+    for j, m in enumerate(cand):
+        if j not in taken:  # a mode that appears (a pair splitting into two real roots)
+            branches.append([None] * k + [m] + [None] * (n - k - 1))
+
+
+def _branch_name(modes: list) -> str:
+    """The name a branch's modes carry most often where they oscillate (all of them if none does); a branch
+    that is a real root wherever it exists is a ``pendulum (real root)``, never a pendulum."""
+    present = [m for m in modes if m is not None]
+    osc = [m.name for m in present if _oscillatory(m)]
+    names = osc or [m.name for m in present]
+    name = Counter(names).most_common(1)[0][0]
+    if not osc and "pendulum" in name:
+        name = name.replace("pendulum", "pendulum (real root)")
+    return name
+
+
+def _number_repeated_names(branches: list[Branch]) -> None:
+    """One name, one branch: a second branch with a name already taken is numbered, ``name (2)``, the
+    complete and longest branches keeping the plain name."""
+    seen = Counter()
+    for br in sorted(branches, key=lambda b: (not b.complete, -sum(m is not None for m in b.modes))):
+        seen[br.name] += 1
+        if seen[br.name] > 1:
+            br.name = f"{br.name} ({seen[br.name]})"
+
+
 def track(points: list[list]) -> list[Branch]:
     """The branches of a sweep: ``points`` per sweep value the list of :class:`~slung_mj.analysis.modes.Mode`
     (with eigenvectors), in sweep order."""
@@ -85,40 +144,9 @@ def track(points: list[list]) -> list[Branch]:
         return []
     branches = [[m] + [None] * (n - 1) for m in points[0] if m.name not in SKIP]
     for k in range(1, n):
-        cand = [m for m in points[k] if m.name not in SKIP]
-        live = [b for b in branches if b[k - 1] is not None]
-        cost = np.ones((len(live), len(cand))) * 10.0
-        for i, b in enumerate(live):
-            prev = b[k - 1]
-            for j, m in enumerate(cand):
-                if prev.vector is None or m.vector is None or len(prev.vector) != len(m.vector):
-                    continue
-                dl = abs(m.eigenvalue - prev.eigenvalue) / max(abs(prev.eigenvalue), 0.05)
-                cost[i, j] = (1.0 - mac(prev.vector, m.vector)) + 0.5 * dl
-        rows, cols = linear_sum_assignment(cost)
-        taken = set()
-        for i, j in zip(rows, cols, strict=True):
-            if cost[i, j] < 5.0:
-                live[i][k] = cand[j]
-                taken.add(j)
-        for j, m in enumerate(cand):
-            if j not in taken:  # a mode that appears (a pair splitting into two real roots)
-                branches.append([None] * k + [m] + [None] * (n - k - 1))
-    out = []
-    for b in branches:
-        present = [m for m in b if m is not None]
-        osc = [m.name for m in present if _oscillatory(m)]
-        names = osc or [m.name for m in present]
-        name = Counter(names).most_common(1)[0][0]
-        if not osc and "pendulum" in name:
-            name = name.replace("pendulum", "pendulum (real root)")
-        out.append(Branch(name, b))
-    # one name, one branch: a second branch with a name already taken is numbered
-    seen = Counter()
-    for br in sorted(out, key=lambda b: (not b.complete, -sum(m is not None for m in b.modes))):
-        seen[br.name] += 1
-        if seen[br.name] > 1:
-            br.name = f"{br.name} ({seen[br.name]})"
+        _extend_branches(branches, [m for m in points[k] if m.name not in SKIP], k, n)
+    out = [Branch(_branch_name(b), b) for b in branches]
+    _number_repeated_names(out)
     return out
 
 
