@@ -46,17 +46,20 @@ def shaft_site_quat(shaft_tilt: float) -> np.ndarray:
     return q
 
 
-def size_helicopter(spec: mujoco.MjSpec, cfg: Config, mount: str, position_world: Sequence[float]) -> None:
+def size_helicopter(spec: mujoco.MjSpec, cfg: Config, mount: str, position_world: Sequence[float],
+                    prefix: str = "") -> None:
     """Mass, inertia, mount, sites and geoms of the helicopter in ``spec`` from the airframe data.
 
     Args:
         mount: ``free`` (6-DOF flight), ``fixed`` (welded to the world) or ``translating`` (3 slide joints).
         position_world: initial CG position, MuJoCo world (x north, y west, z up) [m].
+        prefix: the helicopter's name prefix (``names.PART_PREFIX``: a rig of several; its elements, keyframe
+            included, are those of ``mjcf/helicopter.xml`` with it), ``""`` in the default rig.
     """
     if mount not in MOUNTS:
         raise ValueError(f"mount = {mount!r}: allowed {', '.join(MOUNTS)}")
     af = cfg.airframe
-    heli = spec.body(names.HELICOPTER)
+    heli = spec.body(prefix + names.HELICOPTER)
     heli.pos = list(position_world)
     # mass and full inertia about the CG; FRD -> FLU flips the sign of the xz tensor element twice,
     # so MuJoCo's fullinertia "ixx iyy izz ixy ixz iyz" takes +Ixz (tensor element -Ixz in FRD).
@@ -65,28 +68,31 @@ def size_helicopter(spec: mujoco.MjSpec, cfg: Config, mount: str, position_world
     heli.fullinertia = [af.Ixx, af.Iyy, af.Izz, 0.0, af.Ixz, 0.0]
     heli.explicitinertial = True
     joint = heli.first_joint()
-    hover = spec.key(names.KEY_HOVER)
+    hover = spec.key(prefix + names.KEY_HOVER)
     hover.qpos = [*position_world, 1.0, 0.0, 0.0, 0.0] if mount == "free" else []  # [] pads with qpos0
     if mount != "free":
         spec.delete(joint)
         if mount == "translating":
             for axis, a in (((1, 0, 0), "x"), ((0, 1, 0), "y"), ((0, 0, 1), "z")):
-                heli.add_joint(name=names.HELICOPTER_SLIDE.format(axis=a), type=mujoco.mjtJoint.mjJNT_SLIDE,
+                heli.add_joint(name=prefix + names.HELICOPTER_SLIDE.format(axis=a), type=mujoco.mjtJoint.mjJNT_SLIDE,
                                axis=list(axis))
-    _size_geoms(spec, cfg)
-    spec.site(names.HOOK).pos = frd_to_flu(cfg.hook_position)
+    _size_geoms(spec, cfg, prefix)
+    spec.site(prefix + names.HOOK).pos = frd_to_flu(cfg.hook_position)
 
 
-def _size_geoms(spec: mujoco.MjSpec, cfg: Config) -> None:
+def _size_geoms(spec: mujoco.MjSpec, cfg: Config, prefix: str) -> None:
     af = cfg.airframe
     g = af.geometry
     mr, tr = af.main_rotor, af.tail_rotor
     hub = frd_to_flu(mr.hub_position)
     tail = frd_to_flu(tr.hub_position)
-    spec.site(names.MAIN_HUB).pos = hub
-    spec.site(names.MAIN_HUB).quat = shaft_site_quat(mr.shaft_tilt)
-    spec.site(names.TAIL_HUB).pos = tail
-    geom = spec.geom
+    spec.site(prefix + names.MAIN_HUB).pos = hub
+    spec.site(prefix + names.MAIN_HUB).quat = shaft_site_quat(mr.shaft_tilt)
+    spec.site(prefix + names.TAIL_HUB).pos = tail
+
+    def geom(name: str) -> mujoco.MjsGeom:
+        return spec.geom(prefix + name)
+
     geom("cabin").size = [g.fuselage_length / 2, g.fuselage_width / 2, g.fuselage_height / 2]
     geom("cabin").pos = [0.1 * g.fuselage_length, 0.0, 0.0]
     geom("canopy").size = [0.22 * g.fuselage_length, 0.42 * g.fuselage_width, 0.36 * g.fuselage_height]

@@ -469,8 +469,7 @@ def attach(sim) -> SlungSim | None:
         buf = mr._dcp.buffer
         if len(buf) < 2:  # the C code interpolates between points i and i + 1 with 0 <= i <= n - 2
             raise ValueError(f"the compressibility table has {len(buf)} points: at least 2 needed")
-        s.mr_dcp = _address(buf)
-        s.mr_dcp_n = len(buf)
+        s.mr_dcp, s.mr_dcp_n = _address(buf), len(buf)
         _TABLES[buf.ctypes.data] = mr._dcp
     from .aero.rotor import _MU_MAX, _MU_STEP
     s.mu_step, s.mu_max = _MU_STEP, _MU_MAX
@@ -485,17 +484,27 @@ def attach(sim) -> SlungSim | None:
     d = sim.data
     s.d = d._address
     s.xmat = _address(d.xmat, 9 * sim.hid)
-    s.qvel = _address(d.qvel)
-    s.ctrl = _address(d.ctrl)
-    s.mount = MOUNTS[sim.mount]
-    s.rest = rest
-    sling, load = sim.sling, sim.load
+    s.qvel, s.ctrl = _address(d.qvel), _address(d.ctrl)
+    s.mount, s.rest = MOUNTS[sim.mount], rest
+    _point_at_sling_load(s, sim, rest)
+    if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS:
+        s.mode = MODE_PYTHON
+    else:
+        for k, row in enumerate(af.surfaces):
+            s.af_surf[k][:] = row
+        s.af_nsurf = len(af.surfaces)
+        s.nparts = len(sim.helicopter.part_positions())
+    return _register(lib, s, sim)
+
+
+def _point_at_sling_load(s: SlungSim, sim, rest: int) -> None:
+    """The C structure's pointers into ``sim.data`` for the sling and load kernels that ``rest`` names."""
+    d, sling, load = sim.data, sim.sling, sim.load
     if rest & REST_ELASTIC:
         s.ten_length = _address(d.ten_length, sling.tid)
         s.ten_velocity = _address(d.ten_velocity, sling.tid)
         s.rope = _address(sling._rope)
-        from . import names
-        s.ctrl_sling = names.CTRL_SLING
+        s.ctrl_sling = sling.ctrl_adr
     if rest & (REST_DRAG | REST_SWIVEL):
         s.xfrc = _address(d.xfrc_applied, 6 * load.bid)
         if rest & REST_BODY_VELOCITY:
@@ -509,21 +518,23 @@ def attach(sim) -> SlungSim | None:
         s.load_xmat = _address(d.xmat, 9 * load.bid)
     if rest & REST_SWIVEL:
         s.heli_xfrc = _address(d.xfrc_applied, 6 * load.heli_bid)
+
+
+def attach_python(owner) -> SlungSim | None:
+    """Register ``owner`` (a :class:`~slung_mj.model.rig.Rig`) in MODE_PYTHON: the C callback calls its
+    ``_python_part`` and reads nothing of its model (one structure describes one helicopter at fixed offsets)."""
+    lib = library()
+    return None if lib is None else _register(lib, SlungSim(d=owner.data._address, mode=MODE_PYTHON), owner)
+
+
+def _register(lib: ctypes.CDLL, s: SlungSim, owner) -> SlungSim:
     s.python_rest = _PYTHON_REST
     s.fill_table = _FILL_TABLE
-    if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS:
-        s.mode = MODE_PYTHON
-    else:
-        for k, row in enumerate(af.surfaces):
-            s.af_surf[k][:] = row
-        s.af_nsurf = len(af.surfaces)
-        s.nparts = len(sim.helicopter.part_positions())
     if lib.slung_register(ctypes.byref(s)) != 0:
         raise MemoryError("the compiled force callback's registry of simulators could not grow")
-    _BY_ADDRESS[s.d] = sim
-    # unregistered when the simulator goes (before its MjData can: the finalizer runs as it is freed), and
-    # the structure kept alive until then
-    s.finalizer = weakref.finalize(sim, _release, lib, s)
+    _BY_ADDRESS[s.d] = owner
+    # unregistered when the owner goes, before its MjData can (the finalizer runs as it is freed); s lives till then
+    s.finalizer = weakref.finalize(owner, _release, lib, s)
     return s
 
 

@@ -60,6 +60,9 @@ class LoadModel:
         self._drag = 0.5 * config.environment.air_density * ld.reference_area
         self._cd0 = ld.cd0
         self.bid = -1
+        #: the name prefixes of its own elements (``load``) and of the helicopter a swivel ties it to, set by
+        #: slung_mj.model.rig before the load is added; all empty in the default rig
+        self.prefixes = names.Prefixes()
 
     @property
     def has_drag(self) -> bool:
@@ -83,13 +86,14 @@ class LoadModel:
 
     def add_swing_joint(self, parent: mujoco.MjsBody, link_length: float) -> mujoco.MjsBody:
         """The load body under the last chain link, on a ball joint at the attachment."""
-        body = parent.add_body(name=names.LOAD, pos=[0, 0, -link_length - self.attach_height])
-        body.add_joint(name=names.LOAD_SWING, type=mujoco.mjtJoint.mjJNT_BALL, pos=[0, 0, self.attach_height])
+        p = self.prefixes.load
+        body = parent.add_body(name=p + names.LOAD, pos=[0, 0, -link_length - self.attach_height])
+        body.add_joint(name=p + names.LOAD_SWING, type=mujoco.mjtJoint.mjJNT_BALL, pos=[0, 0, self.attach_height])
         return body
 
     def bind(self, model: mujoco.MjModel) -> None:
         """Look up the compiled model's ids."""
-        self.bid = model.body(names.LOAD).id
+        self.bid = model.body(self.prefixes.load + names.LOAD).id
 
     # ------------------------------------------------------------------ physics
 
@@ -134,8 +138,8 @@ class PointLoad(LoadModel):
 
     def add_geoms(self, body: mujoco.MjsBody) -> None:
         r, m = self.radius, self.mass
-        body.add_geom(name=names.LOAD, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0, 0], material=names.MATERIAL_LOAD,
-                      group=names.GROUP_SLUNG, contype=names.CONTACT_LOAD,
+        body.add_geom(name=self.prefixes.load + names.LOAD, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0, 0],
+                      material=names.MATERIAL_LOAD, group=names.GROUP_SLUNG, contype=names.CONTACT_LOAD,
                       conaffinity=names.CONTACT_GROUND | names.CONTACT_HELICOPTER, density=0, friction=_FRICTION,
                       solref=[0.01, 1])
         body.mass = m
@@ -144,12 +148,13 @@ class PointLoad(LoadModel):
         body.inertia = [0.4 * m * r * r] * 3
         body.ipos = [0, 0, 0]
         body.explicitinertial = True
-        body.add_site(name=names.LOAD_ATTACH, pos=[0, 0, 0], size=[0.06, 0, 0])
+        body.add_site(name=self.prefixes.load + names.LOAD_ATTACH, pos=[0, 0, 0], size=[0.06, 0, 0])
 
     def add_free_joints(self, body: mujoco.MjsBody) -> None:
         # a point mass has three translational DOF and nothing else (HALAS appendix)
         for axis, a in (((1, 0, 0), "x"), ((0, 1, 0), "y"), ((0, 0, 1), "z")):
-            body.add_joint(name=names.LOAD_SLIDE.format(axis=a), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis))
+            body.add_joint(name=self.prefixes.load + names.LOAD_SLIDE.format(axis=a),
+                           type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis))
 
 
 class BoxLoad(LoadModel):
@@ -181,22 +186,22 @@ class BoxLoad(LoadModel):
     def add_geoms(self, body: mujoco.MjsBody) -> None:
         lx, ly, lz = self.size
         m = self.mass
-        body.add_geom(name=names.LOAD, type=mujoco.mjtGeom.mjGEOM_BOX, size=[lx / 2, ly / 2, lz / 2],
-                      material=names.MATERIAL_LOAD, group=names.GROUP_SLUNG, contype=names.CONTACT_LOAD,
-                      conaffinity=names.CONTACT_GROUND | names.CONTACT_HELICOPTER, density=0, friction=_FRICTION,
-                      solref=[0.01, 1])
+        body.add_geom(name=self.prefixes.load + names.LOAD, type=mujoco.mjtGeom.mjGEOM_BOX,
+                      size=[lx / 2, ly / 2, lz / 2], material=names.MATERIAL_LOAD, group=names.GROUP_SLUNG,
+                      contype=names.CONTACT_LOAD, conaffinity=names.CONTACT_GROUND | names.CONTACT_HELICOPTER,
+                      density=0, friction=_FRICTION, solref=[0.01, 1])
         body.mass = m
         body.inertia = [m / 12 * (ly**2 + lz**2), m / 12 * (lx**2 + lz**2), m / 12 * (lx**2 + ly**2)]
         body.ipos = [0, 0, 0]
         body.explicitinertial = True
-        body.add_site(name=names.LOAD_ATTACH, pos=[0, 0, lz / 2], size=[0.06, 0, 0])
+        body.add_site(name=self.prefixes.load + names.LOAD_ATTACH, pos=[0, 0, lz / 2], size=[0.06, 0, 0])
 
     def add_free_joints(self, body: mujoco.MjsBody) -> None:
-        body.add_freejoint(name=names.LOAD)
+        body.add_freejoint(name=self.prefixes.load + names.LOAD)
 
     def bind(self, model: mujoco.MjModel) -> None:
         super().bind(model)
-        self.heli_bid = model.body(names.HELICOPTER).id
+        self.heli_bid = model.body(self.prefixes.helicopter + names.HELICOPTER).id
 
     def drag_coefficient(self, data: mujoco.MjData, r0: float, r1: float, r2: float) -> float:
         cd = self._cd0

@@ -2,8 +2,14 @@
 
 ``mjcf/helicopter.xml`` and ``mjcf/scene.xml`` use the same names; ``tests/test_model_names.py`` checks
 that the two agree and that every element of a built model is named (the dm_control convention).
+
+In a rig with more than one part of a kind (:mod:`slung_mj.model.rig`: two helicopters, two suspensions), each
+such part's elements carry the prefix :data:`PART_PREFIX` (``heli0/hook``, ``sling1/sling``); a kind with one
+part keeps the names below, so the default rig's model (one of each) is named exactly as here.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 # ----------------------------------------------------------------------------- bodies, joints, sites
 
@@ -20,6 +26,7 @@ IMU = "imu"  #: IMU site at the CG, FRD axes
 MAIN_HUB = "main_rotor_hub"  #: site, shaft axes
 TAIL_HUB = "tail_rotor_hub"  #: site, FRD axes
 GROUND = "ground"
+CAMERA_GROUND = "ground_observer"  #: scene.xml's camera on the ground, following the (first) helicopter
 
 # ----------------------------------------------------------------------------- sling
 
@@ -74,3 +81,18 @@ CONTACT_SLING = 8
 
 #: geom groups (what a viewer shows): 1 sling and load, 2 helicopter visual, 3 helicopter collision
 GROUP_SLUNG = 1
+
+# ----------------------------------------------------------------------------- rigs of several parts
+
+#: a part's name prefix in a rig with more than one part of its kind (slung_mj.model.rig): ``heli1/hook``
+PART_PREFIX = "{part}/"
+
+
+@dataclass(frozen=True)
+class Prefixes:
+    """The name prefixes of the parts a sling or a load refers to: the helicopter whose hook holds it, the
+    sling (suspension) itself and the load; ``""`` where the rig has one part of that kind."""
+
+    helicopter: str = ""
+    sling: str = ""
+    load: str = ""

@@ -3,8 +3,8 @@
 The force callback
 ------------------
 MuJoCo's ``mjcb_control`` hook is process-global.  slung-mj installs one
-dispatcher that looks the :class:`Simulator` up by its ``MjData`` (a registry of
-weak references), so any number of simulators live in one process without
+dispatcher (:mod:`slung_mj.model.callback`) that looks the :class:`Simulator` up by its ``MjData`` (a
+registry of weak references), so any number of simulators live in one process without
 sharing state; an ``MjData`` that no simulator owns passes through to
 whatever callback was installed before.  The hook runs inside every
 ``mj_forward``/``mj_step`` after positions and velocities are computed and
@@ -23,6 +23,12 @@ is installed: the same computation in C, to the bit, with the same lookup by
 sling or load it does not cover).  :meth:`Simulator._apply_forces` stays the
 reference, and runs when the compiled callback is not in use.
 
+The default rig
+---------------
+A simulator is the default rig of :mod:`slung_mj.model.rig`, one helicopter, sling and load; its readers
+(``flight_state``, ``sling_state``, ``hook_reaction``, ...) are the façade for the first helicopter and the
+first load.  A rig of several parts is a :class:`~slung_mj.model.rig.Rig`.
+
 MuJoCo's warnings
 -----------------
 MuJoCo's default warning handler appends to ``MUJOCO_LOG.TXT`` in the working
@@ -32,9 +38,7 @@ warnings from ``MjData.warning`` (:meth:`Simulator.warnings`).
 """
 from __future__ import annotations
 
-import logging
 import math
-import weakref
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -43,10 +47,13 @@ import numpy as np
 from .. import frames
 from ..config import Config
 from . import hotpath, names
-from .build import build_model
+from .callback import _REGISTRY, SimulatorClosedError, _install_dispatcher, install_warning_handler
+from .callback import _dispatch as _dispatch  # re-exported: the bench and the tests install it by this name
 from .helicopter import Helicopter
 from .load import make_load
 from .named import Named
+from .parts import make_parts
+from .rig import RigSpec, build_rig_model
 from .sling import make_sling
 from .sling.base import cable_angles
 from .state import CONTROL_NAMES, CableMeasurement, FlightState, PilotControls, RotorState, SlingState
@@ -56,58 +63,9 @@ if TYPE_CHECKING:
 
     from .aero.rotor import MainRotorModel
 
-_log = logging.getLogger("slung_mj.mujoco")
-
-# ----------------------------------------------------------------------------- callback registry
-
-_REGISTRY: weakref.WeakValueDictionary[int, Simulator] = weakref.WeakValueDictionary()
-_PREVIOUS_CALLBACK = None
-
-
-def _dispatch(m, d):
-    sim = _REGISTRY.get(id(d))
-    if sim is not None and sim.data is d:
-        sim._apply_forces()
-    elif _PREVIOUS_CALLBACK is not None:
-        _PREVIOUS_CALLBACK(m, d)
-
-
-def _install_dispatcher() -> bool:
-    """Install the force callback: the compiled one (:mod:`slung_mj.model.hotpath`) where it is built and no
-    other callback was installed before, else the Python dispatcher.  Returns whether the compiled one is in
-    use."""
-    global _PREVIOUS_CALLBACK
-    current = mujoco.get_mjcb_control()
-    if current is _dispatch:
-        return False
-    if hotpath.available():
-        if hotpath.is_callback(current):
-            return True
-        if current is None:
-            mujoco.set_mjcb_control(hotpath.callback())
-            return True
-    _PREVIOUS_CALLBACK = current
-    mujoco.set_mjcb_control(_dispatch)
-    return False
-
-
-def _mujoco_warning(text: str) -> None:
-    _log.warning("MuJoCo: %s", text)
-
-
-def install_warning_handler() -> None:
-    """Route MuJoCo's warnings to the ``slung_mj.mujoco`` logger instead of ``MUJOCO_LOG.TXT``."""
-    if mujoco.get_mju_user_warning() is None:
-        mujoco.set_mju_user_warning(_mujoco_warning)
-
+__all__ = ["Simulator", "SimulatorClosedError", "install_warning_handler"]
 
 # ----------------------------------------------------------------------------- simulator
-
-
-class SimulatorClosedError(RuntimeError):
-    """A closed :class:`Simulator` was asked to step or to run ``mj_forward``: :meth:`Simulator.close` released
-    its force callback, so MuJoCo would advance it without rotor, sling or load forces (the helicopter would
-    fall)."""
 
 
 class Simulator:
@@ -126,6 +84,8 @@ class Simulator:
         load: the :class:`~slung_mj.model.load.LoadModel`, or None (``load.kind = none``).
         sling: the :class:`~slung_mj.model.sling.SlingModel` carrying it, or None.
         named: ``qpos``/``qvel``/``qacc`` by joint or body name (``sim.named.qpos["load"]``).
+        rig_spec: the default rig (:meth:`~slung_mj.model.rig.RigSpec.single`); helicopters, suspensions, loads:
+            its built parts (:mod:`slung_mj.model.parts`, each with its readers), one each (none without a load).
         applied_wrench: (X, Y, Z, L, M, N) body FRD at the CG [N, N m], used instead of the
             aerodynamics when ``aero=False``.
     """
@@ -137,10 +97,14 @@ class Simulator:
         self.load = make_load(config)
         self.sling = make_sling(config, self.load)
         install_warning_handler()
-        self.model = build_model(config, mount=mount, position_world=(0.0, 0.0, altitude), sling=self.sling)
+        self.rig_spec = RigSpec.single(config, mount=mount, position_world=(0.0, 0.0, altitude))
+        slings = [] if self.sling is None else [self.sling]
+        self.model = build_rig_model(self.rig_spec, slings)  # the sling is left bound to the model
         self.data = mujoco.MjData(self.model)
         self.named = Named(self.model, self.data)
-        self.helicopter = Helicopter(config)  # the sling is bound to the model by build_model
+        self.helicopter = Helicopter(config)
+        self.helicopters, self.suspensions, self.loads = make_parts(self.rig_spec, self.model, self.data, slings,
+                                                                     [self.helicopter])
         self._controls = PilotControls()
         self._fast = None  # the compiled callback's structure (slung_mj.model.hotpath), when it is in use
         # an exception of the Python part the compiled callback called (it cannot propagate through MuJoCo's C
@@ -148,9 +112,6 @@ class Simulator:
         self._callback_error: BaseException | None = None
         self._applied_wrench = (0.0,) * 6
         self.hid = self.model.body(names.HELICOPTER).id
-        if mount == "free":  # qpos and qvel addresses of the helicopter's free joint (flight_state)
-            jid = self.model.joint(names.HELICOPTER).id
-            self._free_adr = (int(self.model.jnt_qposadr[jid]), int(self.model.jnt_dofadr[jid]))
         self.hook_sid = self.model.site(names.HOOK).id
         self._wind_ned = tuple(float(x) for x in config.wind.velocity)
         w = self._wind_ned
@@ -475,38 +436,9 @@ class Simulator:
 
     def flight_state(self) -> FlightState:
         """The helicopter's flight-mechanics state, read from ``qpos``/``qvel`` (current after a step)."""
-        d = self.data
         if self._callback_error is not None:
             self._raise_callback_error()
-        if self.mount == "free":
-            # the same numbers as the general path below, without its array round trips: world (NWU) -> NED
-            # and FLU -> FRD negate y and z, as frames.world_to_ned and flu_to_frd do
-            a, b = self._free_adr
-            px, py, pz, *quat = d.qpos[a:a + 7].tolist()
-            vx, vy, vz, ox, oy, oz = d.qvel[b:b + 6].tolist()
-            rows = frames.mj_quat_to_dcm_rows(quat)
-            r_fe = np.array(rows)
-            v_e = np.array([vx, -vy, -vz])
-            v_b = r_fe.T @ v_e
-            air_b = r_fe.T @ (v_e - np.asarray(self._wind_ned))
-            return FlightState(t=float(d.time), position=(px, -py, -pz), euler=frames.dcm_rows_to_euler(rows),
-                               velocity_body=tuple(v_b.tolist()), rates=(ox, -oy, -oz),
-                               velocity_earth=(vx, -vy, -vz), airspeed_body=tuple(air_b.tolist()))
-        else:
-            r_fe = frames.mj_xmat_to_dcm(d.xmat[self.hid])
-            pos_w = d.xpos[self.hid]
-            vw = self.named.qvel[names.HELICOPTER] if self.mount == "translating" else np.zeros(3)
-            om = np.zeros(3)
-        phi, theta, psi = frames.dcm_to_euler(r_fe)
-        pos = frames.world_to_ned(pos_w)
-        v_e = frames.world_to_ned(vw)
-        v_b = r_fe.T @ v_e
-        air_b = r_fe.T @ (v_e - np.asarray(self._wind_ned))
-        rates = frames.flu_to_frd(om)
-        return FlightState(
-            t=float(d.time), position=tuple(float(x) for x in pos), euler=(phi, theta, psi),
-            velocity_body=tuple(float(x) for x in v_b), rates=tuple(float(x) for x in rates),
-            velocity_earth=tuple(float(x) for x in v_e), airspeed_body=tuple(float(x) for x in air_b))
+        return self.helicopters[0].flight_state(self._wind_ned)
 
     def body_accelerations(self) -> tuple[np.ndarray, np.ndarray]:
         """The helicopter's (linear acceleration NED [m/s^2], angular acceleration body FRD [rad/s^2])."""
@@ -585,29 +517,15 @@ class Simulator:
         return self.sling.segment_tensions(self.data)
 
     def hook_reaction(self) -> tuple[np.ndarray, np.ndarray]:
-        """Force of the sling on the helicopter at the hook [N] and its moment about the CG [N m], body FRD.
-
-        Tendon slings: tension along the sling (HALAS eq. 14).  Chain: the joint force MuJoCo computes
-        between the helicopter and the first link (``cfrc_int``), so it includes the link's inertia.
-        """
-        if self.sling is None:
+        """Force of the sling on the helicopter at the hook [N] and its moment about the CG [N m], body FRD
+        (:meth:`slung_mj.model.parts.SuspensionPart.hook_reaction`); zeros without a sling."""
+        if not self.suspensions:
             return np.zeros(3), np.zeros(3)
-        d = self.data
-        r_fe = frames.mj_xmat_to_dcm(d.xmat[self.hid])
-        f_world = self.sling.hook_force(d)
-        f_body = r_fe.T @ frames.world_to_ned(f_world)
-        (rx, ry, rz), (fx, fy, fz) = self.config.hook_position, f_body.tolist()
-        # r x F written out: the products and differences np.cross forms, without its array overhead
-        moment = np.array([ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx])
-        return f_body, moment
+        return self.suspensions[0].hook_reaction()
 
     def sling_points(self) -> np.ndarray:
-        """The sling as a polyline from the hook to the load attachment, earth NED [m], shape (K, 3)."""
-        d = self.data
-        if self.sling is None:
-            return np.zeros((0, 3))
-        pts = [d.site_xpos[self.hook_sid], *self.sling.points(d), d.site_xpos[self.sling.attach_sid]]
-        return frames.world_to_ned(np.array(pts))
+        """The sling as a polyline from the hook to the load attachment, earth NED [m], shape (K, 3), or (0, 3)."""
+        return self.suspensions[0].sling_points() if self.suspensions else np.zeros((0, 3))
 
     def load_touches_helicopter(self) -> bool:
         """Whether the load is in contact with the helicopter now (a load strike), from MuJoCo's contacts."""
@@ -624,9 +542,7 @@ class Simulator:
 
     def load_quaternion(self) -> np.ndarray:
         """The load's attitude, MuJoCo world, quaternion w-x-y-z (identity without a load)."""
-        if self.load is None:
-            return np.array((1.0, 0.0, 0.0, 0.0))
-        return np.array(self.data.xquat[self.load.bid], dtype=float)
+        return self.loads[0].quaternion() if self.loads else np.array((1.0, 0.0, 0.0, 0.0))
 
     def rotor_state(self) -> RotorState:
         """Main- and tail-rotor quantities from the last force evaluation."""

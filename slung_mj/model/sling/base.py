@@ -146,12 +146,16 @@ class SlingBase:
         self.load = load
         self.model: mujoco.MjModel | None = None
         self.hid = self.hook_sid = self.attach_sid = -1
+        #: the name prefixes of its helicopter, itself and its load (set by slung_mj.model.rig before the sling
+        #: adds itself; all empty in the default rig)
+        self.prefixes = names.Prefixes()
 
     def bind(self, model: mujoco.MjModel) -> None:
+        p = self.prefixes
         self.model = model
-        self.hid = model.body(names.HELICOPTER).id
-        self.hook_sid = model.site(names.HOOK).id
-        self.attach_sid = model.site(names.LOAD_ATTACH).id
+        self.hid = model.body(p.helicopter + names.HELICOPTER).id
+        self.hook_sid = model.site(p.helicopter + names.HOOK).id
+        self.attach_sid = model.site(p.load + names.LOAD_ATTACH).id
         self.load.bind(model)
 
     def timestep(self, base: float) -> float:

@@ -49,26 +49,38 @@ class TendonSling(SlingBase):
     # ------------------------------------------------------------------ MJCF
 
     def add_to_spec(self, spec: mujoco.MjSpec, hook_world: np.ndarray) -> None:
-        sl, load = self.sling, self.load
-        drop = sl.length + load.attach_height
-        body = spec.worldbody.add_body(name=names.LOAD, pos=list(hook_world - [0, 0, drop]))
+        self.add_load_body(spec, hook_world)
+        self.add_rope(spec)
+
+    def add_load_body(self, spec: mujoco.MjSpec, hook_world: np.ndarray) -> None:
+        """The load's body, its free joints and geometry, the attachment ``sling.length`` straight below
+        ``hook_world`` (MuJoCo world [m]).  A rig whose load hangs from several tendons adds it once, with
+        its first suspension (:mod:`slung_mj.model.rig`)."""
+        load = self.load
+        drop = self.sling.length + load.attach_height
+        body = spec.worldbody.add_body(name=self.prefixes.load + names.LOAD, pos=list(hook_world - [0, 0, drop]))
         load.add_free_joints(body)
         load.add_geoms(body)
+
+    def add_rope(self, spec: mujoco.MjSpec) -> None:
+        """The tendon from the hook to the load's attachment site (both in ``spec``), its tension and its
+        length sensor."""
+        sl, p = self.sling, self.prefixes
         # the drawn width is at least 4 cm, so that the rope shows in a video of a 15 m sling
-        ten = spec.add_tendon(name=names.SLING, width=max(sl.diameter / 2, 0.04), material=names.MATERIAL_ROPE,
-                              group=names.GROUP_SLUNG)
-        ten.wrap_site(names.HOOK)
-        ten.wrap_site(names.LOAD_ATTACH)
+        ten = spec.add_tendon(name=p.sling + names.SLING, width=max(sl.diameter / 2, 0.04),
+                              material=names.MATERIAL_ROPE, group=names.GROUP_SLUNG)
+        ten.wrap_site(p.helicopter + names.HOOK)
+        ten.wrap_site(p.load + names.LOAD_ATTACH)
         self._add_tension(spec, ten)
-        spec.add_sensor(name=names.SENSOR_SLING_LENGTH, type=mujoco.mjtSensor.mjSENS_TENDONPOS,
-                        objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=names.SLING)
+        spec.add_sensor(name=p.sling + names.SENSOR_SLING_LENGTH, type=mujoco.mjtSensor.mjSENS_TENDONPOS,
+                        objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=ten.name)
 
     def _add_tension(self, spec: mujoco.MjSpec, tendon) -> None:  # pragma: no cover - interface
         raise NotImplementedError
 
     def bind(self, model: mujoco.MjModel) -> None:
         super().bind(model)
-        self.tid = model.tendon(names.SLING).id
+        self.tid = model.tendon(self.prefixes.sling + names.SLING).id
         lb = self.load.bid
         self.qadr = int(model.jnt_qposadr[model.body_jntadr[lb]])
         self.vadr = int(model.body_dofadr[lb])
@@ -188,12 +200,13 @@ class RigidSling(TendonSling):
         # active from 2 mm before the length limit: the equilibrium sits inside the band, so the force is
         # smooth under the small perturbations of a linearisation (effective length L - 2 mm)
         ten.margin = 0.002
-        spec.add_sensor(name=names.SLING_LIMIT_SENSOR, type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
-                        objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=names.SLING)
+        spec.add_sensor(name=self.prefixes.sling + names.SLING_LIMIT_SENSOR,
+                        type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC, objtype=mujoco.mjtObj.mjOBJ_TENDON,
+                        objname=ten.name)
 
     def bind(self, model: mujoco.MjModel) -> None:
         super().bind(model)
-        self._limit_adr = int(model.sensor(names.SLING_LIMIT_SENSOR).adr[0])
+        self._limit_adr = int(model.sensor(self.prefixes.sling + names.SLING_LIMIT_SENSOR).adr[0])
 
     def check_linear_model(self, model: str) -> None:
         if model == "full":
@@ -313,14 +326,20 @@ class ElasticSling(TendonSling):
         self._c = sl.stiffness
         self._d = 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * max(load.mass, 1e-9))  # HALAS eq. 18
         self._L0_rate = 0.0
+        self.ctrl_adr = names.CTRL_SLING
         # (L0, L0_rate, c, d) as the compiled force callback reads them (slung_mj.model.hotpath)
         self._rope = np.zeros(4)
         self._rope_changed()
 
-    def _add_tension(self, spec: mujoco.MjSpec, ten) -> None:
+    def _add_tension(self, spec: mujoco.MjSpec, tendon) -> None:
         # tension written by the force callback (HALAS eqs. 14-20); gear -1: positive control = tension
-        spec.add_actuator(name=names.SLING_ACTUATOR, trntype=mujoco.mjtTrn.mjTRN_TENDON, target=names.SLING,
-                          gear=[-1, 0, 0, 0, 0, 0])
+        spec.add_actuator(name=self.prefixes.sling + names.SLING_ACTUATOR, trntype=mujoco.mjtTrn.mjTRN_TENDON,
+                          target=tendon.name, gear=[-1, 0, 0, 0, 0, 0])
+
+    def bind(self, model: mujoco.MjModel) -> None:
+        super().bind(model)
+        #: its actuator's ctrl slot (names.CTRL_SLING in the default rig, after the helicopter's 14)
+        self.ctrl_adr = int(model.actuator(self.prefixes.sling + names.SLING_ACTUATOR).id)
 
     # ------------------------------------------------------------------ the hoist
 
@@ -355,12 +374,12 @@ class ElasticSling(TendonSling):
             # the strain rate is the stretch's: the tendon's rate less the rope paid out
             t = self._c * dl + self._d * (data.ten_velocity[self.tid] - self._L0_rate)
             tension = t if t > 0.0 else 0.0
-        data.ctrl[names.CTRL_SLING] = tension
+        data.ctrl[self.ctrl_adr] = tension
 
     def tension(self, data: mujoco.MjData) -> float:
         # the force callback's last value: what the sling actuator applies (written by apply, or by the
         # compiled callback, which computes the same)
-        return float(data.ctrl[names.CTRL_SLING])
+        return float(data.ctrl[self.ctrl_adr])
 
     def static_stretch(self) -> float:
         return self.load.mass * self.config.environment.gravity / self._c

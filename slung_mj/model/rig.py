@@ -1,0 +1,428 @@
+"""A rig: helicopters, the suspensions that hang loads from their hooks, and the loads, as one MuJoCo model.
+
+The parts
+---------
+A :class:`RigSpec` lists them: :class:`HelicopterSpec` (an airframe configuration, its mount and start position;
+one cargo hook, at its configuration's ``hook_position``), :class:`SuspensionSpec` (one helicopter's hook to one
+load, by index, with a sling of its configuration's ``sling`` section) and :class:`LoadSpec` (its
+configuration's ``load`` section).  :meth:`RigSpec.single` is the default rig, one of each (no suspension and no
+load for ``load.kind = none``): the model every :class:`~slung_mj.model.sim.Simulator` builds.  These dataclasses
+are the rig's configuration for now; they live here, not in :mod:`slung_mj.config`, until a rig is described in a
+file.
+
+Names
+-----
+A part's MuJoCo elements carry the prefix ``<name>/`` (``names.PART_PREFIX``) only where the rig has more than
+one part of that kind: the default rig is named exactly as :mod:`slung_mj.model.names` says (every model built
+before rigs existed is unchanged, to the bit), and two helicopters holding one load on two ropes are
+``heli0/...``, ``heli1/...``, ``sling0/sling``, ``sling1/sling`` and ``load``.
+
+Stepping
+--------
+:class:`Rig` steps a rig of any shape with the Python force callback: each helicopter's rotor and airframe loads
+from its own :class:`~slung_mj.model.helicopter.Helicopter` and its own controls, each elastic sling's tension,
+each load's drag and swivel torque.  The compiled callback (:mod:`slung_mj.model.hotpath`) describes one
+helicopter per ``MjData`` at fixed offsets, so a :class:`Rig` is registered with it in its Python mode only (the C
+callback calls straight back into :meth:`Rig._apply_forces`) and never runs its kernels; the compiled path of the
+default rig is the :class:`~slung_mj.model.sim.Simulator`'s.
+
+The built parts (:mod:`slung_mj.model.parts`) carry their readers: ``HelicopterPart`` (``flight_state``),
+``SuspensionPart`` (``tension``, ``hook_reaction``, ``sling_points``), ``LoadPart`` (``quaternion``,
+``position``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import mujoco
+import numpy as np
+
+from .. import frames
+from ..config import Config
+from . import hotpath, names
+from .build import _INTEGRATORS, MJCF_DIR
+from .callback import _REGISTRY, SimulatorClosedError, _install_dispatcher, install_warning_handler
+from .helicopter import frd_to_flu, size_helicopter
+from .load import make_load
+from .parts import make_parts
+from .sling import SlingBase, TendonSling, make_sling
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from .state import FlightState
+
+__all__ = ["HelicopterSpec", "SuspensionSpec", "LoadSpec", "RigSpec", "compose", "make_slings", "build_rig_model",
+           "Rig"]
+
+# ----------------------------------------------------------------------------- what a rig is
+
+
+@dataclass(frozen=True)
+class HelicopterSpec:
+    """One helicopter of a rig.
+
+    Attributes:
+        config: its configuration; it reads the airframe and ``hook_position`` (the scene's sections are the
+            rig's, :attr:`RigSpec.config`).
+        position_world: initial CG position, MuJoCo world (x north, y west, z up) [m].
+        mount: ``free``, ``fixed`` or ``translating`` (as :class:`~slung_mj.model.sim.Simulator`'s).
+        euler: initial attitude (phi, theta, psi), body FRD to earth NED, 3-2-1 [rad] (e.g. a hover trim's).
+        name: its name prefix where the rig has several helicopters (None: ``heli<i>``).
+    """
+
+    config: Config
+    position_world: tuple[float, float, float] = (0.0, 0.0, 30.0)
+    mount: str = "free"
+    euler: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    name: str | None = None
+
+
+@dataclass(frozen=True)
+class SuspensionSpec:
+    """One helicopter's hook to one load, by their indices in the rig.
+
+    Attributes:
+        config: whose ``sling`` section it is (None: its helicopter's configuration).
+        name: its name prefix where the rig has several suspensions (None: ``sling<i>``).
+    """
+
+    helicopter: int = 0
+    load: int = 0
+    config: Config | None = None
+    name: str | None = None
+
+
+@dataclass(frozen=True)
+class LoadSpec:
+    """One load of a rig: its configuration's ``load`` section (not ``none``).
+
+    Attributes:
+        name: its name prefix where the rig has several loads (None: ``load<i>``).
+    """
+
+    config: Config
+    name: str | None = None
+
+
+_DEFAULT_NAMES = {"helicopter": "heli{i}", "suspension": "sling{i}", "load": "load{i}"}
+
+
+@dataclass(frozen=True)
+class RigSpec:
+    """The parts of a rig.
+
+    Attributes:
+        config: the scene's configuration: ``physics`` (time step, integrator), ``environment`` (gravity) and
+            ``wind`` (steady, NED) are the rig's.
+        helicopters, suspensions, loads: the parts, in the order of their indices.
+
+    Raises:
+        ValueError: a suspension naming a helicopter or load the rig lacks, a load that nothing holds, a load of
+            kind ``none``, two parts of a kind with one name, or a chain sling outside the default rig (its
+            links hang the load under the last one and are named without prefixes).
+    """
+
+    config: Config
+    helicopters: tuple[HelicopterSpec, ...]
+    suspensions: tuple[SuspensionSpec, ...] = ()
+    loads: tuple[LoadSpec, ...] = ()
+
+    def __post_init__(self):
+        for field in ("helicopters", "suspensions", "loads"):
+            object.__setattr__(self, field, tuple(getattr(self, field)))
+        self._check()
+
+    @classmethod
+    def single(cls, config: Config, *, mount: str = "free",
+               position_world: Sequence[float] = (0.0, 0.0, 30.0)) -> RigSpec:
+        """The default rig of ``config``: one helicopter, and its load on one sling unless ``load.kind`` is
+        ``none``."""
+        heli = HelicopterSpec(config, tuple(position_world), mount)
+        if config.load.kind == "none":
+            return cls(config, (heli,))
+        return cls(config, (heli,), (SuspensionSpec(0, 0),), (LoadSpec(config),))
+
+    def _check(self) -> None:
+        nh, nl = len(self.helicopters), len(self.loads)
+        if nh == 0:
+            raise ValueError("a rig needs at least one helicopter")
+        for k, s in enumerate(self.suspensions):
+            if not (0 <= s.helicopter < nh and 0 <= s.load < nl):
+                raise ValueError(f"suspension {k}: helicopter {s.helicopter}, load {s.load}; the rig has "
+                                 f"{nh} helicopter(s) and {nl} load(s)")
+            if self.sling_config(k).sling.kind == "chain" and (nh, len(self.suspensions), nl) != (1, 1, 1):
+                raise ValueError(f"suspension {k}: sling.kind = chain only in the default rig (one helicopter, "
+                                 "one suspension, one load); use a rigid or elastic sling")
+        held = {s.load for s in self.suspensions}
+        for j, ld in enumerate(self.loads):
+            if ld.config.load.kind == "none":
+                raise ValueError(f"load {j}: load.kind = none; leave the load out of the rig instead")
+            if j not in held:
+                raise ValueError(f"load {j}: no suspension holds it")
+        for kind, parts in (("helicopter", self.helicopters), ("suspension", self.suspensions),
+                            ("load", self.loads)):
+            given = [self.name(kind, i) for i in range(len(parts))]
+            if len(set(given)) != len(given) or any(not n or "/" in n for n in given):
+                raise ValueError(f"{kind} names {given}: each must be unique, non-empty and without '/'")
+
+    def _parts(self, kind: str) -> tuple:
+        return {"helicopter": self.helicopters, "suspension": self.suspensions, "load": self.loads}[kind]
+
+    def name(self, kind: str, i: int) -> str:
+        """The name of part ``i`` of ``kind`` (``helicopter``, ``suspension`` or ``load``)."""
+        given = self._parts(kind)[i].name
+        return _DEFAULT_NAMES[kind].format(i=i) if given is None else given
+
+    def prefix(self, kind: str, i: int) -> str:
+        """The name prefix of part ``i`` of ``kind``: ``<name>/`` where the rig has more than one of that kind,
+        else ``""`` (the names of :mod:`slung_mj.model.names`)."""
+        if len(self._parts(kind)) < 2:
+            return ""
+        return names.PART_PREFIX.format(part=self.name(kind, i))
+
+    def sling_config(self, k: int) -> Config:
+        """The configuration whose ``sling`` section suspension ``k`` has."""
+        s = self.suspensions[k]
+        return s.config if s.config is not None else self.helicopters[s.helicopter].config
+
+    def holders(self, j: int) -> list[int]:
+        """The suspensions holding load ``j``, in order (the first one adds the load's body and joints)."""
+        return [k for k, s in enumerate(self.suspensions) if s.load == j]
+
+
+# ----------------------------------------------------------------------------- building it
+
+
+def make_slings(rig: RigSpec) -> list[SlingBase]:
+    """Suspension k's sling model, each carrying its load's model (one model per load, shared by the
+    suspensions that hold it)."""
+    loads = [make_load(ld.config) for ld in rig.loads]
+    return [make_sling(rig.sling_config(k), loads[s.load]) for k, s in enumerate(rig.suspensions)]
+
+
+def _hook_world(spec: mujoco.MjSpec, prefix: str, config: Config) -> np.ndarray:
+    """The hook of the sized helicopter ``prefix`` in ``spec``, level, MuJoCo world [m]."""
+    return np.array(spec.body(prefix + names.HELICOPTER).pos) + np.array(frd_to_flu(config.hook_position))
+
+
+def _shared_hang_point(rig: RigSpec, j: int, hooks: Sequence[np.ndarray]) -> np.ndarray:
+    """Where load ``j``'s attachment hangs when several ropes hold it, MuJoCo world [m]: below the centroid of
+    their hooks ``hooks`` (MuJoCo world [m], in :meth:`RigSpec.holders` order), as high as the ropes' unstretched
+    lengths allow (the tightest one just taut; not an equilibrium of an uneven rig: the load settles from
+    there)."""
+    ks = rig.holders(j)
+    centre = np.mean(hooks, axis=0)
+    z = math.inf
+    for k, hook in zip(ks, hooks, strict=True):
+        length, reach = rig.sling_config(k).sling.length, float(np.hypot(*(hook[:2] - centre[:2])))
+        if reach >= length:
+            raise ValueError(f"suspension {k}: sling.length = {length:g} m cannot reach load {j}, {reach:.2f} m "
+                             "sideways from its hook (the load starts below the centroid of its hooks)")
+        z = min(z, hook[2] - math.sqrt(length * length - reach * reach))
+    return np.array([centre[0], centre[1], z])
+
+
+def _orient(spec: mujoco.MjSpec, prefix: str, euler: Sequence[float]) -> None:
+    """Turn the helicopter ``prefix`` to ``euler`` (phi, theta, psi) [rad]: its free joint's ``qpos0``, and so the
+    rig's keyframe.  Level (all zero) leaves the spec untouched."""
+    if any(euler):
+        spec.body(prefix + names.HELICOPTER).quat = frames.dcm_to_mj_quat(frames.euler_to_dcm(*euler))
+
+
+def _add_helicopters(spec: mujoco.MjSpec, rig: RigSpec) -> None:
+    """Several helicopters: each a prefixed copy of ``mjcf/helicopter.xml``'s (its actuators, sensors and cameras
+    come with it), sized from its own airframe; then the unprefixed template goes."""
+    spec.copy_during_attach = True
+    template = spec.body(names.HELICOPTER)
+    for i, h in enumerate(rig.helicopters):
+        p = rig.prefix("helicopter", i)
+        spec.worldbody.add_frame().attach_body(template, p, "")
+        size_helicopter(spec, h.config, h.mount, h.position_world, p)
+        spec.delete(spec.key(p + names.KEY_HOVER))  # the copy's own; the rig's one keyframe is written compiled
+        _orient(spec, p, h.euler)
+    spec.delete(template)  # its actuators, sensors and cameras with it
+    spec.camera(names.CAMERA_GROUND).targetbody = rig.prefix("helicopter", 0) + names.HELICOPTER
+
+
+def compose(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjSpec:
+    """The MjSpec of ``rig``: the scene, the helicopters sized from their airframes, each suspension's sling and
+    the loads.  ``slings[k]`` is suspension k's sling (:func:`make_slings`); its and its load's name prefixes
+    are set here.  The default rig is the same sequence of edits as before rigs existed, so the same model."""
+    if len(slings) != len(rig.suspensions):
+        raise ValueError(f"{len(slings)} sling models for the rig's {len(rig.suspensions)} suspensions")
+    cfg = rig.config
+    spec = mujoco.MjSpec.from_file(str(MJCF_DIR / "scene.xml"))
+    base = cfg.physics.timestep
+    spec.option.timestep = min((s.timestep(base) for s in slings), default=base)
+    spec.option.integrator = _INTEGRATORS[cfg.physics.integrator]
+    spec.option.gravity = [0.0, 0.0, -cfg.environment.gravity]
+    if len(rig.helicopters) == 1:
+        h = rig.helicopters[0]
+        size_helicopter(spec, h.config, h.mount, h.position_world)
+        _orient(spec, "", h.euler)
+    else:
+        _add_helicopters(spec, rig)
+    for k, (s, sling) in enumerate(zip(rig.suspensions, slings, strict=True)):
+        hp, lp = rig.prefix("helicopter", s.helicopter), rig.prefix("load", s.load)
+        sling.prefixes = names.Prefixes(hp, rig.prefix("suspension", k), lp)
+        holders = rig.holders(s.load)
+        if k != holders[0]:
+            if not isinstance(sling, TendonSling):  # pragma: no cover - RigSpec refuses a chain here
+                raise ValueError(f"suspension {k}: a {sling.kind} sling cannot share its load")
+            sling.add_rope(spec)
+            continue
+        # the load's swivel (a box's) ties it to the helicopter of its first suspension
+        sling.load.prefixes = names.Prefixes(hp, "", lp)
+        if len(holders) == 1:
+            sling.add_to_spec(spec, _hook_world(spec, hp, rig.helicopters[s.helicopter].config))
+        else:  # level hooks here: build_rig_model hangs it again from the compiled hooks
+            hooks = [_hook_world(spec, rig.prefix("helicopter", rig.suspensions[i].helicopter),
+                                 rig.helicopters[rig.suspensions[i].helicopter].config) for i in holders]
+            sling.add_to_spec(spec, _shared_hang_point(rig, s.load, hooks) + [0.0, 0.0, sling.sling.length])
+    return spec
+
+
+def build_rig_model(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjModel:
+    """Compile ``rig`` (see :func:`compose`), with its ``hover`` keyframe, the slings left bound to the model.
+
+    The keyframe: the helicopters at their positions and attitudes (level, heading north by default), at
+    rest; a load on one sling hanging still below its hook, the sling stretched by its weight (the analytic
+    hang); a load on several ropes below the centroid of their hooks, the tightest just taut.  Its ``ctrl`` is
+    zero (the force callback writes the actuators at every step).
+    """
+    spec = compose(rig, slings)
+    # The compiler runs mj_forward on MjData of its own, which a Python mjcb_control cannot be
+    # handed (the bindings raise); such a hook is lifted for the duration of the compile.  The compiled
+    # callback (slung_mj.model.hotpath) passes an MjData it does not know over, and stays: lifting the
+    # process-wide hook would take the forces away from simulators stepping in other threads meanwhile.
+    callback = mujoco.get_mjcb_control()
+    lift = callback is not None and not hotpath.is_callback(callback)
+    if lift:
+        mujoco.set_mjcb_control(None)
+    try:
+        model = spec.compile()
+        # the hang needs the compiled model; its result goes straight into the compiled keyframe (without a
+        # load: qpos0, the helicopters where the spec put them)
+        data = mujoco.MjData(model)
+        mujoco.mj_kinematics(model, data)
+        for sling in slings:
+            sling.bind(model)
+        for j in range(len(rig.loads)):
+            ks = rig.holders(j)
+            sling = slings[ks[0]]
+            hook_w = data.site_xpos[sling.hook_sid].copy()
+            if len(ks) > 1:
+                # the first sling's hang from a point above the shared one: its attachment lands on it
+                point = _shared_hang_point(rig, j, [data.site_xpos[slings[k].hook_sid].copy() for k in ks])
+                hook_w = point + [0.0, 0.0, sling.sling.length + sling.static_stretch()]
+            sling.hang(data, hook_w, np.zeros(3), np.eye(3), np.zeros(3), exact=False)
+        model.key_qpos[model.key(names.KEY_HOVER).id] = data.qpos
+        return model
+    finally:
+        if lift:
+            mujoco.set_mjcb_control(callback)
+
+
+# ----------------------------------------------------------------------------- stepping a rig
+
+
+class Rig:
+    """A rig of any shape, stepping in MuJoCo with the Python force callback (see the module's docstring).
+
+    Args:
+        spec: its parts.
+        aero: each helicopter's rotor and airframe loads from its models and :attr:`HelicopterPart.controls`;
+            ``False``: its 14 actuators stay zero.
+
+    Attributes:
+        spec, model, data: the parts, the compiled model (started at its ``hover`` keyframe) and its data.
+        helicopters, suspensions, loads: the built parts (:func:`make_parts`), their readers on them.
+        wind: the rig's steady wind, earth NED [m/s] (``spec.config.wind.velocity``).
+    """
+
+    def __init__(self, spec: RigSpec, *, aero: bool = True):
+        self.spec = spec
+        self.aero = aero
+        slings = make_slings(spec)
+        install_warning_handler()
+        self.model = build_rig_model(spec, slings)
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.KEY_HOVER).id)
+        self.helicopters, self.suspensions, self.loads = make_parts(spec, self.model, self.data, slings)
+        self.wind = tuple(float(x) for x in spec.config.wind.velocity)
+        self._wind_world = (self.wind[0], -self.wind[1], -self.wind[2])  # NED -> MuJoCo world (NWU)
+        self._callback_error: BaseException | None = None
+        self._closed = False
+        _REGISTRY[id(self.data)] = self
+        # the compiled callback takes this MjData in its Python mode only: a C structure describes one
+        # helicopter, and this model has other offsets
+        self._fast = hotpath.attach_python(self) if _install_dispatcher() else None
+        self.forward()
+
+    @property
+    def compiled_callback(self) -> bool:
+        """Always False: a rig's forces are computed in Python (the compiled callback hands them back)."""
+        return False
+
+    @property
+    def time(self) -> float:
+        """Sim time [s]."""
+        return float(self.data.time)
+
+    def _apply_forces(self) -> None:
+        d, ww = self.data, self._wind_world
+        for h in self.helicopters:
+            h.apply_wrench(ww, self.aero)
+        for s in self.suspensions:
+            s.sling.apply(d)
+        for ld in self.loads:
+            ld.apply(ww)
+
+    #: what the compiled callback calls back in its Python mode (slung_mj.model.hotpath._python_rest)
+    _python_part = _apply_forces
+
+    def _check(self, what: str) -> None:
+        if self._closed:
+            raise SimulatorClosedError(f"Rig.{what}: the rig is closed; close() released its force callback")
+        if self._callback_error is not None:
+            exc, self._callback_error = self._callback_error, None
+            raise exc
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps.
+
+        Raises:
+            SimulatorClosedError: after :meth:`close`; or what the force callback raised (the compiled
+                callback's Python mode cannot pass an exception through MuJoCo's C frames: it is raised here).
+        """
+        self._check("step")
+        for _ in range(n):
+            mujoco.mj_step(self.model, self.data)
+        self._check("step")
+
+    def forward(self) -> None:
+        """Recompute everything derived from the current state (no time advance)."""
+        self._check("forward")
+        mujoco.mj_forward(self.model, self.data)
+        self._check("forward")
+
+    def flight_states(self) -> list[FlightState]:
+        """Each helicopter's flight state, in the rig's order."""
+        return [h.flight_state(self.wind) for h in self.helicopters]
+
+    def close(self) -> None:
+        """Unregister from the force callback (idempotent); the state stays readable."""
+        self._closed = True
+        _REGISTRY.pop(id(self.data), None)
+        if self._fast is not None:
+            hotpath.detach(self._fast)
+            self._fast = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
