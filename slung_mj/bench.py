@@ -258,10 +258,10 @@ def task_rates(seconds: float) -> dict:
 def sweep_speedup(cases: int, duration: float) -> dict:
     """A sweep of ``cases`` hover runs, serial and on a local pool of 2 worker processes: the speed-up (the
     pool's start-up, a fresh interpreter importing the package in each worker, included)."""
-    from .runs.sweep import Case, run_sweep
+    from .runs.sweep import SweepCase, run_sweep
 
     masses = [300.0 + 400.0 * i / max(cases - 1, 1) for i in range(cases)]
-    todo = [Case(i, {"load.mass": m}) for i, m in enumerate(masses)]
+    todo = [SweepCase(i, {"load.mass": m}) for i, m in enumerate(masses)]
     times = {}
     with tempfile.TemporaryDirectory() as tmp:
         for workers in (1, 2):

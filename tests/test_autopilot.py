@@ -22,7 +22,7 @@ from slung_mj.cli import main
 from slung_mj.config import ConfigError, make_config, override
 from slung_mj.control.actuators import Actuators
 from slung_mj.control.autopilot import design as D
-from slung_mj.control.autopilot.law import Autopilot
+from slung_mj.control.autopilot.law import AutopilotLaw
 from slung_mj.control.autopilot.schedule import Schedule, load_or_design, schedule_key
 from slung_mj.control.base import Reference
 from slung_mj.control.sensors import CableAngleSensor
@@ -31,7 +31,7 @@ from slung_mj.model.sim import Simulator
 from slung_mj.runs import scenario as scn
 from slung_mj.runs.metrics import log_decrement_damping
 from slung_mj.runs.runner import run_scenario
-from slung_mj.units import KNOT
+from slung_mj.units import G0, KNOT
 
 
 @pytest.fixture(autouse=True)
@@ -101,7 +101,7 @@ def test_alds_simulation_matches_linear_response(alds):
     sched = load_or_design(cfg)
     sim = Simulator(cfg, altitude=60.0)
     tp = trim(sim, position=(0.0, 0.0, -60.0))
-    ap = Autopilot(sched, sim, cfg)
+    ap = AutopilotLaw(sched, sim, cfg)
     ref = Reference(position=(0.0, 0.0, -60.0), psi=0.0, trim=tp.controls, phi=tp.phi, theta=tp.theta)
     ss = sim.sling_state()
     rel = np.array(ss.load_position) - np.array(ss.hook_position)
@@ -275,7 +275,7 @@ def test_coordinated_turn_at_60_kt():
     assert abs(psi[-1] - 45.0) < 1.0
     rate = np.gradient(np.unwrap(a["psi"]), a["t"])
     steady = rate > 0.9 * rate.max()
-    bank = np.degrees(np.arctan(60 * KNOT * rate[steady] / 9.80665))
+    bank = np.degrees(np.arctan(60 * KNOT * rate[steady] / G0))
     trim_phi = math.degrees(r.summary["trim"]["phi"])
     assert np.allclose(np.degrees(a["phi"][steady]) - trim_phi, bank, atol=1.5)
 

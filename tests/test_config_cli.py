@@ -11,6 +11,7 @@ import pytest
 
 from slung_mj import ConfigError, Simulator, hover_trim, load_airframe, make_config, override
 from slung_mj.config import AIRFRAME_DIR
+from slung_mj.units import G0
 
 
 def _cli(*args, cwd=None):
@@ -57,7 +58,7 @@ def test_user_airframe_toml_is_data_not_code(tmp_path):
     assert af.name == "heavy105" and af.mass == 2500.0
     sim = Simulator(override(make_config(af), ["load.kind=none"]))
     trim = hover_trim(sim)
-    assert trim.thrust == pytest.approx(2500.0 * 9.80665, rel=0.005)
+    assert trim.thrust == pytest.approx(2500.0 * G0, rel=0.005)
     bad = tmp_path / "bad.toml"
     bad.write_text(text.replace("radius = 4.91", "radius = -4.91"))
     with pytest.raises(ConfigError, match="main_rotor.radius"):

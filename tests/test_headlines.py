@@ -6,6 +6,7 @@ import pytest
 from slung_mj.runs import scenario as scn
 from slung_mj.runs.metrics import RunMetrics
 from slung_mj.runs.runner import run_scenario
+from slung_mj.units import G0
 
 
 def test_run_ending_before_its_disturbance_has_no_settling_time():
@@ -32,5 +33,5 @@ def test_hoist_rescue_tension_ratio_is_against_the_person_not_the_hook():
     r = run_scenario(scn.get("hoist-rescue"), out=None)
     s = r.summary
     assert s["max_load_mass_kg"] == 110.0
-    assert s["max_tension_over_weight"] == pytest.approx(s["max_tension_N"] / (110.0 * 9.80665))
+    assert s["max_tension_over_weight"] == pytest.approx(s["max_tension_N"] / (110.0 * G0))
     assert 1.0 < s["max_tension_over_weight"] < 3.0

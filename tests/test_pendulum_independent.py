@@ -19,13 +19,13 @@ import math
 import numpy as np
 import pytest
 
-from slung_mj.units import FOOT, POUND
+from slung_mj.units import FOOT, G0, POUND
 
 ORDER = ("u", "w", "q", "theta", "v", "p", "phi", "r")
 
 
 def independent_poles(a_heli: np.ndarray, m_heli: float, inertia: tuple[float, float, float, float],
-                      m_load: float, hook_depth: float, length: float, g: float = 9.80665) -> np.ndarray:
+                      m_load: float, hook_depth: float, length: float, g: float = G0) -> np.ndarray:
     """Eigenvalues of Padfield's 8-state hover model ``a_heli`` coupled to the pendulum (see the module)."""
     ixx, iyy, izz, ixz = inertia
     n = 12  # the 8 states, theta_c, phi_c, their rates
@@ -76,7 +76,7 @@ def test_independent_model_matches_the_pendulum_poles(padfield_reference, lb):
     ours = np.linalg.eigvals(lm.A)
     theirs = independent_poles(np.array(padfield_reference["lynx"]["A"]), af.mass, (af.Ixx, af.Iyy, af.Izz, af.Ixz),
                                cfg.load.mass, cfg.hook_position[2], length)
-    omega0 = math.sqrt(9.80665 / length)
+    omega0 = math.sqrt(G0 / length)
     a, b = _pendulum_poles(ours, omega0), _pendulum_poles(theirs, omega0)
     assert len(a) == len(b) == 2
     for x, y in zip(a, b, strict=True):

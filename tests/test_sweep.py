@@ -7,7 +7,7 @@ import pytest
 
 from slung_mj.config import make_config
 from slung_mj.io.record import load_npz
-from slung_mj.runs.sweep import Case, grid, latin_hypercube, make_cases, run_sweep
+from slung_mj.runs.sweep import SweepCase, grid, latin_hypercube, make_cases, run_sweep
 
 GRID = ["load.mass=200kg:700kg:3", "seed=0:1"]  # 6 cases
 
@@ -36,7 +36,7 @@ def test_grid_and_latin_hypercube():
         assert sorted(strata) == list(range(10))  # one sample in each tenth: a Latin hypercube
     assert latin_hypercube(cfg, ["load.mass=100:500"], 4, seed=1) == latin_hypercube(cfg, ["load.mass=100:500"], 4,
                                                                                         seed=1)
-    assert Case(0, {"seed": 2.0, "load.mass": 300.0}).assignments == ["seed=2", "load.mass=300.0"]
+    assert SweepCase(0, {"seed": 2.0, "load.mass": 300.0}).assignments == ["seed=2", "load.mass=300.0"]
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +84,7 @@ def test_resume_skips_finished_cases(tmp_path):
 
 
 def test_a_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path):
-    cases = [Case(0, {"load.mass": 300.0}), Case(1, {"load.mass": -5.0}), Case(2, {"load.mass": 400.0})]
+    cases = [SweepCase(0, {"load.mass": 300.0}), SweepCase(1, {"load.mass": -5.0}), SweepCase(2, {"load.mass": 400.0})]
     rows = run_sweep("hover", cases, tmp_path, duration=0.5)
     assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
     assert "load.mass" in rows[1]["reason"]

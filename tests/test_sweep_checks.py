@@ -15,14 +15,15 @@ import pytest
 from slung_mj import cli
 from slung_mj.config import ConfigError, make_config
 from slung_mj.runs import sweep
-from slung_mj.runs.sweep import CASE_RECORD, MANIFEST, Case, make_cases, plan_sweep, run_sweep
+from slung_mj.runs.sweep import CASE_RECORD, MANIFEST, SweepCase, make_cases, plan_sweep, run_sweep
+from slung_mj.units import G0
 
-G = 9.80665
+G = G0  # standard gravity, the configuration's default
 DT = 0.5  # s per case: long enough to trim and hang the load, short enough for a test
 
 
 def _masses(*kg):
-    return [Case(i, {"load.mass": float(m)}) for i, m in enumerate(kg)]
+    return [SweepCase(i, {"load.mass": float(m)}) for i, m in enumerate(kg)]
 
 
 def _strict(path: Path):

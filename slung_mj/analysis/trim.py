@@ -35,11 +35,12 @@ from ..model import names
 from ..model.helicopter import engine_power
 from ..model.sim import Simulator
 from ..model.state import CONTROL_NAMES, PilotControls
+from ..units import KNOT
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-G_MAX_SPEED = 140 * 1852 / 3600 * 1.05  # the data cover 0-140 kt
+G_MAX_SPEED = 140 * KNOT * 1.05  # the data cover 0-140 kt
 #: the fastest steady turn trimmed [rad/s] (20 deg/s; a rate-one turn is 3 deg/s)
 MAX_TURN_RATE = math.radians(20.0)
 #: height of the CG [m] at which the trim, linearize and validate commands trim: the load clears the ground

@@ -5,6 +5,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..units import KNOT
+
 
 def _load_euler(quat: np.ndarray) -> np.ndarray:
     """Euler 3-2-1 (phi, theta, psi) [rad] of the load from MuJoCo world quaternions (w, x, y, z), (n, 4)."""
@@ -47,7 +49,7 @@ def hook_loads(arrays: dict, title: str, path: Path) -> Path:
     ax[2, 0].plot(t, np.degrees(arrays["phi"]), label="roll phi")
     ax[2, 0].plot(t, np.degrees(arrays["theta"]), label="pitch theta")
     ax[2, 0].set_ylabel("helicopter attitude [deg]")
-    ax[2, 1].plot(t, arrays["airspeed"] / (1852.0 / 3600.0), label="airspeed")
+    ax[2, 1].plot(t, arrays["airspeed"] / KNOT, label="airspeed")
     ax[2, 1].set_ylabel("airspeed [kt]")
     for a in ax.flat:
         a.grid(alpha=0.3)

@@ -35,7 +35,7 @@ from .outputs import Outputs, check_viewer, new_run_folder, start_writer, study_
 from .outputs import sink_specs as _sink_specs
 from .sampling import sample
 from .scenario import Scenario
-from .start import make_controller, scenario_config, start
+from .start import controller_name, make_controller, scenario_config, start
 from .status import RunStatus
 
 if TYPE_CHECKING:
@@ -136,7 +136,7 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
                     "physics_timestep": sim.timestep, "control_rate": 1.0 / (ticks[1] * sim.timestep),
                     "log_rate": 1.0 / (ticks[2] * sim.timestep), "trim": trim.as_dict(),
                     "time_epoch": "sim time t = 0 at the trimmed start", "mount": "free", "altitude": altitude,
-                    "controller": type(stab).__name__}
+                    "controller": controller_name(stab)}
             run.open(meta, outputs, duration, progress, keep_arrays)
             summary = run.fly(stab, ref, ticks, progress, duration)
             summary |= run.scenario_summary(ref, shaper_info, summary["status"])
@@ -249,7 +249,7 @@ class _Run:
         self.arrays = record.arrays() if record.keep else {}
         summary = _summary(scenario, self.cfg, self.trim, status, reason, record, wall, sim.timestep)
         summary |= {"end": end, "mujoco_warnings": mj_warnings} | metrics.summary()
-        summary |= {"controller": type(stab).__name__, "flight_start_unix_s": flight_start}
+        summary |= {"controller": controller_name(stab), "flight_start_unix_s": flight_start}
         if self.rows_lost:  # the files' rows; the extremes and metrics are of every row the run computed
             summary |= {"rows": len(record) - self.rows_lost, "rows_lost": self.rows_lost,
                         "sim_time": self.files_end or 0.0}

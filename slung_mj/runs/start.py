@@ -27,15 +27,21 @@ def scenario_config(scenario: Scenario, assignments: Sequence[str] = ()) -> Conf
 def make_controller(cfg: Config, sim: Simulator, trim: TrimPoint, scenario: Scenario) -> Controller:
     """The controller ``cfg.controller`` names, for the trimmed simulator."""
     if cfg.controller == "autopilot":
-        from ..control.autopilot.law import Autopilot
+        from ..control.autopilot.law import AutopilotLaw
         from ..control.autopilot.schedule import load_or_design
 
-        return Autopilot(load_or_design(cfg), sim, cfg, alds=scenario.alds, trim=trim)
+        return AutopilotLaw(load_or_design(cfg), sim, cfg, alds=scenario.alds, trim=trim)
     if cfg.controller == "none":
         from ..control.autopilot.law import FixedControls
 
         return FixedControls(trim.controls)
     return HoverStabiliser(control_sensitivity(sim), gravity=cfg.environment.gravity)
+
+
+def controller_name(controller: Controller) -> str:
+    """What a run records as its ``controller``: the controller's ``record_name`` where it has one (a class
+    renamed keeps its earlier name in the records), else its class's name."""
+    return getattr(controller, "record_name", type(controller).__name__)
 
 
 def reference_path(scenario: Scenario, cfg: Config):
@@ -88,4 +94,4 @@ def start(scenario: Scenario, cfg: Config, controller=None) -> tuple[Simulator, 
     return sim, trim, stab, ref, altitude, shaper_info
 
 
-__all__ = ["scenario_config", "make_controller", "reference_path", "start"]
+__all__ = ["scenario_config", "make_controller", "controller_name", "reference_path", "start"]

@@ -12,7 +12,7 @@ Latin hypercube (``scipy.stats.qmc.LatinHypercube``, seeded), and ``seed=FIRST:L
 the run's random seed (turbulence, sensor noise).  The cases are counted before any is built (at most
 :data:`MAX_CASES` unless ``max_cases`` says more, never more than :data:`MAX_CASES_CEILING`), and every
 distinct grid value is checked against its field's declared range before anything runs.  They are built by
-:mod:`slung_mj.runs.sweep_cases` (``Case``, ``grid``, ``latin_hypercube``, ``make_cases`` and the
+:mod:`slung_mj.runs.sweep_cases` (``SweepCase``, ``grid``, ``latin_hypercube``, ``make_cases`` and the
 limits), imported here so that ``from slung_mj.runs.sweep import ...`` finds them.
 
 Provenance.  ``OUT/sweep.json`` records the sweep (scenario, ``--set`` assignments and the hash of the
@@ -43,7 +43,7 @@ from .sweep_cases import (  # noqa: F401 - the sweep's public names, re-exported
     MAX_AXIS,
     MAX_CASES,
     MAX_CASES_CEILING,
-    Case,
+    SweepCase,
     case_difference,
     checked_cases,
     extended_cases,
@@ -251,9 +251,9 @@ class SweepPlan:
     duration: float  #: sim time per case [s]
     sets: tuple[str, ...]
     base_sha256: str  #: of the configuration the cases start from (scenario and ``sets``)
-    cases: list[Case]
+    cases: list[SweepCase]
     kept: dict[int, dict]
-    todo: list[Case]
+    todo: list[SweepCase]
     held: int = 0  #: the cases of the sweep the folder held before
     #: for a table of an extended sweep, whose cases set different keys: the value of a key a case leaves alone
     defaults: dict = field(default_factory=dict)
@@ -269,7 +269,7 @@ class SweepPlan:
                 "cases": [{"case": c.index, "inputs": c.inputs} for c in self.cases]}
 
 
-def _read_manifest(out: Path) -> tuple[dict, list[Case]]:
+def _read_manifest(out: Path) -> tuple[dict, list[SweepCase]]:
     man = _read_json(out / MANIFEST)
     if man is None:
         why = "unreadable" if (out / MANIFEST).exists() else "missing"
@@ -278,7 +278,7 @@ def _read_manifest(out: Path) -> tuple[dict, list[Case]]:
     try:
         if man["format"] != _FORMAT:
             raise ValueError(f"format {man['format']!r}, this slung-mj reads {_FORMAT}")
-        held = [Case(int(c["case"]), {str(k): float(v) for k, v in c["inputs"].items()}) for c in man["cases"]]
+        held = [SweepCase(int(c["case"]), {str(k): float(v) for k, v in c["inputs"].items()}) for c in man["cases"]]
         str(man["scenario"]), float(man["duration_s"]), list(man["sets"])
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise ConfigError(f"--out {out}: {MANIFEST} is not a sweep record this slung-mj reads ({exc}); give "
@@ -301,8 +301,8 @@ def _check_same_base(man: dict, out: Path, scenario: str, duration: float, sets:
                           f"{' '.join(sets) or '(none)'}: another starting configuration; give another --out")
 
 
-def _folder_cases(out: Path, cases: list[Case], base, *, scenario: str, duration: float, sets: tuple[str, ...],
-                  base_sha: str, resume: bool, extend: bool) -> tuple[list[Case], list[Case], dict]:
+def _folder_cases(out: Path, cases: list[SweepCase], base, *, scenario: str, duration: float, sets: tuple[str, ...],
+                  base_sha: str, resume: bool, extend: bool) -> tuple[list[SweepCase], list[SweepCase], dict]:
     """What ``out`` makes of this sweep's ``cases``: ``(cases the table lists, cases the folder held before,
     defaults of an extended table)``.  An empty or missing folder holds none; one that is not empty needs
     ``resume`` (its cases must be these, case for case) or ``extend`` (these are added), and a sweep of the
@@ -328,13 +328,13 @@ def _folder_cases(out: Path, cases: list[Case], base, *, scenario: str, duration
     return cases, held, {}
 
 
-def _kept_and_todo(cases: list[Case], out: Path, base, expect: dict, *,
-               held: bool) -> tuple[dict[int, dict], list[Case]]:
+def _kept_and_todo(cases: list[SweepCase], out: Path, base, expect: dict, *,
+               held: bool) -> tuple[dict[int, dict], list[SweepCase]]:
     """The rows kept from the folder's case folders (by case index) and the cases to run: a case is kept
     only where the folder ``held`` cases and its folder shows it finished ok (:func:`_kept_row`)."""
     kept, todo = {}, []
     for c in cases:
-        def resolve(c: Case = c) -> tuple[str, int] | None:
+        def resolve(c: SweepCase = c) -> tuple[str, int] | None:
             try:
                 cfg = override(base, c.assignments)
             except ConfigError:  # a case that cannot be configured never finished
@@ -349,7 +349,7 @@ def _kept_and_todo(cases: list[Case], out: Path, base, expect: dict, *,
     return kept, todo
 
 
-def plan_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: float | None = None,
+def plan_sweep(scenario: str, cases: Sequence[SweepCase], out: Path, *, duration: float | None = None,
                sets: Sequence[str] = (), resume: bool = False, extend: bool = False) -> SweepPlan:
     """Decide what a sweep does in ``out``, writing nothing; ConfigError for a folder it must not use.
 
@@ -538,7 +538,7 @@ def execute(plan: SweepPlan, *, workers: int | None = None, client=None,
     return table
 
 
-def run_sweep(scenario: str, cases: Sequence[Case], out: Path, *, duration: float | None = None,
+def run_sweep(scenario: str, cases: Sequence[SweepCase], out: Path, *, duration: float | None = None,
               sets: Sequence[str] = (), workers: int | None = None, scheduler: str | None = None, client=None,
               resume: bool = False, extend: bool = False, progress: Callable[[int], None] | None = None) -> list[dict]:
     """Run ``cases`` of ``scenario`` (with ``sets`` before each case's inputs) and write ``out/sweep.csv``:

@@ -31,7 +31,7 @@ MAX_AXIS = 10_000
 
 
 @dataclass(frozen=True)
-class Case:
+class SweepCase:
     """One run of a sweep: its index (input order, and its folder ``case-NNNN``) and inputs (``key -> SI
     value``)."""
 
@@ -206,7 +206,7 @@ def latin_hypercube(cfg, specs: Sequence[str], n: int, seed: int = 0, max_cases:
 
 
 def make_cases(cfg, grid_specs: Sequence[str] = (), sample_specs: Sequence[str] = (), samples: int = 0,
-               seed: int = 0, max_cases: int = MAX_CASES) -> list[Case]:
+               seed: int = 0, max_cases: int = MAX_CASES) -> list[SweepCase]:
     """The sweep's cases in input order: every grid point crossed with every sample.
 
     ``cfg`` is the configuration the cases start from (the scenario's, with the sweep's ``--set``).  Raises
@@ -229,7 +229,7 @@ def make_cases(cfg, grid_specs: Sequence[str] = (), sample_specs: Sequence[str] 
     keys = [k for k, _ in values]
     g = [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*[v for _, v in values])] or [{}]
     s = latin_hypercube(cfg, sample_specs, samples, seed, max_cases) if sample_specs else [{}]
-    return [Case(i, {**a, **b}) for i, (a, b) in enumerate(itertools.product(g, s))]
+    return [SweepCase(i, {**a, **b}) for i, (a, b) in enumerate(itertools.product(g, s))]
 
 
 # ----------------------------------------------------------------------------- lists of cases
@@ -240,7 +240,7 @@ def _fmt(inputs: dict) -> str:
     return ", ".join(f"{k}={v:g}" for k, v in inputs.items()) or "no inputs"
 
 
-def case_difference(held: list[Case], cases: list[Case]) -> str:
+def case_difference(held: list[SweepCase], cases: list[SweepCase]) -> str:
     """How the cases a folder ``held`` differ from a sweep's ``cases``: their counts, and the first case
     that is not the same (index and inputs), for the message refusing to resume."""
     text = f"{len(held)} case{'s' * (len(held) != 1)}"
@@ -250,7 +250,7 @@ def case_difference(held: list[Case], cases: list[Case]) -> str:
     return f"{text}, this sweep {len(cases)}"
 
 
-def checked_cases(cases: Sequence[Case]) -> list[Case]:
+def checked_cases(cases: Sequence[SweepCase]) -> list[SweepCase]:
     """``cases`` as a list; ConfigError for two cases with one index (each names its own folder) or an input
     that is not a finite number."""
     cases = list(cases)
@@ -263,14 +263,14 @@ def checked_cases(cases: Sequence[Case]) -> list[Case]:
     return cases
 
 
-def extended_cases(held: list[Case], cases: list[Case], base) -> tuple[list[Case], dict]:
+def extended_cases(held: list[SweepCase], cases: list[SweepCase], base) -> tuple[list[SweepCase], dict]:
     """The folder's cases ``held`` followed by those of ``cases`` it lacks, numbered on from its last, and the
     value on ``base`` of every key some case sets (what a case that leaves the key alone runs with).  Two
     cases are the same when they run with the same values of every key, set or left at the default."""
     keys = list(dict.fromkeys(k for c in [*held, *cases] for k in c.inputs))
     defaults = {k: current_value(base, k) for k in keys}
 
-    def signature(c: Case) -> tuple:
+    def signature(c: SweepCase) -> tuple:
         return tuple(c.inputs.get(k, defaults[k]) for k in keys)
 
     seen = {signature(h) for h in held}
@@ -278,6 +278,6 @@ def extended_cases(held: list[Case], cases: list[Case], base) -> tuple[list[Case
     for c in cases:
         if (s := signature(c)) not in seen:
             seen.add(s)
-            union.append(Case(nxt, c.inputs))
+            union.append(SweepCase(nxt, c.inputs))
             nxt += 1
     return union, defaults

@@ -60,7 +60,7 @@ _FORCE_MOMENT_ROWS = ("u", "w", "q", "v", "p", "r")
 
 
 @dataclass(frozen=True)
-class Reference:
+class PadfieldReference:
     """Padfield's Helisim model at one speed: the 8-state A and B (SI, :data:`ORDER`) and the trim attitudes
     inferred from its gravity terms [rad] (NaN where the data give none)."""
 
@@ -81,13 +81,13 @@ def reference_data() -> dict:
     return _data("padfield_hover.toml")
 
 
-def forward_reference(airframe: str, speed_kt: int) -> Reference:
+def forward_reference(airframe: str, speed_kt: int) -> PadfieldReference:
     """Padfield's model of ``airframe`` at ``speed_kt`` (0 = hover, or one of 20, 60, 120)."""
     if speed_kt not in SPEEDS_KT:
         raise ValueError(f"speed = {speed_kt} kt: Padfield's tables give {', '.join(map(str, SPEEDS_KT))} kt")
     d = reference_data()[airframe] if speed_kt == 0 else _data("padfield_forward.toml")[airframe][f"kt{speed_kt}"]
     lm = LinearModel(np.array(d["A"], dtype=float), np.array(d["B"], dtype=float), ORDER)
-    return Reference(airframe, speed_kt, lm, float(d.get("trim_theta_rad_inferred", math.nan)),
+    return PadfieldReference(airframe, speed_kt, lm, float(d.get("trim_theta_rad_inferred", math.nan)),
                      float(d.get("trim_phi_rad_inferred", math.nan)))
 
 

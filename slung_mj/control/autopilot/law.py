@@ -50,8 +50,9 @@ def variant_for(cfg: Config, alds: bool | None = None) -> str:
     return ap.mode if (on and cfg.load.kind != "none") else f"{ap.mode}-noalds"
 
 
-class Autopilot:
-    """Gain-scheduled LQR autopilot.
+class AutopilotLaw:
+    """Gain-scheduled LQR autopilot: the control law that flies ``cfg.autopilot``
+    (:class:`slung_mj.config.Autopilot`, its configuration).
 
     Args:
         schedule: from :func:`~slung_mj.control.autopilot.schedule.load_or_design`.
@@ -61,6 +62,10 @@ class Autopilot:
         trim: the run's trim point (:class:`~slung_mj.analysis.trim.TrimPoint`), to carry its difference from
             the design's trim as a bias (see ``__init__``); None: the schedule's trims as they are.
     """
+
+    #: what a run records as its ``controller`` (summary and metadata): the name the class had before it was
+    #: renamed, so that the records of runs stay comparable across versions
+    record_name = "Autopilot"
 
     def __init__(self, schedule: Schedule, sim: Simulator, cfg: Config,
                  alds: Callable[[float], bool] | None = None, trim=None):
@@ -213,6 +218,11 @@ class Autopilot:
         command = u0 - k @ z
         out = self.actuators.step(command, dt)
         return PilotControls(*(float(x) for x in out))
+
+
+#: deprecated: the earlier name of :class:`AutopilotLaw`, which the configuration class
+#: :class:`slung_mj.config.Autopilot` shares
+Autopilot = AutopilotLaw
 
 
 class FixedControls:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...units import KNOT
 from .design import VARIANTS
 from .schedule import Schedule
 
@@ -33,7 +34,7 @@ def table(rep: dict) -> str:
     """The report as text."""
     lines = [f"autopilot design, variant {rep['variant']} (schedule {rep['key']}): closed loop with the load"]
     for e in rep["speeds"]:
-        kt = e["speed"] / (1852.0 / 3600.0)
+        kt = e["speed"] / KNOT
         pend = e["pendulum_damping"]
         lines.append(f"  {kt:5.0f} kt: {'stable' if e['stable'] else 'UNSTABLE'}, min damping {e['min_damping']:.2f}, "
                      f"pendulum damping {pend if pend is None else f'{pend:.2f}'}"
@@ -58,7 +59,7 @@ def plot(schedule: Schedule, out: Path, variant: str) -> list[Path]:
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
-    kt = schedule.speeds / (1852.0 / 3600.0)
+    kt = schedule.speeds / KNOT
     k = schedule.gains[variant]
     st = schedule.states
     fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
@@ -86,7 +87,7 @@ def plot(schedule: Schedule, out: Path, variant: str) -> list[Path]:
     for i, s in enumerate(schedule.speeds):
         ev = np.array(schedule.analysis[i][variant]["eigenvalues"])
         ax.plot(ev[:, 0], ev[:, 1], "x", color=cmap(i / max(1, len(schedule.speeds) - 1)),
-                label=f"{s / (1852.0 / 3600.0):.0f} kt")
+                label=f"{s / KNOT:.0f} kt")
     for z in (0.15, 0.3, 0.5):
         r = np.linspace(0, 6, 10)
         ax.plot(-r * z, r * math.sqrt(1 - z * z), ":", color="grey", lw=0.8)
