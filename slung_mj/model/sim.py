@@ -51,7 +51,7 @@ from .callback import _REGISTRY, SimulatorClosedError, _install_dispatcher, inst
 from .callback import _dispatch as _dispatch  # re-exported: the bench and the tests install it by this name
 from .helicopter import Helicopter
 from .load import make_load
-from .named import Named
+from .named_arrays import Named
 from .parts import make_parts
 from .rig import RigSpec, build_rig_model
 from .sling import make_sling
