@@ -43,14 +43,15 @@ def test_interleaved_simulators_match_separate_runs():
 
 
 def test_mcap_payloads_repeat_exactly(tmp_path):
-    from slung_mj.io.mcap_log import _iter_messages
+    """Every message the same, its time counted from its run's start (the log times are wall-clock times)."""
+    from mcap_times import relative_messages
+
     from slung_mj.runs.runner import Outputs, run_scenario
     from slung_mj.runs.scenario import get
 
     payloads = []
     for i in range(2):
         res = run_scenario(get("hover"), duration=3.0, out=tmp_path / str(i), outputs=Outputs(rrd=False))
-        payloads.append([(ch.topic, msg.log_time, msg.data) for _, ch, msg in
-                         _iter_messages(res.folder / "trajectory.mcap")])
+        payloads.append(relative_messages(res.folder / "trajectory.mcap"))
     assert len(payloads[0]) > 100
     assert payloads[0] == payloads[1]

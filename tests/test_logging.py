@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+from datetime import datetime
 from pathlib import Path
 
 import jsonschema
@@ -63,7 +64,12 @@ def test_mcap_metadata_and_time(short_run):
     assert "mujoco" in meta["versions"] and "slung-mj" in meta["versions"]
     with open(path, "rb") as fh:
         times = [m.log_time for _, _, m in make_reader(fh).iter_messages(topics=["/helicopter/state"])]
-    assert times[0] == 0 and np.allclose(np.diff(times), 1e9 / 50)  # sim time in ns, 50 Hz
+    # the wall clock at the run's start plus the sim time [ns] (50 Hz): the run's date, not 1970; t is sim time
+    start = int(meta["log_time_start_ns"])
+    assert times[0] == start and np.allclose(np.diff(times), 1e9 / 50) and arrays["t"][0] == 0.0
+    assert datetime.fromisoformat(meta["wall_clock_start"]).timestamp() == pytest.approx(start / 1e9, abs=1e-5)
+    flight = json.loads((short_run.folder / "summary.json").read_text())["flight_start_unix_s"]
+    assert 0 <= flight - start / 1e9 < 60  # the log opens as the run starts, before the first step
 
 
 def test_mcap_round_trip_is_exact(short_run, tmp_path):
@@ -103,7 +109,8 @@ def test_mcap_block_encoding_gives_the_same_bytes_whatever_the_block(short_run, 
     blocks = [{k: v[i:i + 50] for k, v in arrays.items()} for i in range(0, n, 50)]
     messages = {}
     for name, by_block in (("rows", False), ("blocks", True)):
-        with McapSink(tmp_path / f"{name}.mcap", {"x": 1}, {}, precision=precision) as sink:
+        # the same wall-clock start for both: the log times are that start plus the sim time
+        with McapSink(tmp_path / f"{name}.mcap", {"x": 1}, {}, precision=precision, start_ns=17 * 10**17) as sink:
             for b in blocks:
                 rows = rows_of(b)
                 if by_block:
@@ -216,7 +223,9 @@ def test_a_killed_run_s_writer_finishes_every_file(tmp_path):
 
 def test_the_writer_process_writes_what_the_run_s_own_process_writes(tmp_path):
     """The same run with the files written in the log writer process and between the steps: the CSV and the
-    MCAP's messages byte for byte, the NPZ's arrays exactly."""
+    MCAP's messages byte for byte (their times counted from each run's start), the NPZ's arrays exactly."""
+    from mcap_times import relative_messages
+
     folders = []
     for i, wp in enumerate((True, False)):
         res = run_scenario(get("hover"), duration=3.0, out=tmp_path / str(i), progress=False,
@@ -231,11 +240,7 @@ def test_the_writer_process_writes_what_the_run_s_own_process_writes(tmp_path):
     for k in npz_a:
         assert np.array_equal(npz_a[k], npz_b[k], equal_nan=True), k
 
-    def messages(folder):
-        with open(folder / "trajectory.mcap", "rb") as fh:
-            return [(c.topic, m.log_time, m.data) for _, c, m in make_reader(fh).iter_messages()]
-
-    assert messages(a) == messages(b)
+    assert relative_messages(a / "trajectory.mcap") == relative_messages(b / "trajectory.mcap")
 
 
 def test_a_full_disk_ends_the_run_failed_with_every_file_readable(tmp_path):

@@ -18,12 +18,21 @@ Layout
   helicopter and world -> load.  ``/scene``: ``foxglove.SceneUpdate``: the helicopter and the load once,
   locked to their frames (they move with ``/tf``), and the sling's polyline at every row; with ``float32``
   their numbers are rounded to float32 as well (Foxglove's schemas are doubles: the rounding makes them
-  compress as floats do).
-  Frame ``world`` is MuJoCo's: x north, y west, z up (as Foxglove expects, z up).
+  compress as floats do).  The helicopter is the one the MP4 draws, part for part (the scene's
+  ``helicopter_parts``, :mod:`slung_mj.io.shapes`: cabin, canopy, tail boom, fin, tailplane, mast, rotor
+  discs, skids), so its heading reads; a scene without them gets a cabin and a rotor disc.
+  Frame ``world`` is MuJoCo's: x north, y west, z up (as Foxglove expects, z up); frame ``helicopter`` its
+  body frame (x forward, y left, z up).
+* ``layout``: a Foxglove layout file beside the log (:mod:`slung_mj.io.foxglove`; the run folder's
+  ``foxglove_layout.json``).
 * Metadata ``slung_mj``: the full configuration, package and dependency versions, seed, time epoch;
   ``slung_mj.units``: the unit and meaning of every field.
-* Log and publish time: sim time in nanoseconds since the start of the run (t = 0 at the trimmed start;
-  the epoch is the run's start, not 1970).  The wall-clock start is in the metadata.
+* Log and publish time, and the ``/tf`` and ``/scene`` timestamps: the wall clock at the run's start
+  (``start_ns``, ns since 1970 UTC) plus the sim time, so that Foxglove shows the run's date and time of
+  day.  The sim time itself is every record message's ``t`` (double; t = 0 at the trimmed start), which
+  is what :func:`read_record` reads; the start is in the metadata (``wall_clock_start``, ISO 8601 UTC, and
+  ``log_time_start_ns``).  Logs of earlier versions counted the log time from 0 (sim time); they read
+  the same.
 
 Crash safety: messages go into zstd chunks of about 256 KiB, each flushed to the OS as soon as it
 is complete, so a killed process leaves every completed chunk readable (:func:`read_mcap` reads such a
@@ -35,6 +44,7 @@ import json
 import logging
 import math
 import struct
+import time
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -55,8 +65,10 @@ except ImportError:  # pragma: no cover - then mcap raises its own UnsupportedCo
 from .. import __version__
 from ..config import ConfigError
 from ..files import dumps
+from .foxglove import add_parts
 from .record import BlockSink
 from .schema import COLUMNS, TOPICS, VECTORS
+from .shapes import fallback_parts
 
 CHUNK_SIZE = 256 * 1024
 #: the record channels' number formats (``Outputs.mcap_precision``, ``slung-mj run --mcap-precision``)
@@ -190,12 +202,18 @@ class McapSink(BlockSink):
         path: new file (never overwritten).
         meta: run metadata (configuration, versions, seed, ...), stored as MCAP metadata.
         scene: dict with ``load_kind``, ``load_size`` [m], ``rotor_radius`` [m], ``fuselage`` (l, w, h) [m]
-            for the Foxglove scene.
+            and ``helicopter_parts`` (:func:`slung_mj.io.shapes.body_parts`) for the Foxglove scene.
+        precision: the record channels' numbers, ``float32`` or ``float64``.
+        start_ns: the wall clock at the run's start [ns since 1970, UTC], the log times' origin (default:
+            now); a rewrite of the same run (a salvage) passes the same.
+        layout: also write the Foxglove layout file (:func:`slung_mj.io.foxglove.write_layout`) there.
     """
 
-    def __init__(self, path: Path, meta: dict, scene: dict | None = None, precision: str = "float32"):
+    def __init__(self, path: Path, meta: dict, scene: dict | None = None, precision: str = "float32",
+                 start_ns: int | None = None, layout: Path | None = None):
         _check_precision(precision)  # before the file exists
         self.path = Path(path)
+        self.start_ns = time.time_ns() if start_ns is None else int(start_ns)
         self.precision = precision
         # the 3D topics' doubles are rounded to float32 too (their schema is Foxglove's): what a viewer draws
         self._visual = (lambda v: float(np.float32(v))) if precision == "float32" else float
@@ -217,10 +235,12 @@ class McapSink(BlockSink):
                                           data=build_file_descriptor_set(cls).SerializeToString())
             self._channels[topic] = self._w.register_channel(topic=topic, message_encoding="protobuf", schema_id=sid)
         info = {k: dumps(v) if not isinstance(v, str) else v for k, v in meta.items()}
-        info["time_epoch"] = "log_time = sim time in ns since the run's start (t = 0 at the trimmed start)"
+        info["time_epoch"] = ("log_time = log_time_start_ns (the wall clock at the run's start, ns since 1970 UTC) "
+                              "+ sim time in ns; the sim time is each message's t (t = 0 at the trimmed start)")
         info["precision"] = (f"{precision}: the record channels' numbers (t and {', '.join(EXACT_TOPICS)} are "
                              f"always float64); /tf and /scene are rounded to it")
-        info["wall_clock_start"] = datetime.now(UTC).isoformat()
+        info["wall_clock_start"] = datetime.fromtimestamp(self.start_ns / 1e9, UTC).isoformat()
+        info["log_time_start_ns"] = str(self.start_ns)
         self._w.add_metadata("slung_mj", info)
         units = {}
         for topic in TOPICS:
@@ -229,6 +249,10 @@ class McapSink(BlockSink):
                 units[name] = f"[{unit}] {doc}".strip()
         self._w.add_metadata("slung_mj.units", units)
         self._closed = False
+        if layout is not None:
+            from .foxglove import write_layout
+
+            write_layout(layout)
 
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
         """The rows of a block, their record messages encoded together (a single row is a block of one)."""
@@ -239,7 +263,7 @@ class McapSink(BlockSink):
         tf_channel, scene_channel = channels["/tf"], channels["/scene"]
         with np.errstate(over="ignore"):  # a diverging run's values beyond float32's range: infinite, quietly
             for i, row in enumerate(rows):
-                ns = int(round(row["t"] * 1e9))
+                ns = self.start_ns + int(round(row["t"] * 1e9))
                 has_load = math.isfinite(row["tension"]) and math.isfinite(row["load_x"])
                 for channel, msgs, load_topic in record:
                     if has_load or not load_topic:
@@ -276,18 +300,7 @@ class McapSink(BlockSink):
         sc = self._scene
         heli = su.entities.add(frame_id="helicopter", id="helicopter", frame_locked=True)
         heli.timestamp.FromNanoseconds(ns)
-        lf, wf, hf = sc.get("fuselage", (4.0, 1.6, 1.7))
-        cab = heli.spheres.add()
-        cab.size.x, cab.size.y, cab.size.z = lf, wf, hf
-        cab.color.r, cab.color.g, cab.color.b, cab.color.a = 0.85, 0.25, 0.15, 1.0
-        cab.pose.orientation.w = 1.0
-        disc = heli.cylinders.add()
-        hub = sc.get("hub_flu", (0.0, 0.0, 1.5))
-        disc.pose.position.x, disc.pose.position.y, disc.pose.position.z = hub
-        disc.pose.orientation.w = 1.0
-        r = sc.get("rotor_radius", 5.0)
-        disc.size.x, disc.size.y, disc.size.z = 2 * r, 2 * r, 0.05
-        disc.color.r, disc.color.g, disc.color.b, disc.color.a = 0.1, 0.1, 0.1, 0.35
+        add_parts(heli, sc.get("helicopter_parts") or fallback_parts(sc), self._visual)
         if has_load:
             load = su.entities.add(frame_id="load", id="load", frame_locked=True)
             load.timestamp.FromNanoseconds(ns)

@@ -4,9 +4,9 @@ versions; this one is written for rerun-sdk 0.41).
 Contents
 --------
 * ``/world`` (view coordinates: right-handed, z up; MuJoCo's world: x north, y west, z up):
-  ``/world/helicopter`` (Transform3D per row, with static child geometry: cabin, tail boom, main- and
-  tail-rotor discs), ``/world/load`` (Transform3D + box or sphere), ``/world/sling`` (a line strip per row),
-  ``/world/hook`` (point).
+  ``/world/helicopter`` (Transform3D per row, with static child geometry: the helicopter the MP4 draws,
+  part for part, :mod:`slung_mj.io.shapes`), ``/world/load`` (Transform3D + box or sphere), ``/world/sling``
+  (a line strip per row), ``/world/hook`` (point).
 * ``/plots/<topic>/<field>``: every scalar of the record as a time series (topics as in the MCAP log).
 * All on the ``sim_time`` timeline (seconds since the run's start), sent with ``send_columns`` in blocks.
 * A default blueprint: the 3D view beside the key plots (cable angles, tension, attitude, controls).
@@ -31,6 +31,7 @@ from ..frames import ned_to_world, wxyz_to_xyzw
 from .errors import ViewerError
 from .record import BlockSink
 from .schema import COLUMNS, TOPICS, VECTORS
+from .shapes import axis_z, fallback_parts
 
 TIMELINE = "sim_time"
 APP_ID = "slung_mj"
@@ -65,24 +66,7 @@ def blueprint() -> rrb.Blueprint:
 
 def _static_scene(rec: rr.RecordingStream, scene: dict) -> None:
     rec.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    lf, wf, hf = scene.get("fuselage", (4.0, 1.6, 1.7))
-    rec.log("/world/helicopter/cabin", rr.Ellipsoids3D(half_sizes=[[lf / 2, wf / 2, hf / 2]], colors=[[217, 64, 38]],
-                                                        fill_mode="solid"), static=True)
-    hub = np.asarray(scene.get("hub_flu", (0.0, 0.0, 1.5)))
-    tail = np.asarray(scene.get("tail_flu", (-6.0, 0.3, 1.7)))
-    r = scene.get("rotor_radius", 5.0)
-    rt = scene.get("tail_radius", 1.0)
-    rec.log("/world/helicopter/rotor", rr.Cylinders3D(lengths=[0.05], radii=[r], centers=[hub],
-                                                      colors=[[40, 40, 40, 90]], fill_mode="solid"), static=True)
-    rec.log("/world/helicopter/tail_rotor", rr.Cylinders3D(lengths=[0.03], radii=[rt], centers=[tail],
-                                                           rotation_axis_angles=[rr.RotationAxisAngle(axis=[1, 0, 0],
-                                                                                                      degrees=90)],
-                                                           colors=[[40, 40, 40, 90]], fill_mode="solid"), static=True)
-    rec.log("/world/helicopter/tail_boom", rr.Capsules3D(lengths=[float(np.linalg.norm(tail - [-0.3 * lf, 0, 0]))],
-                                                         radii=[0.15], translations=[[-0.3 * lf, 0, 0.2 * hf]],
-                                                         rotation_axis_angles=[rr.RotationAxisAngle(axis=[0, 1, 0],
-                                                                                                    degrees=-90)],
-                                                         colors=[[217, 64, 38]]), static=True)
+    _helicopter(rec, scene.get("helicopter_parts") or fallback_parts(scene))
     kind = scene.get("load_kind", "none")
     size = scene.get("load_size", (2.4, 1.8, 1.8))
     if kind == "box":
@@ -91,6 +75,28 @@ def _static_scene(rec: rr.RecordingStream, scene: dict) -> None:
     elif kind == "point":
         rec.log("/world/load/body", rr.Ellipsoids3D(half_sizes=[[size[0] / 4] * 3], colors=[[64, 102, 191]],
                                                     fill_mode="solid"), static=True)
+
+
+def _helicopter(rec: rr.RecordingStream, parts: list[dict]) -> None:
+    """The helicopter's parts (:func:`slung_mj.io.shapes.body_parts`, body frame FLU) as static children of
+    ``/world/helicopter``, one entity each (``/world/helicopter/tail_boom``, ...)."""
+    for p in parts:
+        kind, half, quat = p["kind"], p["half"], wxyz_to_xyzw(np.asarray(p["quat"], dtype=float))
+        colour = [[int(round(255 * c)) for c in p["rgba"]]]
+        if kind == "ellipsoid":
+            arch = rr.Ellipsoids3D(half_sizes=[half], centers=[p["pos"]], quaternions=[quat], colors=colour,
+                                   fill_mode="solid")
+        elif kind == "box":
+            arch = rr.Boxes3D(half_sizes=[half], centers=[p["pos"]], quaternions=[quat], colors=colour,
+                              fill_mode="solid")
+        elif kind == "cylinder":
+            arch = rr.Cylinders3D(lengths=[2 * half[2]], radii=[half[0]], centers=[p["pos"]], quaternions=[quat],
+                                  colors=colour, fill_mode="solid")
+        else:  # a capsule starts at its translation and runs along its +z axis
+            start = np.asarray(p["pos"]) - half[2] * axis_z(p["quat"])
+            arch = rr.Capsules3D(lengths=[2 * half[2]], radii=[half[0]], translations=[start], quaternions=[quat],
+                                 colors=colour)
+        rec.log(f"/world/helicopter/{p['name']}", arch, static=True)
 
 
 def _send_block(rec: rr.RecordingStream, rows: dict[str, np.ndarray], has_load: bool) -> None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
@@ -103,20 +104,31 @@ def check_viewer(outputs: Outputs) -> None:
         rerun_log.check_viewer_url(outputs.rerun_connect)
 
 
+def scene_of(cfg: Config) -> dict:
+    """What the 3D logs draw (:func:`slung_mj.io.schema.scene_info`) with the helicopter's parts as the MP4
+    draws them, read from a model built from ``cfg`` (about 30 ms): every view shows the same helicopter."""
+    from ..io.schema import scene_info
+    from ..io.shapes import body_parts
+    from ..model.build import build_model
+
+    return scene_info(cfg) | {"helicopter_parts": body_parts(build_model(cfg))}
+
+
 def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str]) -> list[tuple]:
     """The file sinks ``outputs`` asks for, as ``("module:Class", args, kwargs)`` (opened here or in the log
-    writer process, which imports the module), the NPZ last; their file names are appended to ``files``."""
-    from ..io.schema import scene_info
-
-    scene = scene_info(cfg)
+    writer process, which imports the module), the NPZ last; their file names are appended to ``files``.
+    The MCAP's log times count from the wall clock now (the run's start), which its spec carries so that a
+    salvage writes the same; its Foxglove layout file goes beside it."""
+    scene = scene_of(cfg)
     specs: list[tuple] = []
     if outputs.csv:
         specs.append(("slung_mj.io.record:CsvSink", (folder / "trajectory.csv",), {}))
         files.append("trajectory.csv")
     if outputs.mcap:
         specs.append(("slung_mj.io.mcap_log:McapSink", (folder / "trajectory.mcap", meta, scene),
-                      {"precision": outputs.mcap_precision}))
-        files.append("trajectory.mcap")
+                      {"precision": outputs.mcap_precision, "start_ns": time.time_ns(),
+                       "layout": folder / "foxglove_layout.json"}))
+        files += ["trajectory.mcap", "foxglove_layout.json"]
     if outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
         path = folder / "trajectory.rrd" if outputs.rrd else None
         specs.append(("slung_mj.io.rerun_log:RerunSink", (path,), {

@@ -108,7 +108,7 @@ def rerun_recording(source: Path, save: Path | None = None) -> Path:
     Never overwrites a file."""
     from ..io import rerun_log
     from ..io.inputs import check_rrd
-    from ..io.schema import scene_info
+    from .outputs import scene_of
 
     src = find_log(source, (".rrd", ".mcap"))
     if save is not None and Path(save).exists():
@@ -124,7 +124,7 @@ def rerun_recording(source: Path, save: Path | None = None) -> Path:
             os.close(fd)
             dst = Path(name)
             dst.unlink()  # the Rerun file sink creates it
-        rerun_log.write_rrd(arrays, dst, scene=scene_info(cfg), meta=meta)
+        rerun_log.write_rrd(arrays, dst, scene=scene_of(cfg), meta=meta)
         return dst
     check_rrd(src)  # not "saved", nor handed to the viewer, unless it starts as a recording does
     if save is not None:
