@@ -232,70 +232,16 @@ def conclude(study: Study) -> str:
 
 
 def plot(study: Study, folder: Path) -> list[Path]:
-    """Root locus (full and zoomed near Re = 0) and the least-stable trend, as PNGs."""
+    """Root locus (full and zoomed near Re = 0) and the least-stable trend, as PNGs
+    (:mod:`slung_mj.studies.stability_plots`)."""
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from .stability_plots import least_stable_trend, root_locus
 
-    files = []
-    fig, axes = plt.subplots(1, 2, figsize=(14, 5.5), layout="constrained")
-    markers = "os^vD<>p"
-    for k, s in enumerate(study.series):
-        for ax in axes:
-            poles = s.poles()
-            cmap = plt.get_cmap("viridis")
-            for i, p in enumerate(poles):
-                p = p[np.abs(p) > 1e-5]
-                p = np.concatenate([p, np.conj(p[np.abs(p.imag) > 1e-9])])
-                ax.scatter(p.real, p.imag, s=18, marker=markers[k % len(markers)],
-                           color=cmap(i / max(1, len(poles) - 1)), label=s.label if i == 0 else None, zorder=3)
-    for ax, zoom in zip(axes, (False, True), strict=True):
-        ax.axvline(0.0, color="k", lw=0.8)
-        ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_xlabel("Re [1/s]")
-        ax.set_ylabel("Im [rad/s]")
-        ax.grid(True, alpha=0.3)
-        if zoom:
-            near = [p.imag for s_ in study.series for ps in s_.poles() for p in ps if abs(p.real) < 0.6]
-            ax.set_xlim(-0.6, 0.4)
-            ax.set_ylim(-0.05, max(1.0, 1.1 * max(near, default=1.0)))
-            ax.set_title("zoom near Re = 0 (colour: parameter, dark = first)")
-        else:
-            ax.set_title(f"{study.name}: root locus")
-            ax.legend(fontsize=8)
-    # the colour runs from the first swept value (dark) to the last: a colour bar says which value is which
-    key = study.series[0].key
-    lo = min(min(s_.values) for s_ in study.series)
-    hi = max(max(s_.values) for s_ in study.series)
-    if len(study.series) == 1 or all(list(s_.values) == list(study.series[0].values) for s_ in study.series):
-        mappable = plt.cm.ScalarMappable(norm=plt.Normalize(lo, hi), cmap=plt.get_cmap("viridis"))
-        fig.colorbar(mappable, ax=list(axes), label=f"{key} [{_unit_symbol(key)}]", fraction=0.03, pad=0.02)
-    else:  # the series sweep different values (e.g. scaled loads): the colour is the position in each sweep
-        mappable = plt.cm.ScalarMappable(norm=plt.Normalize(0, 1), cmap=plt.get_cmap("viridis"))
-        fig.colorbar(mappable, ax=list(axes), label=f"{key}: first (0) to last (1) value of each series",
-                     fraction=0.03, pad=0.02)
-    path = folder / "root_locus.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    files.append(path)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for s in study.series:
-        ax.plot(s.values, [least_stable(ms).eigenvalue.real for ms in s.modes], "o-", label=f"{s.label}: least stable")
-        ax.plot(s.values, [max((m.eigenvalue.real for m in _pendulum_and_heli(ms)[0]), default=np.nan)
-                           for ms in s.modes],
-                "s--", label=f"{s.label}: pendulum")
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xlabel(f"{study.series[0].key} [{_unit_symbol(study.series[0].key)}]")
-    ax.set_ylabel("max Re [1/s]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    path = folder / "least_stable.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    files.append(path)
-    return files
+    unit = _unit_symbol(study.series[0].key)
+    return [root_locus(study, folder / "root_locus.png", unit),
+            least_stable_trend(study, folder / "least_stable.png", unit, lambda ms: _pendulum_and_heli(ms)[0])]
 
 
 def write(study: Study, folder: Path) -> list[Path]:
