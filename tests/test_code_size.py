@@ -4,12 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
+from radon.complexity import cc_visit
 
 import slung_mj
-
-radon = pytest.importorskip("radon")
-from radon.complexity import cc_visit  # noqa: E402
 
 PKG = Path(slung_mj.__file__).resolve().parent
 MAX_MODULE_LINES, MAX_FUNCTION_LINES, MAX_COMPLEXITY = 600, 80, 20
