@@ -50,7 +50,7 @@ def test_a_closed_simulator_refuses_to_step_and_keeps_its_state_readable():
 def test_a_closed_task_environment_refuses_to_step_reset_or_render():
     env = suite.load("hover_swing_damping", task_kwargs={"random": 0})
     env.reset()
-    env.step(np.asarray(env.physics.sim.controls.as_tuple()))
+    env.step(np.zeros(4))
     t = env.physics.time()
     env.close()
     env.close()  # idempotent
@@ -69,15 +69,14 @@ def test_task_physics_whose_simulator_was_closed_refuses_to_step_until_the_next_
     env = suite.load("hover_swing_damping", task_kwargs={"random": 0})
     try:
         env.reset()
-        trim = np.asarray(env.physics.sim.controls.as_tuple())
         env.physics.sim.close()
         with pytest.raises(SimulatorClosedError, match="its simulator is closed"):
             env.physics.step(1)
         with pytest.raises(SimulatorClosedError, match="its simulator is closed"):
-            env.step(trim)
+            env.step(np.zeros(4))
         env.reset()  # a new episode builds a new simulator
         assert not env.physics.sim.closed
-        assert env.step(np.asarray(env.physics.sim.controls.as_tuple())).mid()
+        assert env.step(np.zeros(4)).mid()
     finally:
         env.close()
 
@@ -153,10 +152,11 @@ def test_the_gymnasium_wrapper_asks_for_reset_after_a_termination():
     gymnasium = pytest.importorskip("gymnasium")
     from gymnasium.error import ResetNeeded
 
-    env = gymnasium.make(registration.IDS["hover_swing_damping"]).unwrapped
+    env = gymnasium.make(registration.IDS["hover_swing_damping"], task_kwargs={"action": "raw_controls"}).unwrapped
     try:
         env.reset(seed=3)
-        # collective and pedal at one stop, cyclic at the other: an upset (or a saturation) within seconds
+        # open loop, collective and pedal at one stop, cyclic at the other: an upset (or a saturation) within
+        # seconds
         action = np.array([-1.0, 1.0, 1.0, -1.0], np.float32)
         for _ in range(500):
             _, _, terminated, truncated, info = env.step(action)
@@ -254,13 +254,15 @@ def test_importing_the_tasks_package_registers_the_ids_without_importing_mujoco(
 
 
 def test_every_id_makes_a_check_env_clean_env_in_an_interpreter_that_imported_only_gymnasium():
-    """Gymnasium 1.x loads no plugins, so the ids' ``module:id`` form is what such a process uses; no
-    MUJOCO_GL is set, so the env declares no render mode and check_env renders nothing."""
+    """Gymnasium 1.x loads no plugins, so the ids' ``module:id`` form is what such a process uses.  No
+    MUJOCO_GL is set: the env still declares ``rgb_array``, check_env renders it (in a render process), the
+    calling process is left without a GL backend, and PyTorch's ``torch._dynamo`` imports after it (where
+    torch is installed)."""
     pytest.importorskip("gymnasium")
     expected = {registration.MODULE_IDS[name]: math.ceil(cls.TIME_LIMIT / suite.CONTROL_TIMESTEP)
                 for name, cls in suite.TASKS.items()}
     code = textwrap.dedent("""
-        import json, math, sys, warnings
+        import importlib.util, json, math, os, sys, warnings
         import gymnasium
         from gymnasium.utils.env_checker import check_env
 
@@ -271,19 +273,23 @@ def test_every_id_makes_a_check_env_clean_env_in_an_interpreter_that_imported_on
             dm = env.unwrapped.dm_env
             # Gymnasium's TimeLimit and the task's own time limit end the episode at the same step
             assert math.ceil(dm._step_limit) == steps, (module_id, dm._step_limit)
-            assert env.unwrapped.metadata["render_modes"] == []
+            assert env.unwrapped.metadata["render_modes"] == ["rgb_array"]
             with warnings.catch_warnings():
                 warnings.simplefilter("error")
                 check_env(env.unwrapped)
             env.close()
             # the plain id, now that the package is imported
             gymnasium.make(module_id.split(":")[1]).close()
-        try:
-            gymnasium.make(module_id, render_mode="rgb_array")
-        except ValueError as e:
-            assert "MUJOCO_GL" in str(e), e
-        else:
-            raise AssertionError("rgb_array without MUJOCO_GL was accepted")
+        env = gymnasium.make(module_id, render_mode="rgb_array")
+        env.reset(seed=0)
+        frame = env.render()
+        assert frame.shape == (240, 320, 3) and frame.dtype.name == "uint8" and frame.std() > 5, frame.std()
+        worker = env.unwrapped.dm_env.physics._worker._proc
+        env.close()
+        assert worker.poll() is not None, "the render process outlived its env"
+        assert "MUJOCO_GL" not in os.environ and "OpenGL.osmesa" not in sys.modules
+        if importlib.util.find_spec("torch") is not None:
+            import torch._dynamo  # noqa: F401
         print("ok")
     """)
     out = subprocess.run([sys.executable, "-c", code, json.dumps(expected)], env=_bare_environment(),

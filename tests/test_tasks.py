@@ -41,6 +41,7 @@ TestConformanceHover = _conformance("hover_swing_damping")
 TestConformancePlacement = _conformance("load_placement")
 TestConformanceTransit = _conformance("transit_with_load")
 TestConformanceHoverAutopilotActions = _conformance("hover_swing_damping", "autopilot")
+TestConformanceHoverRawControls = _conformance("hover_swing_damping", "raw_controls")
 
 
 def test_observations_match_their_documented_shapes_and_are_finite():
@@ -134,8 +135,10 @@ def test_bad_task_arguments_are_clear_errors():
         suite.load("hover_swing_damping", task_kwargs={"assignments": ["sling.kind=chain"]})
 
 
-def test_a_zero_policy_ends_the_episode_through_the_envelope_with_discount_zero():
-    env = suite.load("hover_swing_damping", task_kwargs={"random": 0})
+def test_a_zero_policy_on_the_raw_controls_ends_the_episode_through_the_envelope_with_discount_zero():
+    """Zero on the raw controls is mid-travel, open loop: an upset (the learnable interfaces hold the trim at
+    zero: tests/test_task_actions.py)."""
+    env = suite.load("hover_swing_damping", task_kwargs={"random": 0, "action": "raw_controls"})
     try:
         policy = policies.ZeroPolicy(env)
         ts = env.reset()
@@ -148,11 +151,12 @@ def test_a_zero_policy_ends_the_episode_through_the_envelope_with_discount_zero(
 
 
 def test_the_autopilot_scores_clearly_better_than_trivial_policies_on_hover_swing_damping():
-    """The LQR/ALDS autopilot against a zero, a uniform random and a hands-off (trim held) policy, 5 seeds."""
+    """The LQR/ALDS autopilot against a zero, a uniform random and a hands-off (trim held) policy on the raw
+    controls (open loop), 5 seeds."""
     scores = {}
     for name, make in (("autopilot", policies.AutopilotPolicy), ("zero", policies.ZeroPolicy),
                        ("random", policies.RandomPolicy), ("trim", policies.TrimPolicy)):
-        env = suite.load("hover_swing_damping", task_kwargs={"random": 100},
+        env = suite.load("hover_swing_damping", task_kwargs={"random": 100, "action": "raw_controls"},
                          environment_kwargs={"time_limit": 20.0})
         try:
             policy = make(env)

@@ -13,11 +13,17 @@ episodes.
 
 Actions
 -------
-``action="controls"``: the four pilot controls (theta_0, theta_1s, theta_1c, theta_0t) [rad], bounded by the
-airframe's control travel.  ``action="autopilot"``: references for the LQR autopilot of
-:mod:`slung_mj.control.autopilot` (gain scheduled, with ALDS), as offsets from the task's own reference:
-north, east and down [m] of the held point and the heading [rad], bounded by :data:`AUTOPILOT_BOUNDS`.  The
-autopilot then flies the pilot controls at the control rate.
+Three interfaces (:mod:`slung_mj.tasks.actions`), chosen by ``action``; the two learnable ones hold the trim
+at zero.  ``action="controls"`` (the default): residuals [rad] on the four pilot controls, added to the
+command of the LQR position hold without load feedback, bounded by the design's control deviations.
+``action="autopilot"``: offsets of the held point north, east, down [m] and of the heading [rad] from the
+task's reference, low-passed and rate-limited, flown by the LQR autopilot with ALDS of
+:mod:`slung_mj.control.autopilot`.  ``action="raw_controls"``: the pilot controls themselves, open loop.
+
+Observations
+------------
+:data:`OBSERVATIONS` declares each: shape, unit, meaning, a physical bound (the Gymnasium Box) and a typical
+magnitude (the Gymnasium wrapper divides by it, so that an agent sees numbers of order one).
 
 Termination
 -----------
@@ -43,31 +49,45 @@ from ..control.base import Reference
 from ..model.sling import start_altitude_for_clearance
 from ..runs.effects import EnvelopeMonitor, air_field
 from ..runs.status import RunStatus
+from .actions import INTERFACES, checked
 from .physics import SlungPhysics
+from .registration import CONTROL_TIMESTEP
 
 #: the aircraft of every task unless overridden: a Bo105 with a 500 kg point load on a 15 m elastic sling
 #: (the ``hover`` scenario's)
 NOMINAL = ("airframe=bo105", "sling.kind=elastic", "sling.length=15m", "load.kind=point", "load.mass=500kg")
-ACTIONS = ("controls", "autopilot")
-#: bounds of the autopilot references: offsets of the held point north, east, down [m] and of the heading [rad]
-AUTOPILOT_BOUNDS = np.array([20.0, 20.0, 10.0, math.pi / 4])
+#: the ``action`` modes (:data:`slung_mj.tasks.actions.INTERFACES`), the default first
+ACTIONS = tuple(INTERFACES)
 
-#: the observations: name -> (shape, unit, meaning, bound): the bound is a physical limit of the magnitude (the
-#: Gymnasium wrapper's Box; every flight inside the run envelope stays well within it)
+
+class Observation(collections.namedtuple("Observation", "shape unit meaning bound scale")):
+    """One observation: its shape, unit and meaning; ``bound``, a physical limit of its magnitude (the
+    Gymnasium Box; every flight inside the run envelope stays well within it); ``scale``, its typical
+    magnitude in its unit (the Gymnasium wrapper's normalisation divides by it)."""
+
+
+#: the observations, by name
 OBSERVATIONS = collections.OrderedDict([
-    ("position", ((3,), "m", "helicopter CG relative to the task's reference point, earth NED", 1e4)),
-    ("height", ((1,), "m", "CG height above the ground", 1e4)),
-    ("euler", ((3,), "rad", "roll phi, pitch theta, heading psi less the reference heading (wrapped), 3-2-1",
-               math.pi)),
-    ("velocity", ((3,), "m/s", "velocity over the ground, body axes FRD (u, v, w)", 300.0)),
-    ("rates", ((3,), "rad/s", "body rates p, q, r (FRD)", 100.0)),
-    ("controls", ((4,), "rad", "the pilot controls applied: theta_0, theta_1s, theta_1c, theta_0t", math.pi)),
-    ("cable_angles", ((2,), "rad", "HALAS cable angles theta_c (longitudinal), phi_c (lateral), heading frame",
-                      math.pi)),
-    ("cable_rates", ((2,), "rad/s", "their rates", 1e3)),
-    ("tension", ((1,), "N", "sling tension at the hook", 1e8)),
-    ("target", ((3,), "m", "the task's target for the load, relative to the load, earth NED", 1e4)),
-    ("reference_velocity", ((3,), "m/s", "velocity of the task's reference point, earth NED", 300.0)),
+    ("position", Observation((3,), "m", "helicopter CG relative to the task's reference point, earth NED", 1e4,
+                             10.0)),
+    ("height", Observation((1,), "m", "CG height above the ground", 1e4, 50.0)),
+    ("euler", Observation((3,), "rad", "roll phi, pitch theta, heading psi less the reference heading (wrapped), "
+                          "3-2-1", math.pi, 0.2)),
+    ("velocity", Observation((3,), "m/s", "velocity over the ground, body axes FRD (u, v, w)", 300.0, 10.0)),
+    ("rates", Observation((3,), "rad/s", "body rates p, q, r (FRD)", 100.0, 0.5)),
+    ("controls", Observation((4,), "rad", "the pilot controls applied: theta_0, theta_1s, theta_1c, theta_0t",
+                             math.pi, 0.2)),
+    ("cable_angles", Observation((2,), "rad", "HALAS cable angles theta_c (longitudinal), phi_c (lateral), "
+                                 "heading frame", math.pi, 0.2)),
+    ("cable_rates", Observation((2,), "rad/s", "their rates", 1e3, 0.3)),
+    ("tension", Observation((1,), "N", "sling tension at the hook", 1e8, 5000.0)),
+    ("target", Observation((3,), "m", "the task's target for the load, relative to the load, earth NED", 1e4,
+                           10.0)),
+    ("reference_velocity", Observation((3,), "m/s", "velocity of the task's reference point, earth NED", 300.0,
+                                       10.0)),
+    ("action_state", Observation((4,), "1", "the action interface's state over its bounds: the residual applied "
+                                 "(controls), the reference offset flown (autopilot), zero (raw_controls)", 1.0,
+                                 1.0)),
 ])
 
 
@@ -146,7 +166,9 @@ class SlungLoadTask(control.Task):
 
     Args:
         random: a seed, a ``numpy.random.RandomState`` or None (fresh entropy), for the episodes' draws.
-        action: ``controls`` (the pilot controls) or ``autopilot`` (autopilot references).
+        action: ``controls`` (residuals on the position hold's pilot controls), ``autopilot`` (offsets of the
+            LQR/ALDS autopilot's reference) or ``raw_controls`` (the pilot controls, open loop); see
+            :mod:`slung_mj.tasks.actions`.
         assignments: ``key=value`` configuration overrides after :data:`NOMINAL` (e.g. ``airframe=puma``).
         randomisation: the ranges drawn from (default: the task's :attr:`RANDOMISATION`).
 
@@ -180,6 +202,10 @@ class SlungLoadTask(control.Task):
         if action not in ACTIONS:
             raise ConfigError(f"action = {action!r}: allowed {', '.join(ACTIONS)}")
         self.action = action
+        #: the action interface (:mod:`slung_mj.tasks.actions`)
+        self.actions = INTERFACES[action](self)
+        #: the agent's step [s] (the environment's, set by ``suite.load``)
+        self.control_timestep = CONTROL_TIMESTEP
         assignments = _assignments(assignments)
         self.nominal: Config = override(make_config(), [*NOMINAL, f"autopilot.mode={self.AUTOPILOT_MODE}",
                                                         *assignments])
@@ -189,7 +215,6 @@ class SlungLoadTask(control.Task):
             raise ConfigError(f"randomisation = {randomisation!r}: expected a slung_mj.tasks.base.Randomisation")
         self.randomisation = randomisation or self.RANDOMISATION
         self._schedule = None
-        self.autopilot = None
         self.episode: Episode | None = None
         self.trim: TrimPoint | None = None
         self.reference: Reference | None = None
@@ -240,10 +265,10 @@ class SlungLoadTask(control.Task):
         self.start(physics)
         sim.forward()
         self.reference = self.make_reference(physics)
-        self.autopilot = self.make_autopilot(physics) if self.action == "autopilot" else None
         self._envelope = EnvelopeMonitor(sim)
         self._measured = None
         self.status, self.reason = None, ""
+        self.actions.start(physics)
 
     def measured(self, physics: SlungPhysics):
         """(flight state, cable measurement, sling state) of the simulator now, computed once per state: the
@@ -275,10 +300,10 @@ class SlungLoadTask(control.Task):
 
     def make_autopilot(self, physics: SlungPhysics):
         """The LQR/ALDS autopilot for this episode's simulator: the nominal design, the episode's trim as its
-        bias (see :class:`~slung_mj.control.autopilot.law.Autopilot`)."""
-        from ..control.autopilot.law import Autopilot
+        bias (see :class:`~slung_mj.control.autopilot.law.AutopilotLaw`)."""
+        from ..control.autopilot.law import AutopilotLaw
 
-        return Autopilot(self.schedule(), physics.sim, physics.sim.config, trim=self.trim)
+        return AutopilotLaw(self.schedule(), physics.sim, physics.sim.config, trim=self.trim)
 
     def target(self, physics: SlungPhysics) -> np.ndarray:
         """Where the load should be now, earth NED [m] (the base: under the reference point, as trimmed)."""
@@ -287,38 +312,16 @@ class SlungLoadTask(control.Task):
 
     # ------------------------------------------------------------------ actions
     def action_spec(self, physics: SlungPhysics) -> specs.BoundedArray:
-        if self.action == "controls":
-            sim = physics.sim
-            return specs.BoundedArray((4,), np.float64, np.array(sim.control_min), np.array(sim.control_max),
-                                      name="theta_0,theta_1s,theta_1c,theta_0t [rad]")
-        return specs.BoundedArray((4,), np.float64, -AUTOPILOT_BOUNDS, AUTOPILOT_BOUNDS,
-                                  name="north,east,down [m],heading [rad] offsets of the autopilot reference")
+        return self.actions.spec(physics)
 
     def before_step(self, action, physics: SlungPhysics) -> None:
-        """Apply ``action``, shape (4,), in the units of :meth:`action_spec`.
+        """Apply ``action``, shape (4,), in the units of :meth:`action_spec` (clipped to its bounds).
 
         Raises:
             ValueError: an action that is not numeric, not of shape (4,) (a scalar is not broadcast: each
                 control is the agent's own choice) or not finite.
         """
-        name = self.action_spec(physics).name
-        try:
-            a = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"action = {action!r}: expected a numeric array of shape (4,) ({name})") from None
-        if a.shape != (4,):
-            raise ValueError(f"action: expected shape (4,) ({name}), got shape {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError(f"action = {a.tolist()}: every value must be finite ({name})")
-        if self.action == "controls":
-            physics.set_control(a)
-            return
-        a = np.clip(a, -AUTOPILOT_BOUNDS, AUTOPILOT_BOUNDS)
-        ref = self.reference
-        shifted = dataclasses.replace(ref, position=tuple(np.asarray(ref.position) + a[:3]), psi=ref.psi + a[3],
-                                      heading=None if ref.heading is None else (lambda t: ref.heading(t) + a[3]))
-        st = self.measured(physics)[0]
-        physics.set_control(self.autopilot.update(st.t, st, shifted).as_tuple())
+        self.actions.apply(checked(action, self.action_spec(physics).name), physics)
 
     def after_step(self, physics: SlungPhysics) -> None:
         physics.sim.forward()  # the derived quantities (positions, tension) of the state after the step
@@ -336,8 +339,8 @@ class SlungLoadTask(control.Task):
 
     # ------------------------------------------------------------------ observations
     def observation_spec(self, physics: SlungPhysics):
-        return collections.OrderedDict((k, specs.Array(shape, np.float64, name=f"{k} [{unit}]"))
-                                       for k, (shape, unit, *_) in OBSERVATIONS.items())
+        return collections.OrderedDict((k, specs.Array(o.shape, np.float64, name=f"{k} [{o.unit}]"))
+                                       for k, o in OBSERVATIONS.items())
 
     def get_observation(self, physics: SlungPhysics) -> collections.OrderedDict:
         sim = physics.sim
@@ -358,6 +361,7 @@ class SlungLoadTask(control.Task):
         obs["tension"] = np.array([ss.tension])
         obs["target"] = self.target(physics) - load
         obs["reference_velocity"] = np.asarray(vel, dtype=np.float64)
+        obs["action_state"] = self.actions.state.copy()
         return obs
 
     # ------------------------------------------------------------------ shared reward terms

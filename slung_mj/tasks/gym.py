@@ -12,18 +12,22 @@ steps (1500, 3000 and 2000 at 50 Hz); a ``time_limit`` or ``control_timestep`` o
 ``environment_kwargs`` needs ``max_episode_steps=`` to match (``registration.max_episode_steps``), since
 Gymnasium's ``TimeLimit`` wrapper counts steps and the task counts seconds.
 
-Observations: a ``spaces.Dict`` of the suite's observations (float64, units and bounds in
-:data:`slung_mj.tasks.base.OBSERVATIONS`, clipped to those bounds).  Actions: a ``Box`` in [-1, 1]^4
-(float32), mapped linearly onto the task's bounded action spec (the pilot controls' travel, or the
-autopilot references' bounds), as Gymnasium recommends; an action must have the Box's shape (4,) (nothing is
-broadcast) and be finite, and is clipped to [-1, 1].  ``terminated``: the run envelope ended the episode
-(``info["status"]`` says how); ``truncated``: the time limit.  After either, ``step`` raises
-``gymnasium.error.ResetNeeded`` until ``reset()``.  ``reset(seed=S)`` reseeds the task's draws, so a seed
-gives the same episode.
+Observations: a ``spaces.Dict`` of the suite's observations (float64, :data:`slung_mj.tasks.base.OBSERVATIONS`),
+each clipped to its physical bound and, by default (``normalise=True``), divided by its typical magnitude, so
+that an agent sees numbers of order one (``normalise=False``: SI units, as the dm_env gives them).  Actions: a
+``Box`` in [-1, 1]^4 (float32), mapped linearly onto the task's bounded action spec, as Gymnasium recommends;
+for the default interface (``controls``: residuals on the position hold's pilot controls) and for
+``autopilot`` (the autopilot's reference offsets) the Box's 0 holds the trim (:mod:`slung_mj.tasks.actions`).
+An action must have the Box's shape (4,) (nothing is broadcast) and be finite, and is clipped to [-1, 1].
+``terminated``: the run envelope ended the episode (``info["status"]`` says how); ``truncated``: the time
+limit.  After either, ``step`` raises ``gymnasium.error.ResetNeeded`` until ``reset()``.  ``reset(seed=S)``
+reseeds the task's draws, so a seed gives the same episode.
 
-Rendering (``render_mode="rgb_array"``) needs ``MUJOCO_GL`` (``osmesa`` or ``egl``) set before ``mujoco`` is
-imported; without it the env declares no render modes (so Gymnasium's ``check_env`` renders nothing) and
-``render_mode="rgb_array"`` is refused when the env is built.
+Rendering (``render_mode="rgb_array"``: the chase camera, 320 x 240) needs nothing set beforehand: where
+``MUJOCO_GL`` was not set before mujoco was imported, the frames are drawn in a render process
+(:mod:`slung_mj.tasks.rendering`), so Gymnasium's ``check_env``, which renders every declared mode, passes in
+a process that never chose a backend, beside PyTorch.  Only ``MUJOCO_GL=disable`` (rendering turned off)
+leaves the env with no render mode.
 """
 from __future__ import annotations
 
@@ -38,12 +42,13 @@ from .registration import IDS, MODULE_IDS  # noqa: F401  (part of this module's 
 
 
 def _can_render() -> bool:
-    """Whether offscreen frames can be drawn in this process (``MUJOCO_GL`` chosen in time, and not ``disable``)."""
-    from ..io.video import check_gl
+    """Whether frames can be drawn, here or in a render process: not when ``MUJOCO_GL`` turns rendering off."""
+    from ..config import ConfigError
+    from ..env import mujoco_gl
 
     try:
-        check_gl()
-    except ValueError:  # VideoError, or ConfigError for a MUJOCO_GL that turns rendering off
+        mujoco_gl(render=True)
+    except ConfigError:
         return False
     return True
 
@@ -55,30 +60,33 @@ class SlungLoadEnv(gymnasium.Env):
         task_name: one of ``suite.ALL_TASKS``.
         task_kwargs, environment_kwargs: as for :func:`slung_mj.tasks.suite.load` (``random`` is replaced by
             the seed given to ``reset``).
-        render_mode: None or ``rgb_array`` (the chase camera, 320 x 240; needs ``MUJOCO_GL``).
+        render_mode: None or ``rgb_array`` (the chase camera, 320 x 240).
+        normalise: divide each observation by its typical magnitude (``OBSERVATIONS[k].scale``); False: SI.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
 
     def __init__(self, task_name: str = "hover_swing_damping", task_kwargs: dict | None = None,
-                 environment_kwargs: dict | None = None, render_mode: str | None = None):
+                 environment_kwargs: dict | None = None, render_mode: str | None = None, normalise: bool = True):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode = {render_mode!r}: allowed None or 'rgb_array'")
         can_render = _can_render()
         if render_mode is not None and not can_render:
-            from ..io.video import check_gl
+            from ..env import mujoco_gl
 
-            check_gl()  # raises, saying which variable to set
+            mujoco_gl(render=True)  # raises, saying which variable turned rendering off
         self.render_mode = render_mode
         self._env = suite.load(task_name, task_kwargs, environment_kwargs)
         spec = self._env.action_spec()
         self._low, self._high = np.asarray(spec.minimum, float), np.asarray(spec.maximum, float)
         self.action_space = spaces.Box(-1.0, 1.0, shape=spec.shape, dtype=np.float32)
-        self._bounds = {k: b for k, (_, _, _, b) in OBSERVATIONS.items()}
+        self._bounds = {k: o.bound for k, o in OBSERVATIONS.items()}
+        self._scales = {k: (o.scale if normalise else 1.0) for k, o in OBSERVATIONS.items()}
         self.observation_space = spaces.Dict({
-            k: spaces.Box(-self._bounds[k], self._bounds[k], shape=s.shape, dtype=np.float64)
+            k: spaces.Box(-self._bounds[k] / self._scales[k], self._bounds[k] / self._scales[k], shape=s.shape,
+                          dtype=np.float64)
             for k, s in self._env.observation_spec().items()})
-        # the instance's render modes are those this process can draw (check_env renders every declared one)
+        # the instance's render modes: none where MUJOCO_GL turns rendering off (check_env renders each one)
         self.metadata = {**self.metadata, "render_modes": list(self.metadata["render_modes"]) if can_render else [],
                          "render_fps": int(round(1.0 / self._env.control_timestep()))}
         # "new" (no reset yet), "running", or "ended" (terminated or truncated): step needs reset() in the
@@ -94,7 +102,7 @@ class SlungLoadEnv(gymnasium.Env):
         # clipped to the Box: a non-finite or absurd value can only come with a diverged state, which the
         # envelope ends the episode on (terminated) in the same step
         return {k: np.clip(np.nan_to_num(np.asarray(v, dtype=np.float64)), -self._bounds[k], self._bounds[k])
-                for k, v in observation.items()}
+                / self._scales[k] for k, v in observation.items()}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -118,7 +126,8 @@ class SlungLoadEnv(gymnasium.Env):
         if not np.isfinite(a).all():
             raise ValueError(f"action = {a.tolist()}: every value must be finite")
         a = np.clip(a, -1.0, 1.0)
-        return self._low + (a + 1.0) * 0.5 * (self._high - self._low)
+        # about the middle, so that the Box's 0 is exactly the interface's 0 where its bounds are symmetric
+        return 0.5 * (self._low + self._high) + a * 0.5 * (self._high - self._low)
 
     def step(self, action):
         """One control step.

@@ -35,6 +35,7 @@ class SlungPhysics(control.Physics):
         self.sim: Simulator | None = None
         self.field = None
         self._renderers: dict = {}
+        self._worker = None  # the render process, where this one cannot draw (see render)
         self._closed = False
         self.rebuild(config, altitude)
 
@@ -111,21 +112,41 @@ class SlungPhysics(control.Physics):
     # ------------------------------------------------------------------ pictures
     def render(self, height: int = 240, width: int = 320, camera_id: str = "chase") -> np.ndarray:
         """An RGB frame, uint8, shape (height, width, 3), from the camera preset ``chase``, ``side`` or
-        ``ground`` (those of ``slung-mj render``), the rope drawn thick enough to see."""
-        from ..io.video import SceneRenderer
+        ``ground`` (those of ``slung-mj render``), the rope drawn thick enough to see.
 
-        self._live("render")  # a renderer made after close() would never be released
+        Drawn in this process when its ``MUJOCO_GL`` was set before mujoco was imported, else in a render
+        process (:mod:`slung_mj.tasks.rendering`), so that rendering needs no backend chosen beforehand.
+
+        Raises:
+            ConfigError: ``MUJOCO_GL`` turns rendering off (``disable``).
+            VideoError: the frame could not be drawn (a size above 1920 x 1080, an unknown camera, no backend).
+        """
+        from ..io.video import SceneRenderer, VideoError, check_gl
+
+        sim = self._live("render")  # a renderer made after close() would never be released
+        try:
+            check_gl()
+        except VideoError:  # mujoco was imported without MUJOCO_GL: this process cannot draw
+            if self._worker is None:
+                from .rendering import RenderWorker
+
+                self._worker = RenderWorker()
+            return self._worker.render(sim.model, sim.data.qpos, height, width, camera_id)
         key = (height, width, camera_id)
         r = self._renderers.get(key)
         if r is None:
-            r = self._renderers[key] = SceneRenderer(self.sim.model, (width, height), camera_id)
-        return r.render(self.sim.data.qpos)
+            r = self._renderers[key] = SceneRenderer(sim.model, (width, height), camera_id)
+        return r.render(sim.data.qpos)
 
     def close(self) -> None:
-        """Release the simulator's callback registration and the renderers (idempotent); stepping, resetting,
-        rebuilding or rendering afterwards raises :class:`~slung_mj.model.sim.SimulatorClosedError`."""
+        """Release the simulator's callback registration, the renderers and the render process (idempotent);
+        stepping, resetting, rebuilding or rendering afterwards raises
+        :class:`~slung_mj.model.sim.SimulatorClosedError`."""
         self._closed = True
         self._release()
+        if self._worker is not None:
+            self._worker.close()
+            self._worker = None
 
     def _release(self) -> None:
         for r in self._renderers.values():

@@ -9,7 +9,13 @@ import numpy as np
 
 class AutopilotPolicy:
     """The gain-scheduled LQR autopilot with ALDS (:mod:`slung_mj.control.autopilot`) flying the task's own
-    reference, as a policy for ``action="controls"`` (with ``action="autopilot"`` it is the zero action).
+    reference (in ``load_placement``, ALPS load positioning), as a policy for every action interface:
+
+    * ``raw_controls``: the autopilot's pilot controls;
+    * ``controls``: the residual that turns the position hold's command into the autopilot's (both computed
+      on the same state, the autopilot's feedback reading the hold's servos), so that the servos fly the
+      autopilot's command, to within the residual's bounds;
+    * ``autopilot``: zero (the interface's autopilot flies the reference).
 
     It reads the simulator, as a flight-control computer reads its sensors: the state feedback is the
     autopilot's, with its cable-angle sensor, not the observation vector.
@@ -20,29 +26,45 @@ class AutopilotPolicy:
         self._autopilot = None
         self._sim = None
 
+    def _start(self, task, physics) -> None:
+        from .actions import ServoTap
+
+        self._autopilot = task.make_autopilot(physics)
+        self._sim = physics.sim
+        if task.action == "controls":
+            # command only: the servos that move are the hold's, which this autopilot's feedback reads
+            self._autopilot.actuators = ServoTap(task.actions.hold.actuators.servos)
+
     def __call__(self, time_step) -> np.ndarray:
         task, physics = self.env.task, self.env.physics
         if task.action == "autopilot":
             return np.zeros(4)
         if time_step.first() or self._sim is not physics.sim:
-            self._autopilot = task.make_autopilot(physics)
-            self._sim = physics.sim
+            self._start(task, physics)
         st = task.measured(physics)[0]
-        return np.asarray(self._autopilot.update(st.t, st, task.reference).as_tuple())
+        controls = np.asarray(self._autopilot.update(st.t, st, task.reference).as_tuple())
+        if task.action == "controls":
+            return self._autopilot.actuators.command - task.actions.command(physics)
+        return controls
 
 
 class TrimPolicy:
-    """Hands off: the episode's trim controls, held (``action="controls"``)."""
+    """Hands off: the episode's trim controls, held (``raw_controls``); with the other interfaces, whose zero
+    holds the trim through their inner loop, the zero action."""
 
     def __init__(self, env):
         self.env = env
 
     def __call__(self, time_step) -> np.ndarray:
-        return np.asarray(self.env.task.trim.controls.as_tuple())
+        task = self.env.task
+        if task.action != "raw_controls":
+            return np.zeros(4)
+        return np.asarray(task.trim.controls.as_tuple())
 
 
 class ZeroPolicy:
-    """All zeros, clipped into the action's bounds."""
+    """All zeros, clipped into the action's bounds: the trim held by the inner loop (``controls``,
+    ``autopilot``), or mid-travel open loop (``raw_controls``)."""
 
     def __init__(self, env):
         spec = env.action_spec()

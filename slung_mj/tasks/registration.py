@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import math
 
-#: the agent's step [s] the ids' ``max_episode_steps`` count in (:data:`slung_mj.tasks.suite.CONTROL_TIMESTEP`)
+#: the agent's step [s]: the suite's default (``suite.CONTROL_TIMESTEP`` is this one), which the ids'
+#: ``max_episode_steps`` count in
 CONTROL_TIMESTEP = 0.02
 #: task name -> its episode's time limit [s] (each task's ``TIME_LIMIT``; a test holds the two equal)
 TIME_LIMITS = {"hover_swing_damping": 30.0, "load_placement": 60.0, "transit_with_load": 40.0}

@@ -21,14 +21,14 @@ import numpy as np
 from dm_control.rl import control
 
 from ..config import ConfigError
-from .base import SlungLoadTask
+from .base import CONTROL_TIMESTEP, SlungLoadTask
 from .hover_swing_damping import HoverSwingDamping
 from .load_placement import LoadPlacement
 from .physics import SlungPhysics
 from .transit_with_load import TransitWithLoad
 
-#: the agent's step [s]: 50 Hz (10 physics steps of 2 ms), a flight-control computer's rate
-CONTROL_TIMESTEP = 0.02
+# CONTROL_TIMESTEP (declared in registration), the agent's step [s]: 50 Hz (10 physics steps of 2 ms), a flight-control
+# computer's rate
 
 TASKS: dict[str, type[SlungLoadTask]] = {t.NAME: t for t in (HoverSwingDamping, LoadPlacement, TransitWithLoad)}
 ALL_TASKS = tuple(TASKS)
@@ -39,7 +39,12 @@ ENVIRONMENT_KWARGS = ("time_limit", "control_timestep", "n_sub_steps", "flat_obs
 
 
 class SlungEnvironment(control.Environment):
-    """``control.Environment`` whose ``close`` releases the simulator (its callback registration, renderers)."""
+    """``control.Environment`` that tells its task the control step (the action filters run at it) and whose
+    ``close`` releases the simulator (its callback registration, renderers)."""
+
+    def __init__(self, physics, task, **kwargs):
+        super().__init__(physics, task, **kwargs)
+        task.control_timestep = self.control_timestep()
 
     def close(self) -> None:
         self.physics.close()
