@@ -32,6 +32,7 @@ nav:
       - Sweeps: sweeps.md
   - Logs, replay and video: logs.md
   - Tasks for learned controllers: tasks.md
+  - Learning on the tasks: learning.md
   - Speed: speed.md
   - Development: development.md
   - Sources: sources.md

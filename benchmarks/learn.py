@@ -1,18 +1,21 @@
 """Learning benchmark: PPO (or SAC) from Stable-Baselines3 on ``hover_swing_damping``, against the zero action
 and the LQR/ALDS autopilot on the same fixed episodes.
 
-    .venv/bin/pip install -e ".[learn]"
-    python benchmarks/learn.py [--steps 100000] [--seed 0] [--out runs/learn] [--algo ppo]
+    .venv/bin/pip install torch==2.13.0 && .venv/bin/pip install -e ".[learn]"   # a CPU build of torch first
+    python benchmarks/learn.py [--steps 200000] [--seed 0] [--out runs/learn] [--algo ppo] [--repeat 5]
 
 The agent flies the task's default interface through the Gymnasium wrapper (``slung_mj/HoverSwingDamping-v0``,
-30 s episodes at 50 Hz): residuals on the pilot controls of the LQR position hold without load feedback
-(the action box's 0 holds the trim; :mod:`slung_mj.tasks.actions`), the observations divided by their typical
-magnitudes and flattened.  The algorithm runs with Stable-Baselines3's defaults (``MlpPolicy``) and one torch
-thread.  Every ``--eval-every`` steps the deterministic policy flies ``--eval-episodes`` episodes of fixed
-seeds (the learning curve); at the end it, the zero action and the autopilot policy
-(:class:`~slung_mj.tasks.policies.AutopilotPolicy` on ``raw_controls``, the autopilot itself) fly
-``--final-episodes`` episodes of fixed seeds (10000, 10001, ...: the same draws of load, sling, wind,
-turbulence and initial swing for all three).  The return is the sum of the per-step rewards, at most 1500.
+30 s episodes, 1500 control steps at 50 Hz): residuals on the pilot controls of the LQR position hold without
+load feedback (the action box's 0 holds the trim; :mod:`slung_mj.tasks.actions`), the observations divided by
+their typical magnitudes and flattened.  The agent acts every ``--repeat`` control steps (default 5: 10 Hz),
+each action held while the hold runs at 50 Hz, so that the algorithm's default discount (0.99) looks 10 s
+ahead, more than a swing period (7.8 s for a 15 m sling), where at 50 Hz it would look 2 s.  The algorithm
+runs with Stable-Baselines3's defaults (``MlpPolicy``) and one torch thread.  Every ``--eval-every`` control
+steps the deterministic policy flies ``--eval-episodes`` episodes of fixed seeds (10000, 10001, ...: the
+learning curve); at the end it, the zero action and the autopilot policy
+(:class:`~slung_mj.tasks.policies.AutopilotPolicy` on ``raw_controls``, the autopilot itself) fly the same
+episodes (the same draws of load, sling, wind, turbulence and initial swing for all three).  The return is the
+sum of the per-step rewards, at most 1500.
 
 Writes ``OUT/learning_curve.png``, ``OUT/learn.json`` (the numbers, the budget: steps and wall time, the
 machine and the versions) and ``OUT/model.zip``.  No GL backend is needed (nothing is rendered).
@@ -35,16 +38,18 @@ EVAL_SEED = 10000
 
 def parse_args(argv=None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=100_000, help="training steps (agent steps at 50 Hz)")
+    ap.add_argument("--steps", type=int, default=200_000,
+                    help="training budget in control steps (50 Hz): --steps / --repeat agent decisions")
     ap.add_argument("--seed", type=int, default=0, help="seed of the algorithm and the training episodes")
     ap.add_argument("--out", type=Path, default=Path("runs/learn"), help="output folder")
     ap.add_argument("--algo", choices=("ppo", "sac"), default="ppo")
-    ap.add_argument("--repeat", type=int, default=1,
-                    help="control steps each of the agent's actions is held for (the hold runs at 50 Hz)")
+    ap.add_argument("--repeat", type=int, default=5,
+                    help="control steps each of the agent's actions is held for (the agent acts at 50/REPEAT Hz; "
+                         "the hold runs at 50 Hz)")
     ap.add_argument("--sde", action="store_true", help="state-dependent exploration (gSDE)")
     ap.add_argument("--n-steps", type=int, default=None, help="PPO's rollout length per update (default 2048)")
-    ap.add_argument("--eval-every", type=int, default=10_000,
-                    help="agent steps between points of the learning curve")
+    ap.add_argument("--eval-every", type=int, default=25_000,
+                    help="control steps between points of the learning curve")
     ap.add_argument("--eval-episodes", type=int, default=5,
                     help="fixed episodes (seeds 10000, 10001, ...) of each point and of the final comparison")
     args = ap.parse_args(argv)
@@ -130,7 +135,8 @@ def curve_callback(eval_env, every: int, seeds, curve: list):
             self.eval_wall += time.perf_counter() - t
             curve.append({"steps": steps, "mean_return": float(np.mean(rets)), "returns": rets,
                           "train_wall_s": trained_for})
-            print(f"  {steps:7d} steps, {trained_for / 60:5.1f} min: mean return {np.mean(rets):7.1f}", flush=True)
+            print(f"  {steps:7d} agent steps, {trained_for / 60:5.1f} min: mean return {np.mean(rets):7.1f}",
+                  flush=True)
             self.next = steps + every
 
         def _on_training_start(self) -> None:
@@ -215,9 +221,9 @@ def main(argv=None) -> dict:
     curve: list = []
     model = make_model(args.algo, env, args.seed, args.sde, args.n_steps)
     env.reset(seed=args.seed)
-    callback = curve_callback(eval_env, args.eval_every, seeds, curve)
+    callback = curve_callback(eval_env, max(1, args.eval_every // args.repeat), seeds, curve)
     t0 = time.perf_counter()
-    model.learn(total_timesteps=args.steps, callback=callback)
+    model.learn(total_timesteps=max(1, args.steps // args.repeat), callback=callback)
     train_wall = time.perf_counter() - t0 - callback.eval_wall
     if curve[-1]["steps"] == model.num_timesteps:  # taken before the last update
         curve.pop()
