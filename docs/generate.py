@@ -9,7 +9,7 @@ them with what the code gives now::
     python docs/generate.py --check         # exit 1 and name the blocks that differ; writes nothing
     slung-mj bench --json > docs/bench.json && python docs/generate.py --bench docs/bench.json
 
-``tests/test_docs.py`` checks the cheap blocks (and ``tests/test_tracking.py`` the finding) against what the
+``tests/test_docs.py`` checks the cheap blocks (and ``tests/studies/test_tracking.py`` the finding) against what the
 code computes now.  The speed table is a measurement of one machine: it is written only from a
 ``slung-mj bench --json`` result, with the date it was measured, and no test compares it.
 """

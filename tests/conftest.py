@@ -1,4 +1,5 @@
-"""Shared helpers for the physics tests: fixed-hook rigs and period measurement."""
+"""pytest's configuration: the rendering backend for the tests that render, and the shared fixtures (the
+shared helper functions are in ``helpers.py``)."""
 from __future__ import annotations
 
 import os
@@ -7,40 +8,29 @@ import os
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"] if os.environ["MUJOCO_GL"] != "glfw" else "")
 
-import numpy as np
+import json
+from pathlib import Path
+
 import pytest
 
-from slung_mj import Simulator, make_config, override
+#: a test is ``slow`` when its recorded duration (tests/durations.json, written by tests/durations.py) is
+#: longer than this [s]: ``pytest -m "not slow"`` is then about a minute on two cores
+SLOW_S = 0.5
+_DURATIONS = json.loads((Path(__file__).resolve().parent / "durations.json").read_text())
 
 
-def measure_period(t: np.ndarray, x: np.ndarray) -> float:
-    """Mean period [s] from the upward zero crossings of x - mean(x), linearly interpolated."""
-    y = x - np.mean(x)
-    idx = np.where((y[:-1] < 0) & (y[1:] >= 0))[0]
-    if len(idx) < 3:
-        raise AssertionError(f"only {len(idx)} upward zero crossings: no oscillation to measure")
-    tc = t[idx] - y[idx] * (t[idx + 1] - t[idx]) / (y[idx + 1] - y[idx])
-    return float(np.mean(np.diff(tc)))
-
-
-def fixed_hook_sim(*assignments, mount="fixed"):
-    """A simulator with the helicopter welded to the world (or translating) and no aerodynamics on it."""
-    cfg = override(make_config("bo105"), ["load.drag_area=0", *assignments])
-    sim = Simulator(cfg, mount=mount, aero=False, altitude=40.0)
-    sim.set_state(position=(0.0, 0.0, -40.0))
-    return sim
-
-
-def record(sim: Simulator, duration: float, fn, every: int = 1):
-    """Step ``sim`` for ``duration`` s, returning (t, values) with values = fn(sim) after each ``every`` steps."""
-    n = int(round(duration / sim.timestep))
-    ts, vs = [], []
-    for k in range(n):
-        sim.step(1)
-        if k % every == 0:
-            ts.append(sim.time)
-            vs.append(fn(sim))
-    return np.array(ts), np.array(vs)
+def pytest_collection_modifyitems(config, items):
+    """Mark each test ``slow`` (by its recorded duration), ``compiled`` (it tests the compiled force callback
+    against the Python one) and ``golden`` (the golden runs), as pyproject.toml declares the markers."""
+    for item in items:
+        name = Path(item.nodeid.split("::")[0]).name
+        key = "::".join([name, *item.nodeid.split("::")[1:]])
+        if _DURATIONS.get(key, 0.0) > SLOW_S:
+            item.add_marker(pytest.mark.slow)
+        if name.startswith("test_hotpath"):
+            item.add_marker(pytest.mark.compiled)
+        if name == "test_golden.py":
+            item.add_marker(pytest.mark.golden)
 
 
 @pytest.fixture(scope="session")

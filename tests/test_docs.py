@@ -62,7 +62,7 @@ def test_the_quick_start_is_the_same_in_readme_and_docs_and_runs():
 
 def test_the_computed_tables_are_what_the_code_computes_now():
     """Each cheap block between its markers equals what docs/generate.py computes (the Thanapalan-Zhang
-    finding is checked by tests/test_tracking.py; the bench table is a dated measurement)."""
+    finding is checked by tests/studies/test_tracking.py; the bench table is a dated measurement)."""
     gen = _generator()
     stale = []
     for name, (page, fn, cheap) in gen.BLOCKS.items():

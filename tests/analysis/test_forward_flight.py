@@ -21,7 +21,7 @@ from slung_mj.model.aero.rotor import compressibility_power
 from slung_mj.studies import validation
 from slung_mj.units import FOOT, KNOT
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "airframes.toml"
+SHARED = Path(__file__).resolve().parents[2].parent / "shared" / "reference" / "airframes.toml"
 
 # The misses left (see the closing note of the forward-flight issue): each is held to a wider bound here so
 # that it cannot grow unseen.  Key: (airframe, speed kt, check text); value: the bound on |error| for an

@@ -2,7 +2,7 @@
 # The compiled force callback under AddressSanitizer and UBSan.
 #
 # _hotpath.c is built with -fsanitize=address,undefined into a library of its own (a temporary folder, not the
-# installed extension), loaded through SLUNG_MJ_HOTPATH_LIBRARY, and tests/test_hotpath_properties.py runs
+# installed extension), loaded through SLUNG_MJ_HOTPATH_LIBRARY, and tests/model/test_hotpath_properties.py runs
 # against it: random finite and non-finite states, controls and parameters, compared with the Python
 # callback.  An out-of-bounds access, or undefined behaviour (float-cast-overflow too: a NaN made an int,
 # which GCC's -fsanitize=undefined leaves out), aborts the run with the sanitizer's report.  The same
@@ -22,4 +22,4 @@ gcc -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overf
 # --capture=sys: a sanitizer writes its report to file descriptor 2, which pytest must leave alone
 LD_PRELOAD="$(gcc -print-file-name=libasan.so)" ASAN_OPTIONS=detect_leaks=0 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 SLUNG_MJ_HOTPATH_LIBRARY="$out/_hotpath_asan.so" \
-    "$python" -m pytest -q -p no:cacheprovider --capture=sys tests/test_hotpath_properties.py "$@"
+    "$python" -m pytest -q -p no:cacheprovider --capture=sys tests/model/test_hotpath_properties.py "$@"

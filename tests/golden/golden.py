@@ -14,7 +14,7 @@ kept two ways:
   these closed-loop runs), so RTOL = 1e-7 leaves five orders of magnitude for another build's rounding and
   still catches any change of the physics.
 
-``python tests/golden/golden.py --write`` records both; ``tests/test_golden.py`` compares.  A deliberate
+``python tests/golden/golden.py --write`` records both; ``tests/runs/test_golden.py`` compares.  A deliberate
 change of a number is recorded again with ``--write`` and named in the commit.
 """
 from __future__ import annotations

@@ -224,7 +224,7 @@ def test_a_killed_run_s_writer_finishes_every_file(tmp_path):
 def test_the_writer_process_writes_what_the_run_s_own_process_writes(tmp_path):
     """The same run with the files written in the log writer process and between the steps: the CSV and the
     MCAP's messages byte for byte (their times counted from each run's start), the NPZ's arrays exactly."""
-    from mcap_times import relative_messages
+    from tests.helpers import relative_messages
 
     folders = []
     for i, wp in enumerate((True, False)):

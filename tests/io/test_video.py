@@ -172,7 +172,9 @@ def test_render_takes_a_part_of_the_run_at_a_frame_rate_and_speed_with_a_progres
     assert code == 0
     meta, n = _mp4_frames(out)
     assert n == frame_count(1.0, 2.5, 10, 2.0) == 8 and abs(meta["fps"] - 10) < 1e-9
-    assert "8/8" in err  # the progress bar, finished
+    # the progress bar counts the 8 frames (tqdm redraws at most every 0.1 s, so which counts it showed
+    # before it was cleared depends on the machine's speed: the total is what is sure)
+    assert "render:" in err and "/8 [" in err
     code = main(["render", str(one_run), "-o", str(tmp_path / "tail.mp4"), "--size", "64x48", "--start", "2.5",
                  "--end", "1min", "--no-progress"])
     assert code == 0 and _mp4_frames(tmp_path / "tail.mp4")[1] == frame_count(2.5, 3.0) == 16

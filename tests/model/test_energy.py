@@ -8,9 +8,9 @@ import math
 import mujoco
 import numpy as np
 import pytest
-from conftest import fixed_hook_sim
 
 from slung_mj.model import names
+from tests.helpers import fixed_hook_sim
 
 
 def _energy(sim) -> float:

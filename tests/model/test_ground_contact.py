@@ -10,10 +10,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
-from conftest import fixed_hook_sim
 
 from slung_mj.model import names
 from slung_mj.units import G0
+from tests.helpers import fixed_hook_sim
 
 G = G0  # standard gravity, the configuration's default
 

@@ -8,7 +8,7 @@ The C code evaluates every expression as Python does, so the check is equality o
   in a gust and with turbulence (the part winds);
 * the bookkeeping: several simulators in one process, unregistering, the diagnostics it copies back.
 
-tests/test_golden.py adds the golden trajectories (recorded with the Python callback) to these.
+tests/runs/test_golden.py adds the golden trajectories (recorded with the Python callback) to these.
 """
 from __future__ import annotations
 

@@ -23,7 +23,7 @@ from slung_mj.model.sling import SLING_KINDS
 
 pytestmark = pytest.mark.skipif(not hotpath.available(), reason="the compiled force callback is not built")
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _swapped(text: str, a: str, b: str) -> str:

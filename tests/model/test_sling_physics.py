@@ -9,11 +9,11 @@ import math
 
 import numpy as np
 import pytest
-from conftest import fixed_hook_sim, measure_period, record
 from scipy.linalg import eigh
 
 from slung_mj.model import names
 from slung_mj.units import G0
+from tests.helpers import fixed_hook_sim, measure_period, record
 
 G = G0  # standard gravity, the configuration's default
 

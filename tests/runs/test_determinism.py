@@ -44,10 +44,9 @@ def test_interleaved_simulators_match_separate_runs():
 
 def test_mcap_payloads_repeat_exactly(tmp_path):
     """Every message the same, its time counted from its run's start (the log times are wall-clock times)."""
-    from mcap_times import relative_messages
-
     from slung_mj.runs.runner import Outputs, run_scenario
     from slung_mj.runs.scenario import get
+    from tests.helpers import relative_messages
 
     payloads = []
     for i in range(2):

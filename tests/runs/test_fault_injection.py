@@ -88,13 +88,13 @@ def test_sink_that_breaks_mid_run(tmp_path, monkeypatch, writer_process, sink):
     """Each sink in turn raising a non-OSError part-way through a block (the sinks before it have that block,
     those after it have not): the error reaches the caller, and the folder's files agree on the blocks every
     sink wrote."""
-    from faults import GOOD_BLOCKS
+    from tests.helpers import GOOD_BLOCKS
 
     specs = runner._sink_specs
 
     def faulty_specs(*args, **kwargs):
         out = specs(*args, **kwargs)
-        return [(f"faults:Failing{sink}", a, k) if n.endswith(f":{sink}") else (n, a, k) for n, a, k in out]
+        return [(f"tests.helpers:Failing{sink}", a, k) if n.endswith(f":{sink}") else (n, a, k) for n, a, k in out]
     monkeypatch.setattr(runner, "_sink_specs", faulty_specs)
     with pytest.raises(RuntimeError, match=f"injected Failing{sink} fault"):
         runner.run_scenario(HOVER, duration=6.0, out=tmp_path, keep_arrays=False,

@@ -12,7 +12,7 @@ from slung_mj.analysis.modes import Mode
 from slung_mj.studies import stability
 from slung_mj.studies.tracking import MOVE_THRESHOLD, describe_move, mac, movement, moves_right, track
 
-README = Path(__file__).resolve().parents[1] / "docs" / "studies.md"  # where the finding's table is
+README = Path(__file__).resolve().parents[2] / "docs" / "studies.md"  # where the finding's table is
 
 
 @pytest.fixture(scope="module")

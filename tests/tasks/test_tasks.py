@@ -137,7 +137,7 @@ def test_bad_task_arguments_are_clear_errors():
 
 def test_a_zero_policy_on_the_raw_controls_ends_the_episode_through_the_envelope_with_discount_zero():
     """Zero on the raw controls is mid-travel, open loop: an upset (the learnable interfaces hold the trim at
-    zero: tests/test_task_actions.py)."""
+    zero: tests/tasks/test_task_actions.py)."""
     env = suite.load("hover_swing_damping", task_kwargs={"random": 0, "action": "raw_controls"})
     try:
         policy = policies.ZeroPolicy(env)

@@ -1,0 +1,117 @@
+"""The tests' shared helpers, in one module (``from tests.helpers import ...``: the tests are a package rooted at
+the repository, and the log writer process, which gets the test run's ``sys.path``, imports the failing sinks
+from here as ``tests.helpers``):
+
+* physics rigs and measurements: :func:`fixed_hook_sim`, :func:`record`, :func:`measure_period`;
+* sinks that fail on purpose, for the fault-injection tests (``helpers:FailingCsvSink``, ...);
+* MCAP messages with their times counted from the run's start (:func:`relative_messages`): the log times
+  (and the /tf and /scene timestamps) are the wall clock at the start plus the sim time, so two runs of the
+  same flight agree only once each is counted from its own start.
+"""
+from __future__ import annotations
+
+import numpy as np
+from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
+from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
+
+from slung_mj import Simulator, make_config, override
+from slung_mj.io.mcap_log import McapSink, _iter_messages, read_metadata
+from slung_mj.io.record import CsvSink, NpzSink
+from slung_mj.io.rerun_log import RerunSink
+
+# ------------------------------------------------------------------------------------- physics rigs
+
+
+def measure_period(t: np.ndarray, x: np.ndarray) -> float:
+    """Mean period [s] from the upward zero crossings of x - mean(x), linearly interpolated."""
+    y = x - np.mean(x)
+    idx = np.where((y[:-1] < 0) & (y[1:] >= 0))[0]
+    if len(idx) < 3:
+        raise AssertionError(f"only {len(idx)} upward zero crossings: no oscillation to measure")
+    tc = t[idx] - y[idx] * (t[idx + 1] - t[idx]) / (y[idx + 1] - y[idx])
+    return float(np.mean(np.diff(tc)))
+
+
+def fixed_hook_sim(*assignments, mount="fixed"):
+    """A simulator with the helicopter welded to the world (or translating) and no aerodynamics on it."""
+    cfg = override(make_config("bo105"), ["load.drag_area=0", *assignments])
+    sim = Simulator(cfg, mount=mount, aero=False, altitude=40.0)
+    sim.set_state(position=(0.0, 0.0, -40.0))
+    return sim
+
+
+def record(sim: Simulator, duration: float, fn, every: int = 1):
+    """Step ``sim`` for ``duration`` s, returning (t, values) with values = fn(sim) after each ``every`` steps."""
+    n = int(round(duration / sim.timestep))
+    ts, vs = [], []
+    for k in range(n):
+        sim.step(1)
+        if k % every == 0:
+            ts.append(sim.time)
+            vs.append(fn(sim))
+    return np.array(ts), np.array(vs)
+
+
+# ------------------------------------------------------------------------------- sinks that fail
+
+
+#: blocks a failing sink writes before it raises
+GOOD_BLOCKS = 3
+
+
+class _FailsOnFourthBlock:
+    """A sink whose encoder breaks (a bug, not a full disk) on its fourth block."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._injected_blocks = 0
+
+    def write_block(self, rows, columns):
+        if self._injected_blocks == GOOD_BLOCKS:
+            raise RuntimeError(f"injected {type(self).__name__} fault")
+        self._injected_blocks += 1
+        super().write_block(rows, columns)
+
+
+class FailingCsvSink(_FailsOnFourthBlock, CsvSink):
+    pass
+
+
+class FailingMcapSink(_FailsOnFourthBlock, McapSink):
+    pass
+
+
+class FailingRerunSink(_FailsOnFourthBlock, RerunSink):
+    pass
+
+
+class FailingNpzSink(_FailsOnFourthBlock, NpzSink):
+    pass
+
+
+# --------------------------------------------------------------------------- MCAP times, relative
+
+
+def _shift(stamp, start_ns: int) -> None:
+    stamp.FromNanoseconds(stamp.ToNanoseconds() - start_ns)
+
+
+def relative_messages(path) -> list[tuple[str, int, bytes]]:
+    """(topic, log time - start [ns], payload) of every message of ``path``, in file order; the /tf and
+    /scene payloads re-encoded with their timestamps made relative the same way."""
+    start = int(read_metadata(path)["log_time_start_ns"])
+    out = []
+    for _, channel, msg in _iter_messages(path):
+        data = msg.data
+        if channel.topic == "/tf":
+            m = FrameTransforms.FromString(data)
+            for tf in m.transforms:
+                _shift(tf.timestamp, start)
+            data = m.SerializeToString()
+        elif channel.topic == "/scene":
+            m = SceneUpdate.FromString(data)
+            for e in m.entities:
+                _shift(e.timestamp, start)
+            data = m.SerializeToString()
+        out.append((channel.topic, msg.log_time - start, data))
+    return out
