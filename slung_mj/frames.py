@@ -88,7 +88,7 @@ def mj_xmat_to_dcm(xmat: npt.ArrayLike) -> np.ndarray:
     """MuJoCo body-to-world rotation (``xmat``, 9 values or (3, 3)) -> R_FE (FRD -> NED), shape (3, 3).
 
     R_FE = S R_BW S: R_BW's elements with the signs s_i s_j; "+ 0.0" gives a zero the sign the matrix
-    product gives it (+0.0), so that this is S @ R_BW @ S to the bit (tests/test_frames_units.py)."""
+    product gives it (+0.0), so that this is S @ R_BW @ S to the bit (tests/model/test_frames_units.py)."""
     a, b, c, d, e, f, g, h, i = np.asarray(xmat, dtype=float).reshape(9).tolist()
     return np.array([[a + 0.0, -b + 0.0, -c + 0.0], [-d + 0.0, e + 0.0, f + 0.0], [-g + 0.0, h + 0.0, i + 0.0]])
 

@@ -12,7 +12,7 @@ Layout
   float32, NaN kept) or ``float64`` (exact).  The time ``t`` and ``/mujoco/qpos`` are doubles whatever it
   is (:data:`EXACT_FIELDS`, :data:`EXACT_TOPICS`).  The messages are encoded directly in protobuf's wire
   format (a tag and 4 or 8 bytes per field), which is what the protobuf library itself writes for these
-  types (``tests/test_logging.py`` checks it).  Logs of earlier versions, one JSON channel per topic, read
+  types (``tests/io/test_logging.py`` checks it).  Logs of earlier versions, one JSON channel per topic, read
   the same.
 * ``/tf``: ``foxglove.FrameTransforms`` (protobuf, from ``foxglove-schemas-protobuf``), world ->
   helicopter and world -> load.  ``/scene``: ``foxglove.SceneUpdate``: the helicopter and the load once,

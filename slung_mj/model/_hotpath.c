@@ -11,7 +11,7 @@
        (load.py, LoadModel.apply),
 
    with every expression evaluated in the order Python evaluates it, so that the results are the same
-   doubles (tests/test_hotpath.py compares the two on random states, and the golden trajectories stay
+   doubles (tests/model/test_hotpath.py compares the two on random states, and the golden trajectories stay
    bit-identical).  Build with -ffp-contract=off: a fused multiply-add rounds once where Python rounds twice.
    Whatever this file does not cover (another sling or load) it hands back to Python through the
    `python_rest` function pointer; a simulator with the Python path chosen is handed back whole.

@@ -2,7 +2,7 @@
 
 Compiled twin: ``slung_mj/model/_hotpath.c`` repeats Helicopter.wrench expression by expression, in Python's
 order of evaluation (its wrench). A change here is made there too, in the same order, or
-``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A change that moves
+``tests/model/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A change that moves
 the numbers on purpose: re-record the golden runs with ``python tests/golden/golden.py --write`` and say so in
 the commit.
 

@@ -6,7 +6,7 @@ What it is
 and airframe loads (and an elastic tendon's tension and a point load's drag) in Python at every physics
 step, about 15 us a step.  ``_hotpath.c`` is the same computation in C, expression by expression in Python's
 order of evaluation and built without fused multiply-adds, so its doubles are Python's: the golden
-trajectories (``tests/golden``) are bit-identical either way, and ``tests/test_hotpath.py`` compares the two
+trajectories (``tests/golden``) are bit-identical either way, and ``tests/model/test_hotpath.py`` compares the two
 on random states and controls.  It is installed as MuJoCo's ``mjcb_control`` (a C function pointer, so a
 step never enters Python), and finds each simulator by its ``MjData`` address, so any number of simulators
 share a process as before. It covers the elastic tendon's tension, the point and box loads' drag and the box's

@@ -1,6 +1,6 @@
 """Every MJCF element name, actuator slot and contact bit of the model, each written once.
 
-``mjcf/helicopter.xml`` and ``mjcf/scene.xml`` use the same names; ``tests/test_model_names.py`` checks
+``mjcf/helicopter.xml`` and ``mjcf/scene.xml`` use the same names; ``tests/model/test_model_names.py`` checks
 that the two agree and that every element of a built model is named (the dm_control convention).
 
 In a rig with more than one part of a kind (:mod:`slung_mj.model.rig`: two helicopters, two suspensions), each

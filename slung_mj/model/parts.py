@@ -98,7 +98,7 @@ class HelicopterPart:
         vw0, vw1, vw2, o0, o1, o2 = self.velocity()
         ww0, ww1, ww2 = wind_world
         a0, a1, a2 = vw0 - ww0, vw1 - ww1, vw2 - ww2
-        # world -> body FLU (R^T a) -> FRD, the expressions of Simulator._apply_forces (tests/test_rig.py
+        # world -> body FLU (R^T a) -> FRD, the expressions of Simulator._apply_forces (tests/model/test_rig.py
         # checks that the two give the same trajectory to the bit)
         u = xm[0] * a0 + xm[3] * a1 + xm[6] * a2
         v = -(xm[1] * a0 + xm[4] * a1 + xm[7] * a2)

@@ -4,7 +4,7 @@ Compiled twin: ``slung_mj/model/_hotpath.c`` repeats MainRotorModel.compute (wit
 _hub_wind, _inflow, _vortex_ring_inflow, _flapping, _compressibility_power), _glauert and
 TailRotorModel.compute expression by expression, in Python's order of evaluation (its main_rotor, which
 inlines those steps in the same sequence, glauert and tail_rotor). A change here is made there too, in the
-same order, or ``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``.
+same order, or ``tests/model/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``.
 A change that moves the numbers on purpose: re-record the golden runs with
 ``python tests/golden/golden.py --write`` and say so in the commit.
 

@@ -3,7 +3,7 @@
 Compiled twin: ``slung_mj/model/_hotpath.c`` repeats ElasticSling.apply and TendonSling.load_velocity and
 load_yaw_rate expression by expression, in Python's order of evaluation (its apply_forces, REST_ELASTIC and
 REST_SWIVEL; the classes' ``compiled`` attribute names the kernel). A change here is made there too, in the
-same order, or ``tests/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A
+same order, or ``tests/model/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``. A
 change that moves the numbers on purpose: re-record the golden runs with
 ``python tests/golden/golden.py --write`` and say so in the commit.
 
