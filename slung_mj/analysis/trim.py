@@ -258,7 +258,10 @@ def _check_solution(sim: Simulator, sol, res: np.ndarray, speed: float) -> float
     err = float(np.max(np.abs(res))) if np.all(np.isfinite(res)) else float("inf")
     if not np.all(np.isfinite(sol.x)) or not _converged(res):
         hint = sim.sling.trim_hint() if sim.sling is not None else None
-        raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {sol.message}"
+        why = " ".join(str(sol.message).split())  # SciPy's message breaks its lines: the reason is one line
+        if not np.all(np.isfinite(res)):
+            why = f"a residual is not finite (the state or a force went to NaN or infinity); {why}"
+        raise TrimError(f"trim did not converge at V = {speed:.1f} m/s (max residual {err:.2e}): {why}"
                         + (f"; {hint}" if hint else ""))
     for name, v, a, b in zip(CONTROL_NAMES, sol.x[:4], np.array(sim.control_min), np.array(sim.control_max),
                              strict=True):

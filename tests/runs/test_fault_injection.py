@@ -158,3 +158,14 @@ def test_hangup_and_terminate_close_the_run(tmp_path, sig, code):
     (folder,) = tmp_path.iterdir()
     summary = assert_consistent(folder, "interrupted")
     assert summary["signal"] == signal.Signals(sig).name
+
+
+def test_non_finite_state_is_a_one_line_reason_not_a_crash(tmp_path):
+    """A load drag that overflows in a wind (the compiled callback read outside a table on it: exit 139): the
+    trim fails with one line that says a residual is not finite, exit 1, no traceback."""
+    proc = subprocess.run([sys.executable, "-m", "slung_mj", "run", "--duration", "2s", "--out", str(tmp_path),
+                           "--set", "load.drag_area=1e308", "--set", "wind.velocity=5,0,0"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1, proc.stderr
+    (line,) = [s for s in proc.stderr.splitlines() if s.startswith("slung-mj:")]
+    assert "not finite" in line and "Traceback" not in proc.stderr
