@@ -3,12 +3,18 @@ the repository, and the log writer process, which gets the test run's ``sys.path
 from here as ``tests.helpers``):
 
 * physics rigs and measurements: :func:`fixed_hook_sim`, :func:`record`, :func:`measure_period`;
+* a command-line run to interrupt (:func:`start_run`);
 * sinks that fail on purpose, for the fault-injection tests (``helpers:FailingCsvSink``, ...);
 * MCAP messages with their times counted from the run's start (:func:`relative_messages`): the log times
   (and the /tf and /scene timestamps) are the wall clock at the start plus the sim time, so two runs of the
   same flight agree only once each is counted from its own start.
 """
 from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numpy as np
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
@@ -50,6 +56,23 @@ def record(sim: Simulator, duration: float, fn, every: int = 1):
             ts.append(sim.time)
             vs.append(fn(sim))
     return np.array(ts), np.array(vs)
+
+
+# ----------------------------------------------------------------------------- a run to interrupt
+
+
+def start_run(out, *args: str, csv_bytes: int = 50_000, wait: float = 120.0) -> subprocess.Popen:
+    """``slung-mj run`` of 600 s in a child process writing under ``out``, returned once its CSV holds
+    ``csv_bytes`` (rows are being written: a signal now interrupts a flight, not the start-up)."""
+    proc = subprocess.Popen([sys.executable, "-m", "slung_mj", "run", "--duration", "600s", *args, "--out",
+                             str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + wait
+    while time.monotonic() < deadline:
+        csvs = list(Path(out).glob("*/trajectory.csv"))
+        if csvs and csvs[0].stat().st_size > csv_bytes:
+            break
+        time.sleep(0.2)
+    return proc
 
 
 # ------------------------------------------------------------------------------- sinks that fail

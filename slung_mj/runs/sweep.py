@@ -30,15 +30,14 @@ import csv
 import hashlib
 import json
 import math
-import os
 import socket
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config import ConfigError, override, to_dict
+from ..files import dumps, to_json, write_atomic
 from .sweep_cases import (  # noqa: F401 - the sweep's public names, re-exported
     MAX_AXIS,
     MAX_CASES,
@@ -89,31 +88,11 @@ def config_sha256(config: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _strict(obj):
-    """``obj`` with every non-finite float as None: JSON without the bare NaN or Infinity strict parsers
-    refuse."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _strict(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_strict(v) for v in obj]
-    return obj
-
-
 def _write_json(path: Path, obj) -> None:
-    """Strict JSON to ``path`` through a temporary file and a rename: a reader (a resume) sees the old file or
-    the new one, never half of one."""
-    data = json.dumps(_strict(obj), indent=1, allow_nan=False).encode()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    """Strict JSON to ``path`` (:func:`slung_mj.files.dumps`) through a temporary file and a rename
+    (:func:`slung_mj.files.write_atomic`): a reader (a resume) sees the old file or the new one, never half of
+    one."""
+    write_atomic(path, dumps(obj, indent=1).encode())
 
 
 def _read_json(path: Path):
@@ -510,7 +489,7 @@ def _table(plan: SweepPlan, results: list[dict]) -> list[dict]:
     """The sweep's table in case order: each case's number, inputs (an extended sweep's defaults for the keys
     a case leaves alone, in one column order on every row) and its row, kept or just run."""
     rows = dict(plan.kept) | {c.index: r for c, r in zip(plan.todo, results, strict=True)}
-    table = [_strict({"case": c.index, **{k: v for k, v in plan.defaults.items() if k not in c.inputs}, **c.inputs,
+    table = [to_json({"case": c.index, **{k: v for k, v in plan.defaults.items() if k not in c.inputs}, **c.inputs,
                       **rows[c.index]}) for c in plan.cases]
     if plan.defaults:  # the inputs in one order on every row
         order = ["case", *plan.defaults]

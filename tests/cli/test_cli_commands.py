@@ -269,16 +269,10 @@ def test_an_interrupted_run_says_so_once(tmp_path):
     """Ctrl-C (SIGINT) during a run: exit 130, and the line says 'interrupted (SIGINT at t = ...)', once."""
     import re
     import signal
-    import time
 
-    proc = subprocess.Popen([sys.executable, "-m", "slung_mj", "run", "--duration", "600s", "--no-rrd", "--out",
-                             str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:  # until the run has written some rows
-        csvs = list(tmp_path.glob("*/trajectory.csv"))
-        if csvs and csvs[0].stat().st_size > 20_000:
-            break
-        time.sleep(0.2)
+    from tests.helpers import start_run
+
+    proc = start_run(tmp_path, "--no-rrd", csv_bytes=20_000)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err

@@ -8,7 +8,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -144,14 +143,9 @@ def test_calm_turbulence_is_calm_air(tmp_path):
 def test_hangup_and_terminate_close_the_run(tmp_path, sig, code):
     """A closed terminal (SIGHUP) ends a run as SIGTERM does: status interrupted, the files closed and
     agreeing, exit 128 + the signal's number."""
-    proc = subprocess.Popen([sys.executable, "-m", "slung_mj", "run", "--duration", "600s", "--out", str(tmp_path)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:  # until the run has written some rows
-        csvs = list(tmp_path.glob("*/trajectory.csv"))
-        if csvs and csvs[0].stat().st_size > 50_000:
-            break
-        time.sleep(0.2)
+    from tests.helpers import start_run
+
+    proc = start_run(tmp_path)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == code, err
