@@ -31,8 +31,6 @@ class RunMetrics:
         self.windows = sorted(disturbances) or [0.0]
         self._last_exceed = [None] * len(self.windows)
         self._exceed_at_end = [False] * len(self.windows)
-        self._seen = [False] * len(self.windows)  # whether a row fell in each window (the run reached it)
-        self._t_end = None
         self._prev_controls = None
         self._prev_t = None
         self._sq = [0.0, 0.0, 0.0, 0.0]
@@ -54,7 +52,6 @@ class RunMetrics:
         if math.isfinite(th) and math.isfinite(ph):
             k = self._window(t)
             if k is not None:
-                self._seen[k] = True
                 swing = math.hypot(th - self.tc, ph - self.pc)
                 if swing > SETTLED:
                     self._last_exceed[k] = t
@@ -69,13 +66,17 @@ class RunMetrics:
         self._prev_controls = tuple(controls)
         self._prev_t = t
         self.position_error = position_error
-        self._t_end = t
+
+    def _reached(self, t0: float) -> bool:
+        """Whether the run logged a row at or after ``t0`` [s] (a load-free run's rows count: it has nothing
+        to settle, so 0)."""
+        return self._prev_t is not None and self._prev_t >= t0
 
     def settling_times(self) -> list[float | None]:
         out = []
         for i, t0 in enumerate(self.windows):
             last = self._last_exceed[i]
-            if not self._seen[i]:  # the run ended before this disturbance: nothing settled after it
+            if not self._reached(t0):  # the run ended before this disturbance: nothing settled after it
                 out.append(None)
             elif last is None:
                 out.append(0.0)
@@ -96,8 +97,8 @@ class RunMetrics:
         if times[0] is None:  # a null headline says why
             t0 = self.windows[0]
             out["notes"] = {"swing_settling_time_s": (
-                f"the run ended at t = {self._t_end or 0.0:.1f} s, before the disturbance at t = {t0:g} s"
-                if not self._seen[0] else "the swing had not settled to 1 deg by the end of its window")}
+                f"the run ended at t = {self._prev_t or 0.0:.1f} s, before the disturbance at t = {t0:g} s"
+                if not self._reached(t0) else "the swing had not settled to 1 deg by the end of its window")}
         return out
 
 

@@ -18,6 +18,15 @@ def test_run_ending_before_its_disturbance_has_no_settling_time():
     assert "before the disturbance at t = 5 s" in s["notes"]["swing_settling_time_s"]
 
 
+def test_a_load_free_run_has_nothing_to_settle():
+    """No load: the cable angles are NaN on every row, and the swing settled at once (0), with no note."""
+    m = RunMetrics((float("nan"), float("nan")))
+    for i in range(100):
+        m.add(i * 0.1, (float("nan"), float("nan")), (0.0, 0.0, 0.0, 0.0), None)
+    s = m.summary()
+    assert s["swing_settling_time_s"] == 0.0 and "notes" not in s
+
+
 def test_settling_after_the_disturbance_is_measured_from_it():
     m = RunMetrics((0.0, 0.0), disturbances=(1.0,))
     for i in range(200):
