@@ -13,6 +13,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 python=${PYTHON:-.venv/bin/python}
+# the compiled callback is optional (a machine without a C compiler runs the Python one): so is this check
+asan=$(gcc -print-file-name=libasan.so 2>/dev/null || true)
+if [ -z "$asan" ] || [ ! -e "$asan" ]; then
+    echo "tests/asan/run.sh: skipped: no gcc with AddressSanitizer's runtime (libasan) here" >&2
+    exit 0
+fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 gcc -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all \
@@ -20,6 +26,6 @@ gcc -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overf
     -lpthread -lm
 # libasan first in the process (Python itself is not instrumented); leaks are Python's, not ours;
 # --capture=sys: a sanitizer writes its report to file descriptor 2, which pytest must leave alone
-LD_PRELOAD="$(gcc -print-file-name=libasan.so)" ASAN_OPTIONS=detect_leaks=0 \
+LD_PRELOAD="$asan" ASAN_OPTIONS=detect_leaks=0 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 SLUNG_MJ_HOTPATH_LIBRARY="$out/_hotpath_asan.so" \
     "$python" -m pytest -q -p no:cacheprovider --capture=sys tests/model/test_hotpath_properties.py "$@"
