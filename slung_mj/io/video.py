@@ -51,9 +51,18 @@ def check_gl() -> None:
     from ..env import mujoco_gl
 
     mujoco_gl(render=True)
-    if "mujoco" in sys.modules and not os.environ.get("MUJOCO_GL"):
-        raise VideoError("MUJOCO_GL was not set before mujoco was imported; set MUJOCO_GL=osmesa (or egl) "
-                         "in the environment to render offscreen")
+    mj = sys.modules.get("mujoco")
+    if mj is None:  # mujoco will load the backend MUJOCO_GL names, which mujoco_gl has checked
+        return
+    # the backend mujoco loaded when it was imported (it reads MUJOCO_GL then, and only then)
+    loaded = getattr(getattr(mj, "GLContext", None), "__module__", "mujoco.none").rpartition(".")[2]
+    wanted = os.environ.get("MUJOCO_GL", "").strip().lower()
+    # glx, wgl and cgl are the platforms' names for what mujoco loads as its glfw context
+    if not wanted or loaded != {"glx": "glfw", "wgl": "glfw", "cgl": "glfw"}.get(wanted, wanted):
+        raise VideoError(f"mujoco was imported with the {loaded} OpenGL backend"
+                         + (f", before MUJOCO_GL={wanted} was set" if wanted else " (MUJOCO_GL was not set)")
+                         + "; set MUJOCO_GL=osmesa (or egl) in the environment before mujoco is imported to "
+                           "render offscreen")
 
 
 def parse_size(text: str) -> tuple[int, int]:

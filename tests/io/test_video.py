@@ -191,3 +191,16 @@ def test_render_refuses_a_part_or_rate_it_cannot_draw(one_run, tmp_path, capsys,
     _, err = capsys.readouterr()
     assert code == 2 and says in err, err
     assert not out.exists()
+
+
+def test_check_gl_reads_the_backend_mujoco_loaded():
+    """MUJOCO_GL set after mujoco was imported does not change the backend mujoco loaded: check_gl says so
+    (it read the variable, and let a frame be drawn on GLFW without a display)."""
+    import subprocess
+    import sys
+
+    code = ("import os, mujoco\nos.environ['MUJOCO_GL'] = 'egl'\nfrom slung_mj.io.video import check_gl\n"
+            "try:\n    check_gl()\nexcept ValueError as exc:\n    print(exc)\n")
+    env = {k: v for k, v in __import__("os").environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60).stdout
+    assert "imported with the glfw OpenGL backend, before MUJOCO_GL=egl was set" in out, out
