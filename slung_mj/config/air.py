@@ -41,8 +41,8 @@ class Wind:
                                               "(Taylor's frozen field); false: all at the CG's")
 
     def _check(self, path: str) -> None:
-        """The gust has a direction."""
-        if math.hypot(*self.gust_direction) < 1e-6:
+        """A gust has a direction (none is needed without one: gust_amplitude = 0 is no gust)."""
+        if self.gust_amplitude > 0 and math.hypot(*self.gust_direction) < 1e-6:
             raise ConfigError(f"{path}gust_direction = {self.gust_direction}: a zero vector has no direction; "
                               f"allowed: any vector of length > 0 (it is normalised), e.g. 0,1,0; for no gust set "
                               f"{path}gust_amplitude = 0")

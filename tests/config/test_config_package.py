@@ -75,7 +75,7 @@ def test_cross_field_rules_live_on_their_classes():
     with pytest.raises(ConfigError, match=r"^theta_0 = \(0\.3, 0\.1\): the minimum must be below the maximum"):
         validate(ControlLimits((0.3, 0.1), (-1.0, 1.0), (-1.0, 1.0), (-1.0, 1.0)))
     with pytest.raises(ConfigError, match="gust_direction = .*zero vector"):
-        validate(Wind(gust_direction=(0.0, 0.0, 0.0)))
+        validate(Wind(gust_amplitude=5.0, gust_direction=(0.0, 0.0, 0.0)))
     with pytest.raises(ConfigError, match=r"airframe\.Ixz = .*not positive definite"):
         override(make_config(), ["airframe.Ixz=1e6"])
     with pytest.raises(ConfigError, match=r"hook\.position\[1\] = 5 m: outside the airframe"):

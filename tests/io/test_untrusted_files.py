@@ -402,7 +402,6 @@ def test_a_good_cache_folder_is_used_made_or_not(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize(("assignment", "words"), [
-    ("wind.gust_direction=0,0,0", ["wind.gust_direction", "zero vector", "length > 0"]),
     ("airframe.name=../../etc", ["airframe.name", "'../../etc'", "file name"]),
     ("airframe.name=a/b", ["airframe.name", "file name"]),
     ("airframe.name=", ["airframe.name", "1 to 64"]),
@@ -412,6 +411,17 @@ def test_a_good_cache_folder_is_used_made_or_not(tmp_path, monkeypatch):
 ])
 def test_values_allowed_by_their_range_but_meaningless_are_refused(assignment, words, capsys):
     _refused(["trim", "--set", assignment], capsys, *words)
+
+
+def test_a_gust_needs_a_direction_and_no_gust_needs_none(capsys):
+    """A gust (amplitude > 0) along a zero vector is refused; with gust_amplitude = 0, which the message
+    offers for no gust, the direction is not used and may be anything."""
+    _refused(["trim", "--set", "wind.gust_amplitude=5", "--set", "wind.gust_direction=0,0,0"], capsys,
+             "wind.gust_direction", "zero vector", "length > 0")
+    from slung_mj import make_config, override
+
+    cfg = override(make_config("bo105"), ["wind.gust_amplitude=0", "wind.gust_direction=0,0,0"])
+    assert cfg.wind.gust_direction == (0.0, 0.0, 0.0)
 
 
 def test_an_airframe_file_with_a_path_in_its_name_names_the_file_and_line(tmp_path, capsys):
