@@ -73,14 +73,17 @@ class SlungPhysics(control.Physics):
 
         Raises:
             SimulatorClosedError: after :meth:`close` or the simulator's own ``close``.
+            Exception: an error of the force callback, as :meth:`Simulator.step` raises it (at the sub-step it
+                happened in, where the air field moves each sub-step).
         """
         sim = self._live("step")
-        m, d = sim.model, sim.data
         field = self.field
+        if field is None:
+            sim.step(n_sub_steps)
+            return
         for _ in range(n_sub_steps):
-            if field is not None:
-                field.before_step(sim)
-            mujoco.mj_step(m, d)
+            field.before_step(sim)
+            sim.step(1)
 
     def time(self) -> float:
         """Sim time [s] since the episode's trimmed start."""
