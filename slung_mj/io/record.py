@@ -105,6 +105,10 @@ def columns_of(rows: list[dict], names=None) -> dict[str, np.ndarray]:
     return out
 
 
+#: rows a Record gives its sinks at once (a salvage writes its files again in the same blocks)
+BLOCK_ROWS = 50
+
+
 class Record(SinkBase):
     """Columns of floats, one row per log tick, passed on to the ``sinks``; closing it closes them.
 
@@ -119,7 +123,7 @@ class Record(SinkBase):
     :meth:`nanmax`, :meth:`max_abs`; default every column; the others answer None).
     """
 
-    def __init__(self, sinks: list[Sink] | None = None, *, keep: bool = True, block: int = 50,
+    def __init__(self, sinks: list[Sink] | None = None, *, keep: bool = True, block: int = BLOCK_ROWS,
                  tracked: tuple[str, ...] | None = None):
         self._rows: dict[str, list] | None = {name: [] for name in (*COLUMNS, *VECTORS)} if keep else None
         self._tracked = tuple(COLUMNS) if tracked is None else tuple(tracked)

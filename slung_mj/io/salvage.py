@@ -12,15 +12,14 @@ compressor's or a chunk's buffer.)  A viewer the run streamed to is not streamed
 from __future__ import annotations
 
 import contextlib
+import os
 import shutil
 from pathlib import Path
 
 import numpy as np
 
-from .record import load_npz, read_channels, rows_of
-
-#: rows per block, as the run's Record writes them
-BLOCK = 50
+from .record import BLOCK_ROWS, load_npz, read_channels, rows_of
+from .schema import COLUMNS, VECTORS
 
 
 def _file_of(spec: tuple) -> Path | None:
@@ -28,19 +27,18 @@ def _file_of(spec: tuple) -> Path | None:
     return Path(args[0]) if args and args[0] is not None else None
 
 
-def _reference_rows(npz: Path) -> dict[str, np.ndarray]:
-    """The rows the NPZ holds: the assembled file, or its channel folder (moved aside and read)."""
+def _reference_rows(npz: Path) -> tuple[dict[str, np.ndarray], Path | None]:
+    """The rows the NPZ holds, and the channel folder they were read from (moved aside, to be removed once
+    every file is written again; None when the NPZ was whole and stays as it is)."""
     parts = npz.with_name(npz.name + ".parts")
-    if parts.is_dir():  # the writer died before assembling it
-        columns = read_channels(parts)
-        shutil.rmtree(parts)
-        npz.unlink(missing_ok=True)
-        return columns
+    if parts.is_dir():  # the writer died before assembling it: its channels are the only whole copy
+        aside = parts.with_name(parts.name + ".salvaging")
+        os.replace(parts, aside)
+        return read_channels(aside), aside
     if npz.exists():
-        columns = load_npz(npz)[0]
-        npz.unlink()
-        return columns
-    return read_channels(parts)  # no row reached it: empty columns
+        return load_npz(npz)[0], None
+    # no row reached it (the writer died before its first block)
+    return {n: np.zeros((0, 0)) if n in VECTORS else np.zeros(0) for n in (*COLUMNS, *VECTORS)}, None
 
 
 def salvage(specs: list[tuple]) -> tuple[int, float | None]:
@@ -48,7 +46,7 @@ def salvage(specs: list[tuple]) -> tuple[int, float | None]:
 
     Args:
         specs: the run's file sinks as ``("module:Class", args, kwargs)`` with the file as the first argument,
-            as the run opened them (:func:`slung_mj.runs.runner._sink_specs`); the NPZ's among them.
+            as the run opened them (:func:`slung_mj.runs.outputs.sink_specs`); the NPZ's among them.
 
     Returns:
         The number of rows every file now holds, and the time of the last [s] (None if there is none).
@@ -56,9 +54,10 @@ def salvage(specs: list[tuple]) -> tuple[int, float | None]:
     from .writer import resolve
 
     npz_spec = next(s for s in specs if _file_of(s) is not None and _file_of(s).suffix == ".npz")
-    columns = _reference_rows(_file_of(npz_spec))
+    columns, aside = _reference_rows(_file_of(npz_spec))
     n = len(columns["t"])
-    for spec in (*[s for s in specs if s is not npz_spec], npz_spec):
+    whole = aside is None and _file_of(npz_spec).exists()  # an NPZ the writer finished is the reference itself
+    for spec in [s for s in specs if s is not npz_spec] + ([] if whole else [npz_spec]):
         name, args, kwargs = spec
         path = _file_of(spec)
         if path is None:  # a live viewer only: nothing on disk to mend
@@ -68,7 +67,9 @@ def salvage(specs: list[tuple]) -> tuple[int, float | None]:
                 stale.unlink()
         kwargs = {k: v for k, v in kwargs.items() if k not in ("spawn", "connect")}
         with resolve(name)(*args, **kwargs) as sink:
-            for i in range(0, n, BLOCK):
-                block = {k: v[i:i + BLOCK] for k, v in columns.items()}
+            for i in range(0, n, BLOCK_ROWS):
+                block = {k: v[i:i + BLOCK_ROWS] for k, v in columns.items()}
                 sink.write_block(rows_of(block), block)
+    if aside is not None:  # every file holds its rows now
+        shutil.rmtree(aside)
     return n, (float(columns["t"][-1]) if n else None)
