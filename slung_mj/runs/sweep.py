@@ -28,6 +28,7 @@ from __future__ import annotations
 import contextlib
 import csv
 import hashlib
+import io
 import json
 import math
 import socket
@@ -549,13 +550,13 @@ def _columns(table: list[dict]) -> dict[str, list]:
 
 
 def _write_table(path: Path, table: list[dict]) -> None:
+    """The table as CSV, written whole then renamed into place (:func:`slung_mj.files.write_atomic`)."""
     cols = _columns(table)
-    tmp = path.with_suffix(".csv.part")
-    with tmp.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(cols)
-        w.writerows(zip(*(["" if v is None else v for v in c] for c in cols.values()), strict=True))
-    tmp.replace(path)
+    text = io.StringIO(newline="")
+    w = csv.writer(text)
+    w.writerow(cols)
+    w.writerows(zip(*(["" if v is None else v for v in c] for c in cols.values()), strict=True))
+    write_atomic(path, text.getvalue().encode())
 
 
 def _write_parquet(path: Path, table: list[dict]) -> None:
@@ -567,6 +568,6 @@ def _write_parquet(path: Path, table: list[dict]) -> None:
     for k, values in cols.items():
         if any(isinstance(v, str) for v in values):  # a column of text and numbers (a reason) is text
             cols[k] = [None if v is None else str(v) for v in values]
-    tmp = path.with_suffix(".parquet.part")
-    pq.write_table(pa.table(cols), tmp)
-    tmp.replace(path)
+    buf = io.BytesIO()
+    pq.write_table(pa.table(cols), buf)
+    write_atomic(path, buf.getvalue())
