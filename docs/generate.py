@@ -329,16 +329,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--check", action="store_true", help="compare, write nothing; exit 1 if any block differs")
     ap.add_argument("--bench", type=Path, metavar="BENCH.json", help="write the speed table from this result")
     args = ap.parse_args(argv)
+    stale = []
     if args.bench is not None:
-        changed = write(*BENCH, bench_block(args.bench))
-        print(f"docs/{BENCH[0]}: bench {'written' if changed else 'unchanged'}")
+        if args.check:  # --check writes nothing, the speed table included
+            if current(*BENCH) != bench_block(args.bench).strip():
+                stale.append(f"docs/{BENCH[0]}: {BENCH[1]}")
+        else:
+            changed = write(*BENCH, bench_block(args.bench))
+            print(f"docs/{BENCH[0]}: bench {'written' if changed else 'unchanged'}")
         if not args.names and not args.all:
-            return 0
+            return _report(stale)
     unknown = [n for n in args.names if n not in BLOCKS]
     if unknown:
         ap.error(f"unknown block(s) {', '.join(unknown)}; known: {', '.join(BLOCKS)}")
     names = args.names or [n for n, (_, _, cheap) in BLOCKS.items() if cheap or args.all]
-    stale = []
     for name in names:
         page, fn, _ = BLOCKS[name]
         body = fn().strip()
@@ -347,6 +351,11 @@ def main(argv: list[str] | None = None) -> int:
                 stale.append(f"docs/{page}: {name}")
         else:
             print(f"docs/{page}: {name} {'written' if write(page, name, body) else 'unchanged'}")
+    return _report(stale)
+
+
+def _report(stale: list[str]) -> int:
+    """Exit status 1, naming the blocks, if any is out of date (--check), else 0."""
     if stale:
         print("out of date (run python docs/generate.py):\n  " + "\n  ".join(stale), file=sys.stderr)
         return 1
