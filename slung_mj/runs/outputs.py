@@ -104,22 +104,29 @@ def check_viewer(outputs: Outputs) -> None:
         rerun_log.check_viewer_url(outputs.rerun_connect)
 
 
-def scene_of(cfg: Config) -> dict:
+def scene_of(cfg: Config, model=None) -> dict:
     """What the 3D logs draw (:func:`slung_mj.io.schema.scene_info`) with the helicopter's parts as the MP4
-    draws them, read from a model built from ``cfg`` (about 30 ms): every view shows the same helicopter."""
+    draws them, read from ``model`` (the run's own MjModel), or from one built from ``cfg`` (about 30 ms, for
+    a replay): every view shows the same helicopter."""
     from ..io.schema import scene_info
     from ..io.shapes import body_parts
-    from ..model.build import build_model
 
-    return scene_info(cfg) | {"helicopter_parts": body_parts(build_model(cfg))}
+    if model is None:
+        from ..model.build import build_model
+
+        model = build_model(cfg)
+    return scene_info(cfg) | {"helicopter_parts": body_parts(model)}
 
 
-def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str]) -> list[tuple]:
+def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str],
+               model=None) -> list[tuple]:
     """The file sinks ``outputs`` asks for, as ``("module:Class", args, kwargs)`` (opened here or in the log
     writer process, which imports the module), the NPZ last; their file names are appended to ``files``.
     The MCAP's log times count from the wall clock now (the run's start), which its spec carries so that a
-    salvage writes the same; its Foxglove layout file goes beside it."""
-    scene = scene_of(cfg)
+    salvage writes the same; its Foxglove layout file goes beside it.  ``model``: the run's MjModel, whose
+    helicopter the 3D logs draw (only they need the scene)."""
+    needs_scene = outputs.mcap or outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect
+    scene = scene_of(cfg, model) if needs_scene else None
     specs: list[tuple] = []
     if outputs.csv:
         specs.append(("slung_mj.io.record:CsvSink", (folder / "trajectory.csv",), {}))
