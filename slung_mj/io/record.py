@@ -294,11 +294,15 @@ class NpzSink(BlockSink):
     at zlib's fastest level: float data hardly compresses further, and the run waits for this) one channel at a
     time, atomically, and removes the folder.  Memory does not grow with the run."""
 
-    def __init__(self, path: Path, meta: dict):
+    def __init__(self, path: Path, meta: dict, *, durable: bool = False):
         self.path = Path(path)
         if self.path.exists():
             raise FileExistsError(f"{self.path} exists: a run never overwrites a file")
         self.meta = meta
+        #: flush each block to the channel files at once: for a sink in the log writer process, whose death the
+        #: run outlives and mends from those files (slung_mj.io.salvage); in the run's own process the buffers
+        #: are written at close, whatever ended the run
+        self.durable = durable
         self._dir = self.path.with_name(self.path.name + ".parts")
         self._dir.mkdir()
         self._names = (*COLUMNS, *VECTORS)
@@ -320,9 +324,8 @@ class NpzSink(BlockSink):
             self._widths_saved = True
         for n, b in blobs.items():  # a failure part-way leaves some channels longer: close() keeps _n rows
             self._fh[n].write(b)
-            # on disk at once, block by block: if the process dies, the rows are there to assemble
-            # (slung_mj.io.salvage), not lost in a buffer
-            self._fh[n].flush()
+            if self.durable:
+                self._fh[n].flush()
         self._n += len(rows)
 
     def close(self) -> None:

@@ -119,12 +119,13 @@ def scene_of(cfg: Config, model=None) -> dict:
 
 
 def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str],
-               model=None) -> list[tuple]:
+               model=None, *, writer_process: bool = False) -> list[tuple]:
     """The file sinks ``outputs`` asks for, as ``("module:Class", args, kwargs)`` (opened here or in the log
     writer process, which imports the module), the NPZ last; their file names are appended to ``files``.
     The MCAP's log times count from the wall clock now (the run's start), which its spec carries so that a
     salvage writes the same; its Foxglove layout file goes beside it.  ``model``: the run's MjModel, whose
-    helicopter the 3D logs draw (only they need the scene)."""
+    helicopter the 3D logs draw (only they need the scene); ``writer_process``: the sinks open in the log
+    writer process, whose NPZ then flushes each block (``NpzSink.durable``), so that a salvage finds them."""
     needs_scene = outputs.mcap or outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect
     scene = scene_of(cfg, model) if needs_scene else None
     specs: list[tuple] = []
@@ -142,7 +143,7 @@ def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: l
             "spawn": outputs.rerun_spawn, "connect": outputs.rerun_connect, "scene": scene, "meta": meta}))
         if path is not None:
             files.append("trajectory.rrd")
-    specs.append(("slung_mj.io.record:NpzSink", (folder / "trajectory.npz", meta), {}))
+    specs.append(("slung_mj.io.record:NpzSink", (folder / "trajectory.npz", meta), {"durable": writer_process}))
     files.append("trajectory.npz")
     return specs
 

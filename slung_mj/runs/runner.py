@@ -185,7 +185,8 @@ class _Run:
         if self.folder is not None:
             write_atomic(self.folder / "config.json", dumps(meta, indent=2).encode())
             self.files.append("config.json")
-            self.specs = _sink_specs(self.folder, outputs, meta, self.cfg, self.files, self.sim.model)
+            self.specs = _sink_specs(self.folder, outputs, meta, self.cfg, self.files, self.sim.model,
+                                     writer_process=writer is not None)
             try:
                 if writer is not None:
                     sinks.append(writer)
