@@ -13,7 +13,6 @@ import contextlib
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +35,8 @@ def temporary_beside(path: str | os.PathLike) -> tuple[int, Path]:
     a temporary. It gets the mode a plain ``open(path, "w")`` would give (0666 less the umask), not
     ``mkstemp``'s 0600.
     """
+    import tempfile  # here: tempfile imports shutil, random and the compressors, which start-up need not
+
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
     try:

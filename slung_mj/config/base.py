@@ -9,7 +9,6 @@ metadata (``only=("kind", "chain")``), and its error says so too.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import functools
 import math
 import re
@@ -76,6 +75,8 @@ def _item_class(hint: Any) -> type | None:
 
 def _did_you_mean(name: str, allowed) -> str:
     """`` (did you mean 'x'?)`` for the closest allowed name, or nothing."""
+    import difflib  # here: only a misspelt key needs it (start-up)
+
     close = difflib.get_close_matches(name, list(allowed), n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""
 

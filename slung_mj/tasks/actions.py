@@ -51,21 +51,25 @@ REFERENCE_LAG = 0.5
 REFERENCE_RATE = np.array([2.0, 2.0, 1.0, math.radians(10.0)])
 
 
-def checked(action, name: str) -> np.ndarray:
+def checked(action, name) -> np.ndarray:
     """``action`` as float64, shape (4,), finite.
 
     Raises:
         ValueError: not numeric, not of shape (4,) (a scalar is not broadcast: each axis is the agent's own
-            choice) or not finite; ``name`` (the spec's) says what was expected.
+            choice) or not finite; ``name`` (the spec's name, or a function giving it: called only for the
+            message, since building a spec every step costs more than the check) says what was expected.
     """
+    def expected() -> str:
+        return name() if callable(name) else name
+
     try:
         a = np.asarray(action, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ValueError(f"action = {action!r}: expected a numeric array of shape (4,) ({name})") from None
+        raise ValueError(f"action = {action!r}: expected a numeric array of shape (4,) ({expected()})") from None
     if a.shape != (4,):
-        raise ValueError(f"action: expected shape (4,) ({name}), got shape {a.shape}")
+        raise ValueError(f"action: expected shape (4,) ({expected()}), got shape {a.shape}")
     if not np.isfinite(a).all():
-        raise ValueError(f"action = {a.tolist()}: every value must be finite ({name})")
+        raise ValueError(f"action = {a.tolist()}: every value must be finite ({expected()})")
     return a
 
 

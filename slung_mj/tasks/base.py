@@ -321,7 +321,7 @@ class SlungLoadTask(control.Task):
             ValueError: an action that is not numeric, not of shape (4,) (a scalar is not broadcast: each
                 control is the agent's own choice) or not finite.
         """
-        self.actions.apply(checked(action, self.action_spec(physics).name), physics)
+        self.actions.apply(checked(action, lambda: self.action_spec(physics).name), physics)
 
     def after_step(self, physics: SlungPhysics) -> None:
         physics.sim.forward()  # the derived quantities (positions, tension) of the state after the step
