@@ -16,12 +16,13 @@ import re
 import sys
 from pathlib import Path
 
+from ..config import BUILTIN_AIRFRAMES
 from ..runs.status import EXIT_BAD_INPUT
 from ..units import SI_UNIT, UnitError, parse_quantity
 
 #: the named airframes (slung_mj/airframes/*.toml); a .toml path names another
-AIRFRAMES = ("bo105", "lynx", "puma")
-_AIRFRAME = "bo105, lynx, puma, or the path of an airframe .toml file with the same schema"
+AIRFRAMES = BUILTIN_AIRFRAMES
+_AIRFRAME = f"{', '.join(AIRFRAMES)}, or the path of an airframe .toml file with the same schema"
 
 
 class Parser(argparse.ArgumentParser):
@@ -58,7 +59,7 @@ def folder(text: str) -> Path:
 
 def nonempty(text: str) -> str:
     if not text.strip():
-        raise argparse.ArgumentTypeError("empty (give a name: bo105, lynx, puma, or a .toml file)")
+        raise argparse.ArgumentTypeError(f"empty (give a name: {', '.join(AIRFRAMES)}, or a .toml file)")
     return text
 
 

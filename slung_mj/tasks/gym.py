@@ -115,17 +115,9 @@ class SlungLoadEnv(gymnasium.Env):
 
     def _action(self, action) -> np.ndarray:
         """``action`` (the Box's shape, in [-1, 1]) as the task's action, float64, shape (4,)."""
-        shape = self.action_space.shape
-        try:
-            a = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"action = {action!r}: expected a numeric array of shape {shape}") from None
-        if a.shape != shape:
-            raise ValueError(f"action: expected shape {shape} (the action space {self.action_space}), "
-                             f"got shape {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError(f"action = {a.tolist()}: every value must be finite")
-        a = np.clip(a, -1.0, 1.0)
+        from .actions import checked
+
+        a = np.clip(checked(action, f"the action space {self.action_space}"), -1.0, 1.0)
         # about the middle, so that the Box's 0 is exactly the interface's 0 where its bounds are symmetric
         return 0.5 * (self._low + self._high) + a * 0.5 * (self._high - self._low)
 
