@@ -169,8 +169,7 @@ MOUNTS = {"free": _CONSTANTS["MOUNT_FREE"], "translating": _CONSTANTS["MOUNT_TRA
 _Table = structure("Table", _LISTS["SLUNG_TABLE_FIELDS"], FIELD_TYPES)
 #: ``SlungSim``: one simulator's parameters, inputs, outputs and MjData addresses, as the C code reads them
 SlungSim = structure("SlungSim", _LISTS["SLUNG_SIM_FIELDS"], {**FIELD_TYPES, "Table": _Table})
-#: field name -> its ctypes type, looked up once per field copied by attach()
-_SIM_TYPES = dict(SlungSim._fields_)
+_SIM_TYPES = dict(SlungSim._fields_)  #: field name -> its ctypes type (for attach()'s copies)
 
 
 def layout_mismatches(lib: ctypes.CDLL, which: int, struct: type[ctypes.Structure]) -> list[str]:
@@ -425,8 +424,7 @@ def _models(sim, rest: int) -> list[tuple[str, object]]:
 
 
 def _copy(s: SlungSim, field: str, value) -> None:
-    """Field ``field`` of ``s`` = ``value``: a float, an int (a bool), a sequence or a sequence of rows of the
-    field's own length."""
+    """Field ``field`` of ``s`` = ``value``: a float, an int (a bool), or a sequence (of rows) of its length."""
     ctype = _SIM_TYPES[field]
     if ctype is ctypes.c_double:
         setattr(s, field, float(value))
