@@ -248,6 +248,11 @@ def _targets(res: dict) -> list[tuple[str, str, str, bool]]:
         out.append(("chain's cost against N", "linear", f"N^{k:.1f} from 8 to 32 links", k <= 1.2))
     kb = d["mcap_bytes_per_sim_s"] / 1e3
     out.append(("MCAP size", "<= 15 kB per sim second", f"{kb:.1f} kB", kb <= 15))
+    video = {(v["width"], v["quality"]): v["fps"] for v in res.get("video", ())}
+    if (1280, "fast") in video and (640, "fast") in video:
+        a, b = video[1280, "fast"], video[640, "fast"]
+        out.append(("video, 1280 x 720 / 640 x 480", ">= 20 / >= 30 fps", f"{a:.1f} / {b:.1f} fps",
+                    a >= 20 and b >= 30))
     su = res["startup"]["cli_start_to_first_step_s"]
     out.append(("start-up to the first step", "<= 0.5 s", f"{su:.2f} s", su <= 0.5))
     if "vibration" in res:

@@ -10,7 +10,10 @@ shared and noisy: a ratio of two timings taken together means more than either a
   and their ratio, and the MCAP's size per simulated second;
 * the chain sling at N = 2, 4, 8, 16, 32 links: the cost of a simulated second (its step shrinks with N),
   as a table and ``chain_scaling.png``;
-* the command line's start-up to its first physics step; trim and linearisation; ``slung-mj vibration``.
+* the command line's start-up to its first physics step; trim and linearisation; ``slung-mj vibration``;
+* video: frames per second of an MP4 drawn from a recorded hover (``render_arrays``: the render, the overlay and
+  the x264 encoder together) at 1280 x 720 and 640 x 480, quality ``fast``, and at 720p quality ``high``, in a
+  fresh process (the OpenGL backend is chosen at mujoco's import: ``$MUJOCO_GL``, else OSMesa).
 
 ``--quick`` runs fewer steps and repeats, and skips the vibration study, for CI (which records the numbers
 and asserts nothing on them).
@@ -197,16 +200,66 @@ def chain_run(duration: float) -> dict:
 def startup(repeats: int = 3) -> dict:
     """The command line's start-up, the median of ``repeats`` 0.01 s runs in fresh interpreters [s]: from the
     launch to the first physics step (the wall clock of the launch against the run's ``flight_start_unix_s``),
-    and to the process's exit (the whole short run: its files finished, the summary written)."""
-    first, whole = [], []
+    and to the process's exit (the whole short run: its files finished, the summary written); the first run
+    of a configuration, which solves its trim and imports ``scipy.optimize``, and the later ones, which read it
+    from the trim cache (a fresh one here); and the floor, ``import mujoco, numpy`` in a fresh interpreter."""
+    def launch(tmp: str, env: dict) -> tuple[float, float]:
+        t_launch, t = time.time(), time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "slung_mj", "run", "--duration", "0.01", "--out", tmp,
+                               "--no-rrd", "--no-mcap", "--json"], check=True, capture_output=True, text=True,
+                              env=env)
+        return json.loads(done.stdout)["flight_start_unix_s"] - t_launch, time.perf_counter() - t
+
+    first, whole, floor = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "SLUNG_MJ_CACHE": str(Path(tmp) / "cache")}
+        uncached = launch(tmp, env)[0]  # solves the trim and fills the cache
         for _ in range(repeats):
-            t_launch, t = time.time(), time.perf_counter()
-            done = subprocess.run([sys.executable, "-m", "slung_mj", "run", "--duration", "0.01", "--out", tmp,
-                                   "--no-rrd", "--no-mcap", "--json"], check=True, capture_output=True, text=True)
-            whole.append(time.perf_counter() - t)
-            first.append(json.loads(done.stdout)["flight_start_unix_s"] - t_launch)
-    return {"cli_start_to_first_step_s": float(np.median(first)), "cli_whole_short_run_s": float(np.median(whole))}
+            a, b = launch(tmp, env)
+            first.append(a)
+            whole.append(b)
+            t = time.perf_counter()
+            subprocess.run([sys.executable, "-c", "import mujoco, numpy"], check=True, env=env)
+            floor.append(time.perf_counter() - t)
+    return {"cli_start_to_first_step_s": float(np.median(first)), "cli_whole_short_run_s": float(np.median(whole)),
+            "cli_start_uncached_trim_s": uncached, "import_mujoco_numpy_s": float(np.median(floor))}
+
+
+#: the video cases: (width, height, quality)
+VIDEO_CASES = ((1280, 720, "fast"), (640, 480, "fast"), (1280, 720, "high"))
+
+
+def video_rates(seconds: float) -> list[dict]:
+    """Frames per wall second of each :data:`VIDEO_CASES` video of ``seconds`` of a recorded hover (30 fps), in
+    a fresh interpreter; an empty list where that process cannot draw (no OpenGL)."""
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "osmesa")}
+    done = subprocess.run([sys.executable, "-c", f"from slung_mj import bench; bench._video_worker({seconds!r})"],
+                          capture_output=True, text=True, env=env)
+    if done.returncode != 0:
+        print(f"video bench skipped: {done.stderr.strip().splitlines()[-1:]}", file=sys.stderr)
+        return []
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def _video_worker(seconds: float) -> None:
+    """:func:`video_rates`' measurement, in the process it starts (prints the rows as JSON)."""
+    from .io.video import render_arrays
+    from .model.build import build_model
+    from .runs.runner import run_scenario
+    from .runs.scenario import get
+    from .runs.start import scenario_config
+
+    scenario = get("hover")
+    arrays = run_scenario(scenario, duration=seconds, out=None).arrays
+    model = build_model(scenario_config(scenario, ()))
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, (w, h, quality) in enumerate(VIDEO_CASES):
+            t = time.perf_counter()
+            frames = render_arrays(model, arrays, Path(tmp) / f"{k}.mp4", size=(w, h), quality=quality)
+            wall = time.perf_counter() - t
+            out.append({"width": w, "height": h, "quality": quality, "frames": frames, "fps": frames / wall})
+    print(json.dumps(out))
 
 
 def analysis_times(repeats: int) -> dict:
@@ -314,6 +367,7 @@ def run(quick: bool = False, plot_dir: Path | None = None) -> dict:
     out["analysis"] = analysis_times(repeats)
     out["tasks"] = task_rates(5.0 if quick else 20.0)
     out["sweep"] = sweep_speedup(4 if quick else 8, 10.0 if quick else 30.0)
+    out["video"] = video_rates(2.0 if quick else 6.0)
     if not quick:
         out["vibration"] = vibration_time()
     if plot_dir is not None:
@@ -346,7 +400,9 @@ def table(res: dict) -> str:
                  f"{c['realtime_all_logs']:.1f}x real time with MCAP+rrd+CSV+NPZ")
     su = res["startup"]
     lines.append(f"start-up to first step {su['cli_start_to_first_step_s']:.2f} s (a whole 0.01 s run "
-                 f"{su.get('cli_whole_short_run_s', float('nan')):.2f} s); trim "
+                 f"{su.get('cli_whole_short_run_s', float('nan')):.2f} s; the trim solved, not cached, "
+                 f"{su.get('cli_start_uncached_trim_s', float('nan')):.2f} s; import mujoco, numpy "
+                 f"{su.get('import_mujoco_numpy_s', float('nan')):.2f} s); trim "
                  f"{res['analysis']['trim_ms']:.1f} ms, linearisation {res['analysis']['linearize_ms']:.1f} ms"
                  + (f"; slung-mj vibration {res['vibration']['vibration_s']:.1f} s" if "vibration" in res else ""))
     t = res["tasks"]
@@ -356,4 +412,7 @@ def table(res: dict) -> str:
     w = res["sweep"]
     lines.append(f"sweep of {w['cases']} runs of {w['duration_s']:g} s: serial {w['serial_s']:.1f} s, 2 workers "
                  f"{w['two_workers_s']:.1f} s (speed-up {w['speedup_2_workers']:.2f})")
+    if res.get("video"):
+        lines.append("video (render + overlay + x264): " + ", ".join(
+            f"{v['width']}x{v['height']} {v['quality']} {v['fps']:.1f} fps" for v in res["video"]))
     return "\n".join(lines)

@@ -27,7 +27,6 @@ from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
-from scipy.optimize import root
 
 from .. import frames
 from ..config import Config, ConfigError, make_config, override
@@ -239,6 +238,8 @@ def _solve(fun, x0: np.ndarray, tol: float, n_body: int = 6):
     """Solve ``fun(x) = 0`` from ``x0``: MINPACK hybrd, once more from its answer if that is not a trim, then
     Levenberg-Marquardt from there if still not (:func:`_converged` with ``n_body`` helicopter residuals).
     Returns the last ``(solution, residual)``."""
+    from scipy.optimize import root  # here, not at import: scipy.optimize costs 0.4 s, a cached trim none
+
     sol = root(fun, x0, method="hybr", options={"xtol": tol, "maxfev": 400 * (len(x0) + 1)})
     res = fun(sol.x)
     if not _converged(res, n_body):
@@ -251,6 +252,14 @@ def _solve(fun, x0: np.ndarray, tol: float, n_body: int = 6):
         sol = root(fun, sol.x, method="lm", options={"xtol": tol, "ftol": 1e-14})
         res = fun(sol.x)
     return sol, res
+
+
+def _settled(sim: Simulator, fun, x: np.ndarray) -> np.ndarray:
+    """``fun(x)`` with the rotors' inflow iterations started from their first warm starts, not from the solver's
+    last evaluation: the answer's residual and state are then the same whether it was solved now or read from
+    the trim cache."""
+    sim.reset_inflow()
+    return fun(x)
 
 
 def _check_solution(sim: Simulator, sol, res: np.ndarray, speed: float) -> float:
@@ -299,7 +308,7 @@ def engine_power_needed(af, rotor, speed: float, who: str = "") -> float:
 
 def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, sideslip: float = 0.0,
          turn_rate: float = 0.0, psi: float = 0.0, position: Sequence[float] = (0.0, 0.0, -300.0), tol: float = 1e-10,
-         ground_velocity: Sequence[float] | None = None) -> TrimPoint:
+         ground_velocity: Sequence[float] | None = None, cache: bool = False) -> TrimPoint:
     """Trim ``sim`` (free mount) in a steady flight condition and leave it there.
 
     Args:
@@ -312,6 +321,9 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
         ground_velocity: instead of airspeed, climb rate and sideslip: the velocity over the ground, earth
             NED [m/s]; with a steady wind the air-relative condition follows (e.g. (0, 0, 0): hover over a
             point in wind, flying sideways or backwards through the air as the wind requires).
+        cache: read the answer from the trim cache where it holds this trim, and keep it there
+            (:mod:`slung_mj.analysis.trim_cache`: the command line's runs start without importing
+            ``scipy.optimize``); the trim is the same either way.
     Raises:
         TrimError: naming the limit hit: a control at its travel, the installed power
         (``airframe.installed_power``), or no convergence.
@@ -327,7 +339,20 @@ def trim(sim: Simulator, *, airspeed: float = 0.0, climb_rate: float = 0.0, side
     x0, reference = _initial_guess(sim, speed, climb_rate, sideslip, turn_rate, psi)
     condition = dict(psi=psi, airspeed=speed, climb_rate=climb_rate, sideslip=sideslip, turn_rate=turn_rate,
                      position=position)
-    sol, res = _solve(_residual_function(sim, condition, reference), x0, tol)
+    fun = _residual_function(sim, condition, reference)
+    name = sol = None
+    if cache:
+        from ..config import to_dict
+        from . import trim_cache
+
+        name = trim_cache.key(to_dict(sim.config), condition, x0, reference, tol)
+        sol = trim_cache.read(name, len(x0))
+    res = _settled(sim, fun, sol.x) if sol is not None else None
+    if sol is None or not _converged(res):  # none cached, or the physics in hand is not the one that solved it
+        sol, _ = _solve(fun, x0, tol)
+        res = _settled(sim, fun, sol.x)
+        if name is not None and _converged(res):
+            trim_cache.write(name, sol.x)
     err = _check_solution(sim, sol, res, speed)
     v_b, rates = set_steady_state(sim, sol.x[:4], sol.x[4], sol.x[5], **condition, sling_x=sol.x[6:],
                                   sling_reference=reference)

@@ -45,7 +45,7 @@ def execute(args) -> int:
     from ..runs.replay import render_log
 
     timing = {"fps": args.fps} if args.fps is not None else {}
-    n = render_log(args.source, args.output, size=args.size, camera=args.camera, progress=progress(args),
-                   start=args.start, end=args.end, speed=args.speed, **timing)
+    n = render_log(args.source, args.output, size=args.size, camera=args.camera, quality=args.quality,
+                   progress=progress(args), start=args.start, end=args.end, speed=args.speed, **timing)
     print(f"rendered {n} frames to {args.output}")
     return 0

@@ -65,10 +65,12 @@ def execute(args) -> int:
 
     sc = scenario.get(args.scenario)
     outputs = Outputs(mcap=not args.no_mcap, mcap_precision=args.mcap_precision, rrd=not args.no_rrd, mp4=args.mp4,
-                      mp4_size=args.size, mp4_camera=args.camera, rerun_spawn=args.spawn, rerun_connect=args.connect)
+                      mp4_size=args.size, mp4_camera=args.camera, mp4_quality=args.quality,
+                      rerun_spawn=args.spawn, rerun_connect=args.connect)
     res = run_scenario(sc, assignments=assignments(args), duration=args.duration, out=args.out,
                        log_rate=args.log_rate, control_rate=args.control_rate, progress=args.progress,
-                       outputs=outputs, keep_arrays=False)  # streamed to the files: memory stays flat
+                       outputs=outputs, keep_arrays=False,  # streamed to the files: memory stays flat
+                       trim_cache=True)
     s = res.summary
     if args.json:
         print(dumps(s, indent=2))  # the whole summary.json

@@ -14,13 +14,16 @@ shows, bottom left, the time, height, heading and airspeed, the cable angles and
 the four controls.  A time-lapse (``speed`` > 1) or slow motion (< 1) and a part of the run (``start``,
 ``end``) take their frames at ``start + k speed / fps`` of sim time.
 
-The drawn copy of the model differs from the simulated one in how it looks only: no shadow pass (the sun's
-shadow map fell nowhere in view and took two thirds of each frame's time), an offscreen buffer the size of the
-frame, a rope drawn thick enough to see, and a chain sling's links in alternating colours (a solid rope is
-a tendon; bands are links).
+The drawn copy of the model differs from the simulated one in how it looks only: at the default quality
+``fast``, no shadow pass (the sun's shadow map fell nowhere in view and took two thirds of each frame's time) and
+no multisampling (about 40 % of the rest in software OpenGL), with x264's ``veryfast`` preset; ``high`` keeps the
+scene's shadows and 4x multisampling and uses x264's ``medium``.  At either quality: an offscreen buffer the
+size of the frame, a rope drawn thick enough to see, and a chain sling's links in alternating colours (a solid
+rope is a tendon; bands are links).  The overlay's text is copied from glyphs Pillow draws once.
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 from pathlib import Path
@@ -31,6 +34,10 @@ from ..frames import ned_to_world
 from .record import SinkBase
 
 CAMERAS = ("chase", "side", "ground")
+#: the drawing qualities (``--quality``): the first is the default
+QUALITIES = ("fast", "high")
+#: x264's preset at each quality: ``veryfast`` encodes a 720p frame in half ``medium``'s time, about 20 % larger
+X264_PRESETS = {"fast": "veryfast", "high": "medium"}
 MAX_SIZE = (1920, 1080)
 FPS = 30
 #: the frame rates and speeds a video may have (frames per second of video; sim seconds per video second)
@@ -193,37 +200,90 @@ def _font(size: int):
         return ImageFont.load_default()
 
 
+class _Glyphs:
+    """The overlay's font at one size as white-on-black masks, one per character, drawn by Pillow once and
+    then copied into each frame: laying out the overlay's 20-odd strings with Pillow on every frame cost 9 ms,
+    as much as a 640 x 480 frame's render.  A string is its characters at their advances (Pillow's
+    ``getlength`` of each character: no kerning, which the default font barely has)."""
+
+    def __init__(self, size: int):
+        from PIL import Image, ImageDraw
+
+        self.font, self._image, self._draw = _font(size), Image, ImageDraw
+        ascent, descent = self.font.getmetrics()
+        self.height = ascent + descent
+        self.pad = max(2, size // 3)  # room for a glyph's overhang (a negative left bearing)
+        self._cache: dict[str, tuple[np.ndarray, float]] = {}
+
+    def glyph(self, ch: str) -> tuple[np.ndarray, float]:
+        """``ch``'s mask (uint8, (height, width), drawn ``pad`` pixels in) and its advance [pixels]."""
+        if ch not in self._cache:
+            advance = float(self.font.getlength(ch))
+            im = self._image.new("L", (int(math.ceil(advance)) + 2 * self.pad, self.height))
+            self._draw.Draw(im).text((self.pad, 0), ch, fill=255, font=self.font)
+            self._cache[ch] = (np.asarray(im), advance)
+        return self._cache[ch]
+
+    def width(self, text: str) -> float:
+        """The advance of ``text`` [pixels]."""
+        return sum(self.glyph(ch)[1] for ch in text)
+
+    def draw(self, img: np.ndarray, x: float, y: int, text: str) -> None:
+        """``text`` in white on ``img`` (RGB, in place), its left edge at ``x`` and its top at ``y``: each glyph
+        lightens the pixels under it (on the overlay's black box, exactly Pillow's white text)."""
+        h, w = img.shape[:2]
+        for ch in text:
+            mask, advance = self.glyph(ch)
+            x0, y0 = int(round(x)) - self.pad, y
+            gx, gy = max(0, -x0), max(0, -y0)
+            x1, y1 = min(w, x0 + mask.shape[1]), min(h, y0 + mask.shape[0])
+            if x1 > x0 + gx and y1 > y0 + gy:
+                region = img[y0 + gy:y1, x0 + gx:x1]
+                np.maximum(region, mask[gy:y1 - y0, gx:x1 - x0, None], out=region)
+            x += advance
+
+
+@functools.lru_cache(maxsize=8)
+def _glyphs(size: int) -> _Glyphs:
+    return _Glyphs(size)
+
+
 def _overlay(img: np.ndarray, row: dict, speed: float = 1.0) -> np.ndarray:
     """``img`` with the overlay's two text boxes drawn in its bottom corners (:func:`overlay_lines`), labels
     left-aligned and values right-aligned: the cameras keep the helicopter in the upper half and the load
-    near the centre."""
-    from PIL import Image, ImageDraw
-
+    near the centre.  Drawn in place (a read-only ``img`` is copied first)."""
+    img = img if img.flags.writeable else img.copy()
     h, w = img.shape[:2]
-    pil = Image.fromarray(img)
-    draw = ImageDraw.Draw(pil)
     size = max(10, h // 36)
-    font = _font(size)
+    glyphs = _glyphs(size)
     pad, step = size // 2, size + 3
     for pairs, right in zip(overlay_lines(row, speed), (False, True), strict=True):
-        label_w = max(draw.textlength(label, font=font) for label, _ in pairs)
-        value_w = max(draw.textlength(value, font=font) for _, value in pairs)
+        label_w = max(glyphs.width(label) for label, _ in pairs)
+        value_w = max(glyphs.width(value) for _, value in pairs)
         box_w = int(label_w + value_w) + 3 * pad
         box_h = step * len(pairs) + pad
-        x0 = w - box_w if right else 0
-        draw.rectangle([x0, h - box_h, x0 + box_w, h], fill=(0, 0, 0))
+        x0 = max(w - box_w - 1, 0) if right else 0
+        img[max(h - box_h, 0):, x0:x0 + box_w + 1] = 0
         for i, (label, value) in enumerate(pairs):
             y = h - box_h + pad // 2 + i * step
-            draw.text((x0 + pad, y), label, fill=(255, 255, 255), font=font)
-            draw.text((x0 + box_w - pad, y), value, fill=(255, 255, 255), font=font, anchor="ra")
-    return np.asarray(pil)
+            glyphs.draw(img, x0 + pad, y, label)
+            glyphs.draw(img, x0 + box_w - pad - glyphs.width(value), y, value)
+    return img
 
 
-def drawn_copy(model, size: tuple[int, int]):
+def check_quality(quality: str) -> None:
+    """Raise VideoError unless ``quality`` is one of :data:`QUALITIES`."""
+    if quality not in QUALITIES:
+        raise VideoError(f"--quality {quality!r}: allowed {', '.join(QUALITIES)}")
+
+
+def drawn_copy(model, size: tuple[int, int], quality: str = QUALITIES[0]):
     """A copy of MjModel ``model`` as the videos draw it; nothing that the physics reads changes.
 
-    * No light casts a shadow: the scene's sun did, at two thirds of each frame's time (OSMesa), and its
-      shadow map, spread over the whole scene, put no shadow anywhere in the cameras' views.
+    * At quality ``fast``, no light casts a shadow: the scene's sun did, at two thirds of each frame's time
+      (OSMesa), and its shadow map, spread over the whole scene, put no shadow anywhere in the cameras'
+      views; and no multisampling (``offsamples`` 0; 720p frames in 37 ms instead of 62 on llvmpipe).
+      ``high`` keeps the scene's shadows and multisampling.
     * The offscreen buffer is ``size`` (width, height) [pixels]: the scene's is 1920 x 1080 for every video.
     * The rope is drawn at least 0.1 m wide (a 16 mm rope is under a pixel wide at 30 m), a chain's links
       at least 0.06 m in radius and in alternating colours (:data:`LINK_COLOURS`), hook first, so that a
@@ -234,8 +294,11 @@ def drawn_copy(model, size: tuple[int, int]):
 
     import mujoco
 
+    check_quality(quality)
     model = copy.copy(model)
-    model.light_castshadow[:] = 0
+    if quality == "fast":
+        model.light_castshadow[:] = 0
+        model.vis.quality.offsamples = 0
     model.vis.global_.offwidth, model.vis.global_.offheight = size
     model.tendon_width[:] = np.maximum(model.tendon_width, 0.1)
     for g in range(model.ngeom):
@@ -263,9 +326,10 @@ class SceneRenderer:
         model: the MjModel (a copy is drawn, see :func:`drawn_copy`; the caller's is not touched).
         size: (width, height) [pixels], up to 1920 x 1080; the offscreen buffer is made this size.
         camera: ``chase``, ``side`` or ``ground``.
+        quality: ``fast`` or ``high`` (see :func:`drawn_copy`).
     """
 
-    def __init__(self, model, size=(1280, 720), camera: str = "chase"):
+    def __init__(self, model, size=(1280, 720), camera: str = "chase", quality: str = QUALITIES[0]):
         check_gl()
         import mujoco
 
@@ -275,7 +339,7 @@ class SceneRenderer:
         if not (1 <= w <= MAX_SIZE[0] and 1 <= h <= MAX_SIZE[1]):
             raise VideoError(f"--size {w}x{h}: width and height 1..{MAX_SIZE[0]} x 1..{MAX_SIZE[1]}")
         self.mujoco = mujoco
-        model = drawn_copy(model, (w, h))
+        model = drawn_copy(model, (w, h), quality)
         self.model = model
         self.data = mujoco.MjData(model)
         self.renderer = mujoco.Renderer(model, height=h, width=w)
@@ -335,6 +399,7 @@ class VideoWriter(SinkBase):
         path: new .mp4 file.
         size: (width, height), even, up to 1920 x 1080.
         camera: ``chase``, ``side`` or ``ground``.
+        quality: ``fast`` (the default: no shadows, no multisampling, x264 ``veryfast``) or ``high``.
         fps: frames per second of video.
         speed: sim seconds per video second (4: a 4x time-lapse).
         start, end: the sim times [s] of the first frame and the latest one (None: as long as rows come).
@@ -342,13 +407,13 @@ class VideoWriter(SinkBase):
         total_time: the sim time [s] the rows are expected to reach (a run's duration), for the bar.
     """
 
-    def __init__(self, model, path: Path, *, size=(1280, 720), camera: str = "chase", fps: int = FPS,
-                 speed: float = 1.0, start: float = 0.0, end: float | None = None, progress: bool = False,
-                 total_time: float | None = None):
+    def __init__(self, model, path: Path, *, size=(1280, 720), camera: str = "chase", quality: str = QUALITIES[0],
+                 fps: int = FPS, speed: float = 1.0, start: float = 0.0, end: float | None = None,
+                 progress: bool = False, total_time: float | None = None):
         import imageio_ffmpeg
 
         check_timing(fps=fps, speed=speed, start=start, end=end)
-        self.frames_source = SceneRenderer(model, size, camera)
+        self.frames_source = SceneRenderer(model, size, camera, quality)
         self.model = self.frames_source.model
         self.path = Path(path)
         # claim the name first (exclusive create): ffmpeg then writes into our own new file
@@ -365,7 +430,8 @@ class VideoWriter(SinkBase):
         self._next = self.start  # the sim time of the next frame [s]
         self._prev = None
         self._gen = imageio_ffmpeg.write_frames(str(self.path), (w, h), fps=self.fps, codec="libx264",
-                                                pix_fmt_out="yuv420p", quality=7, macro_block_size=2)
+                                                pix_fmt_out="yuv420p", quality=7, macro_block_size=2,
+                                                output_params=["-preset", X264_PRESETS[quality]])
         self._gen.send(None)
         self._bar = None
         last = self.end if end is not None else total_time

@@ -36,8 +36,9 @@ class CallbackOwner:
     :class:`~slung_mj.model.sim.Simulator` and the :class:`~slung_mj.model.rig.Rig`): its registration, stepping
     with the error of a compiled callback's Python part raised after the step, and its end.
 
-    A subclass sets ``model`` and ``data``, defines ``_apply_forces`` (the callback's work) and
-    ``_python_part`` (what the compiled callback hands back), and calls :meth:`_register` once its parts exist.
+    A subclass sets ``model``, ``data`` and ``helicopters`` (its :class:`~slung_mj.model.parts.HelicopterPart`),
+    defines ``_apply_forces`` (the callback's work) and ``_python_part`` (what the compiled callback hands back),
+    and calls :meth:`_register` once its parts exist.
     """
 
     #: the word for it in messages ("simulator", "rig")
@@ -59,6 +60,17 @@ class CallbackOwner:
             self._fast = attach(self)
             return True
         return False
+
+    def reset_inflow(self) -> None:
+        """Start each rotor's inflow iteration from its first warm start again (``INITIAL_INFLOW``), in the Python
+        models and the compiled twin: the next evaluation is then a function of the state alone, not of the
+        evaluations before it (a trim read from the cache leaves the state the solver left, to the bit)."""
+        for part in self.helicopters:
+            h = part.helicopter
+            h.rotor.lam, h.tail.lam = h.rotor.INITIAL_INFLOW, h.tail.INITIAL_INFLOW
+        if self._fast is not None:  # the structure of a simulation with one helicopter
+            h = self.helicopters[0].helicopter
+            self._fast.lam, self._fast.lam_t = h.rotor.lam, h.tail.lam
 
     def close(self) -> None:
         """Unregister from the callback dispatcher (idempotent).  The state stays readable; stepping and

@@ -72,6 +72,8 @@ class Outputs:
     mp4: bool = False
     mp4_size: tuple[int, int] = (1280, 720)
     mp4_camera: str = "chase"
+    #: ``fast`` or ``high`` (:data:`slung_mj.io.video.QUALITIES`)
+    mp4_quality: str = "fast"
     rerun_spawn: bool = False
     rerun_connect: str | None = None
 
@@ -154,7 +156,7 @@ def video_sink(folder: Path, outputs: Outputs, sim: Simulator, duration: float, 
     _log.warning("--mp4: video.mp4 is drawn while the run goes, in software OpenGL where there is no GPU, so "
                  "the run takes many times longer; 'slung-mj render RUN' draws it afterwards from the log")
     return VideoWriter(sim.model, folder / "video.mp4", size=outputs.mp4_size, camera=outputs.mp4_camera,
-                       progress=progress, total_time=duration)
+                       quality=outputs.mp4_quality, progress=progress, total_time=duration)
 
 
 __all__ = ["new_run_folder", "study_folder", "Outputs", "start_writer", "check_viewer", "sink_specs", "video_sink"]

@@ -97,7 +97,7 @@ DEFAULT_OUTPUTS = Outputs()
 def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duration: float | None = None,
                  out: Path | None = Path("runs"), log_rate: float = 50.0, control_rate: float = 100.0,
                  progress: bool | None = None, outputs: Outputs = DEFAULT_OUTPUTS, keep_arrays: bool = True,
-                 controller: Controller | Callable | None = None) -> RunResult:
+                 controller: Controller | Callable | None = None, trim_cache: bool = False) -> RunResult:
     """Run ``scenario`` headless.
 
     Args:
@@ -113,6 +113,9 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
         controller: your own controller instead of ``cfg.controller``'s: an object with the
             :class:`~slung_mj.control.Controller` protocol, or a factory ``(sim, trim, cfg) -> controller``
             called once the simulator is trimmed.
+        trim_cache: read the start's trim from the trim cache where it holds it, and keep it there
+            (:mod:`slung_mj.analysis.trim_cache`; the command line's runs: they start without importing
+            ``scipy.optimize``).  The run is the same either way.
 
     Once the run folder exists, it always ends with a ``summary.json`` whose files agree with it: an exception
     (after which it is raised again) gives status ``failed`` (``interrupted`` for a second Ctrl-C) and its
@@ -127,7 +130,7 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
         writer = start_writer(outputs) if out is not None else None
         if writer is not None:  # closed with the other sinks; this closes one whose sinks never opened
             stack.callback(_quietly, writer.close)
-        sim, trim, stab, ref, altitude, shaper_info = start(scenario, cfg, controller)
+        sim, trim, stab, ref, altitude, shaper_info = start(scenario, cfg, controller, trim_cache)
         stack.callback(sim.close)
         ticks = _ticks(cfg, sim.timestep, duration, log_rate, control_rate)
         run = _Run(scenario, cfg, sim, trim, new_run_folder(out, scenario.name) if out is not None else None,

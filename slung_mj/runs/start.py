@@ -74,31 +74,33 @@ def start_altitude(start: Start, cfg: Config) -> float:
     return start.altitude
 
 
-def trim_start(sim: Simulator, start: Start, altitude: float) -> TrimPoint:
+def trim_start(sim: Simulator, start: Start, altitude: float, cache: bool = False) -> TrimPoint:
     """The simulator trimmed (and left) at the start: over the point ``altitude`` m above the earth origin,
     on ``start.heading``; at ``start.ground_speed`` along it where given, in hover over the ground where the
-    start is a hover in wind, else at ``start.airspeed``."""
+    start is a hover in wind, else at ``start.airspeed``.  ``cache``: through the trim cache (see
+    :func:`slung_mj.analysis.trim.trim`)."""
     position = (0.0, 0.0, -altitude)
     psi = start.heading
     if start.ground_speed is not None:
         v = start.ground_speed
         return trim_flight(sim, ground_velocity=(v * math.cos(psi), v * math.sin(psi), 0.0), position=position,
-                           psi=psi)
+                           psi=psi, cache=cache)
     if start.airspeed == 0.0 and any(w != 0.0 for w in sim.config.wind.velocity):
         # hover over the ground in wind: the helicopter holds its position and the air blows past it
-        return trim_flight(sim, ground_velocity=(0.0, 0.0, 0.0), position=position, psi=psi)
-    return trim_flight(sim, airspeed=start.airspeed, position=position, psi=psi)
+        return trim_flight(sim, ground_velocity=(0.0, 0.0, 0.0), position=position, psi=psi, cache=cache)
+    return trim_flight(sim, airspeed=start.airspeed, position=position, psi=psi, cache=cache)
 
 
-def start(scenario: Scenario, cfg: Config, controller=None) -> tuple[Simulator, TrimPoint, Controller, Reference,
-                                                                      float, dict | None]:
-    """The simulator trimmed at the scenario's start, its controller and the reference it holds, the start
-    height [m], and the input shaper applied to the reference (None without one)."""
+def start(scenario: Scenario, cfg: Config, controller=None, trim_cache: bool = False) -> tuple[
+        Simulator, TrimPoint, Controller, Reference, float, dict | None]:
+    """The simulator trimmed at the scenario's start (through the trim cache where ``trim_cache``), its
+    controller and the reference it holds, the start height [m], and the input shaper applied to the reference
+    (None without one)."""
     st, script = scenario.start, scenario.script
     altitude = start_altitude(st, cfg)
     sim = Simulator(cfg, altitude=altitude)
     try:
-        trim = trim_start(sim, st, altitude)
+        trim = trim_start(sim, st, altitude, trim_cache)
         if controller is None:
             stab = make_controller(cfg, sim, trim)
         elif isinstance(controller, Controller):

@@ -72,20 +72,60 @@ def test_the_ground_camera_stays_on_the_ground_where_the_run_started():
 
 
 def test_the_drawn_copy_casts_no_shadow_and_has_a_buffer_the_frame_s_size():
-    """The shadow pass tripled a frame's time and put no shadow in view; the 1920 x 1080 buffer was allocated
-    for every frame size.  The caller's model keeps both."""
+    """At quality fast the shadow pass (it tripled a frame's time and put no shadow in view) and multisampling
+    are off; the 1920 x 1080 buffer was allocated for every frame size.  High keeps the scene's shadows and
+    multisampling.  The caller's model keeps all of it."""
     from slung_mj.io.video import SceneRenderer
 
     sim = _sim()
+    samples = sim.model.vis.quality.offsamples
+    assert sim.model.light_castshadow.any() and sim.model.vis.global_.offwidth == 1920 and samples > 0
+    for quality in ("fast", "high"):
+        r = SceneRenderer(sim.model, (96, 64), "chase", quality)
+        try:
+            fast = quality == "fast"
+            assert r.model.light_castshadow.any() != fast
+            assert r.model.vis.quality.offsamples == (0 if fast else samples)
+            assert (r.model.vis.global_.offwidth, r.model.vis.global_.offheight) == (96, 64)
+            assert r.render(sim.data.qpos.copy()).shape == (64, 96, 3)
+        finally:
+            r.close()
     assert sim.model.light_castshadow.any() and sim.model.vis.global_.offwidth == 1920
-    r = SceneRenderer(sim.model, (96, 64), "chase")
-    try:
-        assert not r.model.light_castshadow.any()
-        assert (r.model.vis.global_.offwidth, r.model.vis.global_.offheight) == (96, 64)
-        assert r.render(sim.data.qpos.copy()).shape == (64, 96, 3)
-    finally:
-        r.close()
-    assert sim.model.light_castshadow.any() and sim.model.vis.global_.offwidth == 1920
+    assert sim.model.vis.quality.offsamples == samples
+
+
+def test_a_quality_or_camera_it_does_not_know_is_refused_and_the_command_line_offers_the_same():
+    import argparse
+
+    from slung_mj.cli.options import add_video
+    from slung_mj.io.video import CAMERAS, QUALITIES, VideoError, drawn_copy
+
+    with pytest.raises(VideoError, match=r"--quality 'best': allowed fast, high"):
+        drawn_copy(_sim().model, (96, 64), "best")
+    p = argparse.ArgumentParser()
+    add_video(p)
+    choices = {a.dest: tuple(a.choices) for a in p._actions if a.choices}
+    assert choices["quality"] == QUALITIES and choices["camera"] == CAMERAS
+
+
+def test_the_overlay_s_text_is_pillow_s_text():
+    """The glyphs copied into the frame make the strings Pillow draws itself (white on black): the same ink,
+    within 3 %, and the same extent, within 2 pixels, for the overlay's characters."""
+    from PIL import Image, ImageDraw
+
+    from slung_mj.io.video import _glyphs
+
+    g = _glyphs(20)
+    for text in ("cable angle long", "+15.65 deg", "-0.22 deg", "tension 5.30 kN (x4)"):
+        ours = np.zeros((g.height + 4, 400, 3), dtype=np.uint8)
+        g.draw(ours, 10, 2, text)
+        ref = Image.new("L", (400, g.height + 4))
+        ImageDraw.Draw(ref).text((10, 2), text, fill=255, font=g.font)
+        ref = np.asarray(ref)
+        assert abs(int(ours[..., 0].sum()) - int(ref.sum())) <= 0.03 * ref.sum(), text
+        cols = [np.flatnonzero(a.max(axis=0) > 64) for a in (ours[..., 0], ref)]
+        assert abs(cols[0][0] - cols[1][0]) <= 2 and abs(cols[0][-1] - cols[1][-1]) <= 2, text
+        assert abs(g.width(text) - ImageDraw.Draw(Image.new("L", (1, 1))).textlength(text, font=g.font)) <= 2
 
 
 def test_a_chain_s_links_are_drawn_in_alternating_colours_a_tendon_in_one():

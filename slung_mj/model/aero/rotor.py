@@ -191,6 +191,9 @@ def _compressibility_table(solidity: float, tip_mach: float, drag_divergence_mac
 class MainRotorModel:
     """Quasi-steady main rotor.  One instance per simulator (it keeps the inflow as warm start)."""
 
+    #: the inflow iteration's first warm start, lambda_0 of C_T = 0.005 in hover (sqrt(C_T / 2))
+    INITIAL_INFLOW = math.sqrt(0.005 / 2.0)
+
     def __init__(self, rotor: MainRotor, air_density: float, speed_of_sound: float = 340.294):
         self.p = rotor
         self.rho = air_density
@@ -221,7 +224,7 @@ class MainRotorModel:
         if r.compressibility:
             self._dcp = _compressibility_table(self.sigma, self.tip_mach, r.drag_divergence_mach)
         self.compressibility_power = 0.0  # [W], of the last call
-        self.lam = math.sqrt(0.005 / 2.0)  # warm start for the inflow
+        self.lam = self.INITIAL_INFLOW  # warm start for the inflow
         # outputs of the last call (SI unless noted)
         self.thrust = 0.0
         self.ct = 0.0
@@ -397,6 +400,9 @@ class TailRotorModel:
     body FRD.
     """
 
+    #: the inflow iteration's first warm start
+    INITIAL_INFLOW = 0.02
+
     def __init__(self, rotor: TailRotor, air_density: float):
         self.p = rotor
         self.rho = air_density
@@ -418,7 +424,7 @@ class TailRotorModel:
         self.k3 = math.tan(rotor.delta3)
         self.force_scale = air_density * self.area * self.tip**2
         self.power_scale = self.force_scale * self.tip
-        self.lam = 0.02
+        self.lam = self.INITIAL_INFLOW
         self.thrust = 0.0
         self.rotor_thrust = 0.0
         self.ct = 0.0

@@ -37,7 +37,6 @@ import math
 
 import mujoco
 import numpy as np
-from scipy.optimize import root
 
 from ... import frames
 from ...config import Config, ConfigError
@@ -284,6 +283,8 @@ class BridleSling(TendonSling):
         apexes' all three; scipy's root, on ``mj_forward``): the analytic hang's stretches are one iteration's,
         a rigid line's force needs it inside its soft limit, and two hooks' main lines splay where the legs
         pull their apexes sideways."""
+        from scipy.optimize import root  # here, not at import: only a bridle's trim needs it
+
         m, d = self.model, data
         qs = [self.qadr + 2] + [qa + k for _, qa, _ in self._apex for k in range(3)]
         vs = [self.vadr + 2] + [va + k for _, _, va in self._apex for k in range(3)]
