@@ -11,6 +11,8 @@ shared and noisy: a ratio of two timings taken together means more than either a
 * the chain sling at N = 2, 4, 8, 16, 32 links: the cost of a simulated second (its step shrinks with N),
   as a table and ``chain_scaling.png``;
 * the command line's start-up to its first physics step; trim and linearisation; ``slung-mj vibration``;
+* the log writer's cost per row of each file sink (CSV, MCAP, Rerun .rrd, NPZ), writing a recorded hover's
+  rows in the run's blocks, opening and closing included, in this process;
 * video: frames per second of an MP4 drawn from a recorded hover (``render_arrays``: the render, the overlay and
   the x264 encoder together) at 1280 x 720 and 640 x 480, quality ``fast``, and at 720p quality ``high``, in a
   fresh process (the OpenGL backend is chosen at mujoco's import: ``$MUJOCO_GL``, else OSMesa).
@@ -225,6 +227,47 @@ def startup(repeats: int = 3) -> dict:
             "cli_start_uncached_trim_s": uncached, "import_mujoco_numpy_s": float(np.median(floor))}
 
 
+def sink_costs(seconds: float, repeats: int = 3) -> dict:
+    """Each file sink's (:func:`slung_mj.runs.outputs.sink_specs`) cost of ``seconds`` of a recorded hover at 50
+    rows a second, written in the record's blocks, the median of ``repeats``: microseconds per row, from the
+    first block written to the file closed (a Rerun or NPZ sink does much of its work at the close), and
+    milliseconds to open it; the rows' sum is what the log writer process spends a row."""
+    from .config import to_dict
+    from .io.record import BLOCK_ROWS, rows_of
+    from .io.writer import resolve
+    from .runs.outputs import Outputs, sink_specs
+    from .runs.runner import run_scenario
+    from .runs.scenario import get
+    from .runs.start import scenario_config
+
+    scenario = get("hover")
+    cfg = scenario_config(scenario, ())
+    arrays = run_scenario(scenario, duration=seconds, out=None).arrays
+    rows, n = rows_of(arrays), len(arrays["t"])
+    blocks = [(rows[i:i + BLOCK_ROWS], {k: v[i:i + BLOCK_ROWS] for k, v in arrays.items()})
+              for i in range(0, n, BLOCK_ROWS)]
+    meta = {"scenario": scenario.name, "config": to_dict(cfg)}
+    times: dict[str, list[tuple[float, float, float]]] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in range(repeats):
+            folder = Path(tmp) / str(k)
+            folder.mkdir()
+            for name, args, kwargs in sink_specs(folder, Outputs(), meta, cfg, []):
+                t0 = time.perf_counter()
+                sink = resolve(name)(*args, **kwargs)
+                t1 = time.perf_counter()
+                for block_rows, columns in blocks:
+                    sink.write_block(block_rows, columns)
+                t2 = time.perf_counter()
+                sink.close()
+                times.setdefault(name.rsplit(":", 1)[1], []).append((t1 - t0, t2 - t1, time.perf_counter() - t2))
+    med = {name: [statistics.median(x) for x in zip(*v, strict=True)] for name, v in times.items()}
+    rows = {name: (m[1] + m[2]) / n * 1e6 for name, m in med.items()}
+    return {"rows": n, "us_per_row": rows, "total_us_per_row": sum(rows.values()),
+            "open_ms": {name: m[0] * 1e3 for name, m in med.items()},
+            "close_ms": {name: m[2] * 1e3 for name, m in med.items()}}
+
+
 #: the video cases: (width, height, quality)
 VIDEO_CASES = ((1280, 720, "fast"), (640, 480, "fast"), (1280, 720, "high"))
 
@@ -367,6 +410,7 @@ def run(quick: bool = False, plot_dir: Path | None = None) -> dict:
     out["analysis"] = analysis_times(repeats)
     out["tasks"] = task_rates(5.0 if quick else 20.0)
     out["sweep"] = sweep_speedup(4 if quick else 8, 10.0 if quick else 30.0)
+    out["sinks"] = sink_costs(10.0 if quick else 60.0, 1 if quick else 3)
     out["video"] = video_rates(2.0 if quick else 6.0)
     if not quick:
         out["vibration"] = vibration_time()
@@ -399,10 +443,10 @@ def table(res: dict) -> str:
     lines.append(f"default run with an {c['segments']}-link chain sling ({c['duration_s']:g} s): "
                  f"{c['realtime_all_logs']:.1f}x real time with MCAP+rrd+CSV+NPZ")
     su = res["startup"]
+    extra = (f"; the trim solved, not cached, {su['cli_start_uncached_trim_s']:.2f} s; import mujoco, numpy "
+             f"{su['import_mujoco_numpy_s']:.2f} s" if "import_mujoco_numpy_s" in su else "")
     lines.append(f"start-up to first step {su['cli_start_to_first_step_s']:.2f} s (a whole 0.01 s run "
-                 f"{su.get('cli_whole_short_run_s', float('nan')):.2f} s; the trim solved, not cached, "
-                 f"{su.get('cli_start_uncached_trim_s', float('nan')):.2f} s; import mujoco, numpy "
-                 f"{su.get('import_mujoco_numpy_s', float('nan')):.2f} s); trim "
+                 f"{su.get('cli_whole_short_run_s', float('nan')):.2f} s{extra}); trim "
                  f"{res['analysis']['trim_ms']:.1f} ms, linearisation {res['analysis']['linearize_ms']:.1f} ms"
                  + (f"; slung-mj vibration {res['vibration']['vibration_s']:.1f} s" if "vibration" in res else ""))
     t = res["tasks"]
@@ -412,6 +456,11 @@ def table(res: dict) -> str:
     w = res["sweep"]
     lines.append(f"sweep of {w['cases']} runs of {w['duration_s']:g} s: serial {w['serial_s']:.1f} s, 2 workers "
                  f"{w['two_workers_s']:.1f} s (speed-up {w['speedup_2_workers']:.2f})")
+    if res.get("sinks"):
+        k = res["sinks"]
+        lines.append(f"log writer, {k['rows']} rows: us per row, writes and close (open, ms): " + ", ".join(
+            f"{name} {us:.0f} ({k['open_ms'][name]:.0f})" for name, us in k["us_per_row"].items())
+            + f"; together {k['total_us_per_row']:.0f} us per row")
     if res.get("video"):
         lines.append("video (render + overlay + x264): " + ", ".join(
             f"{v['width']}x{v['height']} {v['quality']} {v['fps']:.1f} fps" for v in res["video"]))
