@@ -274,8 +274,15 @@ VIDEO_CASES = ((1280, 720, "fast"), (640, 480, "fast"), (1280, 720, "high"))
 
 def video_rates(seconds: float) -> list[dict]:
     """Frames per wall second of each :data:`VIDEO_CASES` video of ``seconds`` of a recorded hover (30 fps), in
-    a fresh interpreter; an empty list where that process cannot draw (no OpenGL)."""
-    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "osmesa")}
+    a fresh interpreter, on ``$MUJOCO_GL``'s backend, OSMesa where it is unset or off; an empty list where that
+    process cannot draw (no OpenGL)."""
+    from .env import GL_OFF
+
+    gl = os.environ.get("MUJOCO_GL", "")
+    # the command line turns rendering off for every command that draws nothing, the bench among them
+    env = {**os.environ, "MUJOCO_GL": "osmesa" if not gl or gl.strip().lower() in GL_OFF else gl}
+    if env["MUJOCO_GL"] == "osmesa":
+        env.setdefault("PYOPENGL_PLATFORM", "osmesa")
     done = subprocess.run([sys.executable, "-c", f"from slung_mj import bench; bench._video_worker({seconds!r})"],
                           capture_output=True, text=True, env=env)
     if done.returncode != 0:
