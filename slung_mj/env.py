@@ -98,3 +98,10 @@ def cache_folder(value: str | None, name: str = "SLUNG_MJ_CACHE") -> Path | None
     except OSError:  # a parent we may not look into: the cache's own write reports it (and runs uncached)
         pass
     return path
+
+
+def cache_dir() -> Path:
+    """The cache folder: ``$SLUNG_MJ_CACHE``, or ``~/.cache/slung-mj`` where it is unset; a value that names no
+    folder raises ConfigError (:func:`cache_folder` says what is allowed)."""
+    env = cache_folder(os.environ.get("SLUNG_MJ_CACHE"))
+    return env if env else Path.home() / ".cache" / "slung-mj"

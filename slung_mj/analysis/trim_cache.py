@@ -10,7 +10,7 @@ physics changed in memory (a test's monkeypatch) solves again.  The run that rea
 to the run that wrote it: the trim's state is set from the same numbers by the same code.
 
 The folder is ``$SLUNG_MJ_CACHE/trim`` (``~/.cache/slung-mj/trim`` by default; see
-:func:`slung_mj.env.cache_folder`); a folder that cannot be written leaves runs uncached, quietly.
+:func:`slung_mj.env.cache_dir`); a folder that cannot be written leaves runs uncached, quietly.
 """
 from __future__ import annotations
 
@@ -18,13 +18,13 @@ import functools
 import hashlib
 import json
 import logging
-import os
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 
 from .. import __version__
+from ..env import cache_dir
 from ..files import dumps, write_atomic
 
 _log = logging.getLogger("slung_mj.analysis")
@@ -56,11 +56,8 @@ def key(config: dict, condition: dict, x0: np.ndarray, reference: np.ndarray | N
 
 
 def folder() -> Path:
-    """``$SLUNG_MJ_CACHE/trim`` or ``~/.cache/slung-mj/trim``."""
-    from ..env import cache_folder
-
-    base = cache_folder(os.environ.get("SLUNG_MJ_CACHE"))
-    return (base if base else Path.home() / ".cache" / "slung-mj") / "trim"
+    """``trim`` in the cache folder (:func:`slung_mj.env.cache_dir`)."""
+    return cache_dir() / "trim"
 
 
 def read(name: str, size: int) -> SimpleNamespace | None:

@@ -19,13 +19,13 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ...config import Config, to_dict
+from ...env import cache_dir
 from ...files import dumps, write_atomic
 from . import design
 
@@ -193,15 +193,6 @@ def _schedule(cfg: Config, points: list, dropped: list[tuple[float, str]]) -> Sc
                     pendulum_frequency=[p.pendulum_frequency for p in points],
                     pendulum_damping_open=[p.pendulum_damping_open for p in points],
                     has_load=cfg.load.kind != "none", plants=[p.plants for p in points], dropped=dropped)
-
-
-def cache_dir() -> Path:
-    """``$SLUNG_MJ_CACHE`` or ``~/.cache/slung-mj``; a value that names no folder raises ConfigError
-    (:func:`slung_mj.env.cache_folder` says what is allowed)."""
-    from ...env import cache_folder
-
-    env = cache_folder(os.environ.get("SLUNG_MJ_CACHE"))
-    return env if env else Path.home() / ".cache" / "slung-mj"
 
 
 def cache_path(cfg: Config) -> Path:
