@@ -194,8 +194,7 @@ def add_video(p: argparse.ArgumentParser) -> None:
     p.add_argument("--camera", choices=("chase", "side", "ground"), default="chase",
                    help="camera preset (default chase)")
     p.add_argument("--quality", choices=("fast", "high"), default="fast",
-                   help="fast: no shadows or multisampling, x264 veryfast (default); high: shadows, 4x "
-                        "multisampling, x264 medium")
+                   help="fast: no multisampling, x264 veryfast (default); high: 4x multisampling, x264 medium")
     p.add_argument("--gl", choices=("osmesa", "egl"), default=None,
                    help="offscreen OpenGL backend (default: $MUJOCO_GL, else osmesa)")
 

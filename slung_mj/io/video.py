@@ -14,12 +14,13 @@ shows, bottom left, the time, height, heading and airspeed, the cable angles and
 the four controls.  A time-lapse (``speed`` > 1) or slow motion (< 1) and a part of the run (``start``,
 ``end``) take their frames at ``start + k speed / fps`` of sim time.
 
-The drawn copy of the model differs from the simulated one in how it looks only: at the default quality
-``fast``, no shadow pass (the sun's shadow map fell nowhere in view and took two thirds of each frame's time) and
-no multisampling (about 40 % of the rest in software OpenGL), with x264's ``veryfast`` preset; ``high`` keeps the
-scene's shadows and 4x multisampling and uses x264's ``medium``.  At either quality: an offscreen buffer the
-size of the frame, a rope drawn thick enough to see, and a chain sling's links in alternating colours (a solid
-rope is a tendon; bands are links).  The overlay's text is copied from glyphs Pillow draws once.
+The drawn copy of the model differs from the simulated one in how it looks only: no shadow pass (the sun's
+shadow map fell nowhere in view, took two thirds of each frame's time and washed the frame out, the ground
+near white); at the default quality ``fast`` no multisampling either (about 40 % of the rest in software
+OpenGL), with x264's ``veryfast`` preset, while ``high`` keeps the scene's 4x multisampling and uses x264's
+``medium``.  An offscreen buffer the size of the frame, a rope drawn thick enough to see, and a chain sling's
+links in alternating colours (a solid rope is a tendon; bands are links).  The overlay's text is copied from
+glyphs Pillow draws once.
 """
 from __future__ import annotations
 
@@ -280,10 +281,11 @@ def check_quality(quality: str) -> None:
 def drawn_copy(model, size: tuple[int, int], quality: str = QUALITIES[0]):
     """A copy of MjModel ``model`` as the videos draw it; nothing that the physics reads changes.
 
-    * At quality ``fast``, no light casts a shadow: the scene's sun did, at two thirds of each frame's time
-      (OSMesa), and its shadow map, spread over the whole scene, put no shadow anywhere in the cameras'
-      views; and no multisampling (``offsamples`` 0; 720p frames in 37 ms instead of 62 on llvmpipe).
-      ``high`` keeps the scene's shadows and multisampling.
+    * No light casts a shadow: the scene's sun did, at two thirds of each frame's time (OSMesa), and its
+      shadow map, spread over the whole scene, put no shadow anywhere in the cameras' views, while its pass
+      brightened the whole frame (mean pixel 219 against 133: the ground's checker near white).
+    * At quality ``fast``, no multisampling (``offsamples`` 0; 720p frames in 37 ms instead of 62 on
+      llvmpipe); ``high`` keeps the scene's.
     * The offscreen buffer is ``size`` (width, height) [pixels]: the scene's is 1920 x 1080 for every video.
     * The rope is drawn at least 0.1 m wide (a 16 mm rope is under a pixel wide at 30 m), a chain's links
       at least 0.06 m in radius and in alternating colours (:data:`LINK_COLOURS`), hook first, so that a
@@ -296,8 +298,8 @@ def drawn_copy(model, size: tuple[int, int], quality: str = QUALITIES[0]):
 
     check_quality(quality)
     model = copy.copy(model)
+    model.light_castshadow[:] = 0
     if quality == "fast":
-        model.light_castshadow[:] = 0
         model.vis.quality.offsamples = 0
     model.vis.global_.offwidth, model.vis.global_.offheight = size
     model.tendon_width[:] = np.maximum(model.tendon_width, 0.1)
@@ -399,7 +401,7 @@ class VideoWriter(SinkBase):
         path: new .mp4 file.
         size: (width, height), even, up to 1920 x 1080.
         camera: ``chase``, ``side`` or ``ground``.
-        quality: ``fast`` (the default: no shadows, no multisampling, x264 ``veryfast``) or ``high``.
+        quality: ``fast`` (the default: no multisampling, x264 ``veryfast``) or ``high`` (4x, ``medium``).
         fps: frames per second of video.
         speed: sim seconds per video second (4: a 4x time-lapse).
         start, end: the sim times [s] of the first frame and the latest one (None: as long as rows come).

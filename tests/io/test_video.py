@@ -72,9 +72,9 @@ def test_the_ground_camera_stays_on_the_ground_where_the_run_started():
 
 
 def test_the_drawn_copy_casts_no_shadow_and_has_a_buffer_the_frame_s_size():
-    """At quality fast the shadow pass (it tripled a frame's time and put no shadow in view) and multisampling
-    are off; the 1920 x 1080 buffer was allocated for every frame size.  High keeps the scene's shadows and
-    multisampling.  The caller's model keeps all of it."""
+    """No shadow pass at either quality (it tripled a frame's time, put no shadow in view and washed the frame
+    out); at quality fast no multisampling, while high keeps the scene's; the 1920 x 1080 buffer was allocated
+    for every frame size.  The caller's model keeps all of it."""
     from slung_mj.io.video import SceneRenderer
 
     sim = _sim()
@@ -84,7 +84,7 @@ def test_the_drawn_copy_casts_no_shadow_and_has_a_buffer_the_frame_s_size():
         r = SceneRenderer(sim.model, (96, 64), "chase", quality)
         try:
             fast = quality == "fast"
-            assert r.model.light_castshadow.any() != fast
+            assert not r.model.light_castshadow.any()
             assert r.model.vis.quality.offsamples == (0 if fast else samples)
             assert (r.model.vis.global_.offwidth, r.model.vis.global_.offheight) == (96, 64)
             assert r.render(sim.data.qpos.copy()).shape == (64, 96, 3)
