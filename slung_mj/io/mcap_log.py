@@ -43,6 +43,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import re
 import struct
 import time
 from datetime import UTC, datetime
@@ -67,7 +68,7 @@ from ..config import ConfigError
 from ..files import dumps
 from .foxglove import add_parts
 from .record import BlockSink
-from .schema import COLUMNS, TOPICS, VECTORS
+from .schema import SINGLE, TOPICS, Schema
 from .shapes import fallback_parts
 
 CHUNK_SIZE = 256 * 1024
@@ -95,11 +96,7 @@ def _message_name(topic: str) -> str:
     return ".".join(["slung_mj", *pkg, last[:1].upper() + last[1:]])
 
 
-def _unit_doc(name: str) -> tuple[str, str]:
-    return VECTORS[name] if name in VECTORS else COLUMNS[name]
-
-
-def file_descriptor_set(topic: str, precision: str = "float64") -> bytes:
+def file_descriptor_set(topic: str, precision: str = "float64", schema: Schema = SINGLE) -> bytes:
     """The serialised ``FileDescriptorSet`` of ``topic``'s message type (the MCAP schema's data), its fields
     doubles or floats as :func:`_is_double` says for ``precision``."""
     from google.protobuf import descriptor_pb2 as dp
@@ -108,8 +105,8 @@ def file_descriptor_set(topic: str, precision: str = "float64") -> bytes:
     package, name = full.rsplit(".", 1)
     f = dp.FileDescriptorProto(name=full.replace(".", "/") + ".proto", package=package, syntax="proto2")
     msg = f.message_type.add(name=name)
-    for i, field in enumerate(TOPICS[topic], 1):
-        vector = field in VECTORS
+    for i, (field, column) in enumerate(schema.topics[topic], 1):
+        vector = column in schema.vectors
         kind = dp.FieldDescriptorProto.TYPE_DOUBLE if _is_double(topic, field, precision) \
             else dp.FieldDescriptorProto.TYPE_FLOAT
         fd = msg.field.add(name=field, number=i, type=kind,
@@ -120,16 +117,17 @@ def file_descriptor_set(topic: str, precision: str = "float64") -> bytes:
     return dp.FileDescriptorSet(file=[f]).SerializeToString()
 
 
-def proto_source(topic: str, precision: str = "float64") -> str:
+def proto_source(topic: str, precision: str = "float64", schema: Schema = SINGLE) -> str:
     """The ``.proto`` text of ``topic``'s message type, each field with its unit and meaning."""
     full = _message_name(topic)
     package, name = full.rsplit(".", 1)
     lines = ['syntax = "proto2";', f"package {package};", "", f"message {name} {{"]
-    for i, field in enumerate(TOPICS[topic], 1):
-        unit, doc = _unit_doc(field)
+    for i, (field, column) in enumerate(schema.topics[topic], 1):
+        unit, doc = schema.unit_doc(column)
         number = "double" if _is_double(topic, field, precision) else "float"
-        kind = f"repeated {number}" if field in VECTORS else f"optional {number}"
-        opt = " [packed = true]" if field in VECTORS else ""
+        vector = column in schema.vectors
+        kind = f"repeated {number}" if vector else f"optional {number}"
+        opt = " [packed = true]" if vector else ""
         lines.append(f"  {kind} {field} = {i}{opt};  // [{unit}] {doc}".rstrip())
     return "\n".join([*lines, "}", ""])
 
@@ -152,23 +150,26 @@ class _Encoder:
     doubles or floats).  A float is the double rounded to nearest (IEEE), as the protobuf library does; NaN
     stays NaN, and a value beyond float32's range (3.4e38) becomes infinite."""
 
-    def __init__(self, topic: str, precision: str = "float64"):
-        fields = TOPICS[topic]
-        self.scalars = [f for f in fields if f not in VECTORS]
-        nums = {f: i for i, f in enumerate(fields, 1)}
+    def __init__(self, topic: str, precision: str = "float64", schema: Schema = SINGLE):
+        pairs = schema.topics[topic]
+        nums = {f: i for i, (f, _) in enumerate(pairs, 1)}
+        # (message field, record column) of the scalars, then of the arrays
+        self.scalars = [(f, c) for f, c in pairs if c not in schema.vectors]
         # wire type 1: 64-bit, 5: 32-bit
-        self._tags = [_varint((nums[f] << 3) | (1 if _is_double(topic, f, precision) else 5)) for f in self.scalars]
+        self._tags = [_varint((nums[f] << 3) | (1 if _is_double(topic, f, precision) else 5))
+                      for f, _ in self.scalars]
         # 2: length-delimited
-        self.vectors = [(f, _varint((nums[f] << 3) | 2), "<f8" if _is_double(topic, f, precision) else "<f4")
-                        for f in fields if f in VECTORS]
+        self.vectors = [(c, _varint((nums[f] << 3) | 2), "<f8" if _is_double(topic, f, precision) else "<f4")
+                        for f, c in pairs if c in schema.vectors]
         # the protobuf library writes fields in field-number order; this encoding writes the scalars first,
         # so a topic's arrays must be its last fields for the two to agree
-        if self.vectors and min(nums[f] for f, *_ in self.vectors) < max(nums[f] for f in self.scalars):
+        arrays = [nums[f] for f, c in pairs if c in schema.vectors]
+        if arrays and min(arrays) < max(nums[f] for f, _ in self.scalars):
             raise ValueError(f"{topic}: the array fields must come after the scalar fields")
         # a row's scalars: a packed record of (tag, value) pairs
         fields = []
-        for k, (tag, f) in enumerate(zip(self._tags, self.scalars, strict=True)):
-            fields += [(f"tag{k}", f"S{len(tag)}"), (f, "<f8" if _is_double(topic, f, precision) else "<f4")]
+        for k, (tag, (f, _)) in enumerate(zip(self._tags, self.scalars, strict=True)):
+            fields += [(f"tag{k}", f"S{len(tag)}"), (f"v{k}", "<f8" if _is_double(topic, f, precision) else "<f4")]
         self._record = np.dtype(fields)  # no padding: a list of fields packs them
 
     def encode_block(self, columns: dict[str, np.ndarray]) -> list[bytes]:
@@ -176,9 +177,9 @@ class _Encoder:
         n = len(columns["t"])
         rec = np.empty(n, dtype=self._record)
         with np.errstate(over="ignore"):  # beyond float32's range: infinite, as the protobuf library gives it
-            for k, (tag, f) in enumerate(zip(self._tags, self.scalars, strict=True)):
+            for k, (tag, (_, c)) in enumerate(zip(self._tags, self.scalars, strict=True)):
                 rec[f"tag{k}"] = tag
-                rec[f] = columns[f]
+                rec[f"v{k}"] = columns[c]
         size = self._record.itemsize
         raw = rec.tobytes()
         out = [raw[i * size:(i + 1) * size] for i in range(n)]
@@ -207,10 +208,12 @@ class McapSink(BlockSink):
         start_ns: the wall clock at the run's start [ns since 1970, UTC], the log times' origin (default:
             now); a rewrite of the same run (a salvage) passes the same.
         layout: also write the Foxglove layout file (:func:`slung_mj.io.foxglove.write_layout`) there.
+        schema: the rows' layout (:class:`~slung_mj.io.schema.Schema`): a formation's draws each helicopter in
+            its own frame (``helicopter_1``, ...) and each line from its hook to the load.
     """
 
     def __init__(self, path: Path, meta: dict, scene: dict | None = None, precision: str = "float32",
-                 start_ns: int | None = None, layout: Path | None = None):
+                 start_ns: int | None = None, layout: Path | None = None, schema: Schema = SINGLE):
         _check_precision(precision)  # before the file exists
         self.path = Path(path)
         self.start_ns = time.time_ns() if start_ns is None else int(start_ns)
@@ -221,14 +224,15 @@ class McapSink(BlockSink):
         self._w = Writer(self._fh, chunk_size=CHUNK_SIZE, compression=CompressionType.ZSTD)
         self._w.start(profile="", library=f"slung-mj {__version__}")
         self._scene = scene or {}
+        self.schema = schema
         self._channels = {}
         self._encoders = {}
-        for topic in TOPICS:
+        for topic in schema.topics:
             sid = self._w.register_schema(name=_message_name(topic), encoding="protobuf",
-                                          data=file_descriptor_set(topic, precision))
+                                          data=file_descriptor_set(topic, precision, schema))
             self._channels[topic] = self._w.register_channel(topic=topic, message_encoding="protobuf",
                                                              schema_id=sid)
-            self._encoders[topic] = _Encoder(topic, precision)
+            self._encoders[topic] = _Encoder(topic, precision, schema)
         self._static_scene_sent = False
         for topic, cls in (("/tf", FrameTransforms), ("/scene", SceneUpdate)):
             sid = self._w.register_schema(name=cls.DESCRIPTOR.full_name, encoding="protobuf",
@@ -243,10 +247,9 @@ class McapSink(BlockSink):
         info["log_time_start_ns"] = str(self.start_ns)
         self._w.add_metadata("slung_mj", info)
         units = {}
-        for topic in TOPICS:
-            for name in TOPICS[topic]:
-                unit, doc = _unit_doc(name)
-                units[name] = f"[{unit}] {doc}".strip()
+        for column in dict.fromkeys(c for pairs in schema.topics.values() for _, c in pairs):
+            unit, doc = schema.unit_doc(column)
+            units[column] = f"[{unit}] {doc}".strip()
         self._w.add_metadata("slung_mj.units", units)
         self._closed = False
         if layout is not None:
@@ -261,10 +264,11 @@ class McapSink(BlockSink):
         record = [(channels[topic], enc.encode_block(columns), topic == "/load/state")
                   for topic, enc in self._encoders.items()]
         tf_channel, scene_channel = channels["/tf"], channels["/scene"]
+        single = self.schema.kind == "single"
         with np.errstate(over="ignore"):  # a diverging run's values beyond float32's range: infinite, quietly
             for i, row in enumerate(rows):
                 ns = self.start_ns + int(round(row["t"] * 1e9))
-                has_load = math.isfinite(row["tension"]) and math.isfinite(row["load_x"])
+                has_load = (not single or math.isfinite(row["tension"])) and math.isfinite(row["load_x"])
                 for channel, msgs, load_topic in record:
                     if has_load or not load_topic:
                         add(channel, log_time=ns, publish_time=ns, data=msgs[i])
@@ -279,13 +283,24 @@ class McapSink(BlockSink):
                 # losing any completed chunk (a no-op between chunks)
                 self._fh.flush()
 
+    def _frames(self) -> list[tuple[str, str, int]]:
+        """(frame, record column prefix, the free joint's first qpos address) of each helicopter: a
+        formation's from its scene's ``helicopter_qpos`` (name -> address), one helicopter's at 0."""
+        if self.schema.kind == "single":
+            return [("helicopter", "", 0)]
+        where = self._scene.get("helicopter_qpos", {})
+        return [(name, f"{name}.", int(where[name])) for name in self.schema.helicopters]
+
     def _transforms(self, row, ns, has_load) -> bytes:
         q, r = row["qpos"], self._visual
         msg = FrameTransforms()
-        tf = msg.transforms.add(parent_frame_id="world", child_frame_id="helicopter")
-        tf.timestamp.FromNanoseconds(ns)
-        tf.translation.x, tf.translation.y, tf.translation.z = r(row["x"]), r(-row["y"]), r(-row["z"])  # NED->world
-        tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z = (r(v) for v in q[3:7])
+        for frame, pre, a in self._frames():
+            tf = msg.transforms.add(parent_frame_id="world", child_frame_id=frame)
+            tf.timestamp.FromNanoseconds(ns)
+            # NED -> world
+            tf.translation.x, tf.translation.y, tf.translation.z = (r(row[pre + "x"]), r(-row[pre + "y"]),
+                                                                    r(-row[pre + "z"]))
+            tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z = (r(v) for v in q[a + 3:a + 7])
         if has_load:
             tl = msg.transforms.add(parent_frame_id="world", child_frame_id="load")
             tl.timestamp.FromNanoseconds(ns)
@@ -298,9 +313,10 @@ class McapSink(BlockSink):
         """The helicopter and the load, sent once: locked to their frames, they move with ``/tf``."""
         su = SceneUpdate()
         sc = self._scene
-        heli = su.entities.add(frame_id="helicopter", id="helicopter", frame_locked=True)
-        heli.timestamp.FromNanoseconds(ns)
-        add_parts(heli, sc.get("helicopter_parts") or fallback_parts(sc), self._visual)
+        for frame, _, _ in self._frames():
+            heli = su.entities.add(frame_id=frame, id=frame, frame_locked=True)
+            heli.timestamp.FromNanoseconds(ns)
+            add_parts(heli, sc.get("helicopter_parts") or fallback_parts(sc), self._visual)
         if has_load:
             load = su.entities.add(frame_id="load", id="load", frame_locked=True)
             load.timestamp.FromNanoseconds(ns)
@@ -322,8 +338,8 @@ class McapSink(BlockSink):
         line = sling.lines.add(type=0, thickness=0.05, scale_invariant=False)
         line.pose.orientation.w = 1.0
         line.color.r, line.color.g, line.color.b, line.color.a = 0.95, 0.8, 0.2, 1.0
-        legs = np.asarray(row.get("leg_points", ()), dtype=float).reshape(-1, 3)
-        # one rope: its polyline; a bridle: each line (main lines and legs) as a segment, LINE_LIST (type 2)
+        legs = np.asarray(row.get("leg_points", row.get("line_points", ())), dtype=float).reshape(-1, 3)
+        # one rope: its polyline; a bridle or a formation: each line as a segment, LINE_LIST (type 2)
         pts = legs if len(legs) else np.asarray(row["sling_points"], dtype=float).reshape(-1, 3)
         if len(legs):
             line.type = 2
@@ -444,8 +460,8 @@ def read_mcap(path: Path) -> dict[str, dict[str, np.ndarray]]:
         try:
             if channel.message_encoding == "json" and channel.topic in TOPICS:
                 msg = {k: _unclean(v) for k, v in json.loads(message.data).items()}
-            elif channel.topic in TOPICS and channel.message_encoding == "protobuf" and schema is not None \
-                    and schema.name.startswith("slung_mj."):
+            elif channel.message_encoding == "protobuf" and schema is not None \
+                    and schema.name.startswith("slung_mj.") and schema.name == _message_name(channel.topic):
                 decode = decoders.get(schema.id)
                 if decode is None:
                     decode = decoders[schema.id] = _protobuf_decoder(schema)
@@ -477,22 +493,38 @@ def _unclean(v):
     return math.nan if v is None else v
 
 
+def _schema_of(topics) -> Schema:
+    """The record's layout, from its topics: a formation's where helicopters have their own
+    (``/helicopter_1/state``, ...), else one helicopter's."""
+    from .schema import formation_schema
+
+    names = sorted((t.split("/")[1] for t in topics if _FORMATION_STATE.fullmatch(t)),
+                   key=lambda n: int(n.rsplit("_", 1)[1]))
+    return formation_schema(names) if names else SINGLE
+
+
+_FORMATION_STATE = re.compile(r"/helicopter_[0-9]+/state")
+
+
 def read_record(path: Path) -> tuple[dict[str, np.ndarray], dict]:
-    """The trajectory record (as :meth:`slung_mj.io.record.Record.arrays` gives it) and metadata from an MCAP."""
+    """The trajectory record (as :meth:`slung_mj.io.record.Record.arrays` gives it) and metadata from an MCAP:
+    a formation's columns named as its schema names them (``helicopter_1.x``, :func:`~slung_mj.io.schema.
+    formation_schema`)."""
     topics = read_mcap(path)
+    layout = _schema_of(topics)
     # a row's messages may straddle the last chunk a killed run finished: keep the rows every topic holds
-    lengths = {topic: len(fields.get("t", [])) for topic, fields in topics.items() if topic in TOPICS}
+    lengths = {topic: len(fields.get("t", [])) for topic, fields in topics.items() if topic in layout.topics}
     n = min(lengths.values(), default=0)
     if lengths and max(lengths.values()) > n:
         _log.warning("%s: the last row is incomplete (a run that was killed): read %d whole rows", path, n)
         topics = {topic: {k: v[:n] for k, v in fields.items()} for topic, fields in topics.items()}
     arrays: dict[str, np.ndarray] = {}
-    for topic, fields in TOPICS.items():
-        for name in fields:
-            if name in arrays:
+    for topic, pairs in layout.topics.items():
+        for field, column in pairs:
+            if column in arrays:
                 continue
-            if topic in topics and name in topics[topic]:
-                arrays[name] = topics[topic][name]
-            elif name not in VECTORS:
-                arrays[name] = np.full(n, np.nan)
+            if topic in topics and field in topics[topic]:
+                arrays[column] = topics[topic][field]
+            elif column not in layout.vectors:
+                arrays[column] = np.full(n, np.nan)
     return arrays, read_metadata(path)

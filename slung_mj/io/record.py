@@ -19,15 +19,15 @@ from typing import Protocol
 import numpy as np
 
 from ..files import dumps, temporary_beside
-from .schema import COLUMNS, VECTORS
+from .schema import SINGLE, Schema
 
 
 class Sink(Protocol):
     """Receives the rows of a run as they are recorded; a context manager that closes itself."""
 
     def write(self, row: dict[str, float]) -> None:
-        """Take one row: name -> value for every :data:`~slung_mj.io.schema.COLUMNS` (floats, SI, units and
-        frames as listed there) and :data:`~slung_mj.io.schema.VECTORS` (numpy arrays)."""
+        """Take one row: name -> value for every column of the record's schema (floats, SI, units and
+        frames as listed there) and its array channels (numpy arrays)."""
         ...
 
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
@@ -88,13 +88,14 @@ class LogWriteError(OSError):
         return (LogWriteError.with_text, (self.errno, self.strerror))
 
 
-def columns_of(rows: list[dict], names=None) -> dict[str, np.ndarray]:
-    """The rows as columns: each scalar (n,), each vector (n, k) (float64).  Raises ValueError naming a
-    vector whose length changes between rows."""
+def columns_of(rows: list[dict], names=None, schema: Schema = SINGLE) -> dict[str, np.ndarray]:
+    """The rows as columns: each scalar (n,), each vector (n, k) (float64), ``schema`` saying which is which.
+    Raises ValueError naming a vector whose length changes between rows."""
     out = {}
     n = len(rows)
+    vectors = schema.vectors
     for name in names or rows[0].keys():
-        if name in VECTORS:
+        if name in vectors:
             vals = [np.asarray(r[name], dtype=float).ravel() for r in rows]
             widths = {v.size for v in vals}
             if len(widths) > 1:
@@ -120,16 +121,18 @@ class Record(SinkBase):
     of them), and the last, shorter block at :meth:`flush` or :meth:`close`: every sink has the same rows.
 
     ``tracked``: the scalar columns whose last value, maximum and largest magnitude are kept (:meth:`last`,
-    :meth:`nanmax`, :meth:`max_abs`; default every column; the others answer None).
+    :meth:`nanmax`, :meth:`max_abs`; default every column; the others answer None).  ``schema``: the rows'
+    layout (:class:`~slung_mj.io.schema.Schema`; the sinks must take the same).
     """
 
     def __init__(self, sinks: list[Sink] | None = None, *, keep: bool = True, block: int = BLOCK_ROWS,
-                 tracked: tuple[str, ...] | None = None):
-        self._rows: dict[str, list] | None = {name: [] for name in (*COLUMNS, *VECTORS)} if keep else None
-        self._tracked = tuple(COLUMNS) if tracked is None else tuple(tracked)
+                 tracked: tuple[str, ...] | None = None, schema: Schema = SINGLE):
+        self.schema = schema
+        self._rows: dict[str, list] | None = {name: [] for name in schema.names} if keep else None
+        self._tracked = tuple(schema.columns) if tracked is None else tuple(tracked)
         for name in self._tracked:
-            if name not in COLUMNS:
-                raise ValueError(f"tracked column {name!r}: not a scalar column of slung_mj.io.schema.COLUMNS")
+            if name not in schema.columns:
+                raise ValueError(f"tracked column {name!r}: not a scalar column of the record's schema")
         self.sinks = list(sinks or [])
         self._block = max(1, int(block))
         self._pending: list[dict] = []
@@ -171,7 +174,7 @@ class Record(SinkBase):
         rows, self._pending = self._pending, []
         if not rows:
             return
-        errors = write_block_to(self.sinks, rows, columns_of(rows, (*COLUMNS, *VECTORS)))
+        errors = write_block_to(self.sinks, rows, columns_of(rows, self.schema.names, self.schema))
         if errors:
             raise errors[0]
 
@@ -193,7 +196,7 @@ class Record(SinkBase):
             raise RuntimeError("this Record keeps no rows (keep=False): read them from its files")
         out = {}
         for name, col in self._rows.items():
-            if name in VECTORS:
+            if name in self.schema.vectors:
                 out[name] = np.array(col, dtype=float) if col else np.zeros((0, 0))
             else:
                 out[name] = np.asarray(col, dtype=float)
@@ -259,32 +262,33 @@ def close_sinks(sinks: list[Sink]) -> tuple[list[str], BaseException | None]:
 WIDTHS_FILE = "widths.json"
 
 
-def rows_of(columns: dict[str, np.ndarray]) -> list[dict]:
+def rows_of(columns: dict[str, np.ndarray], schema: Schema = SINGLE) -> list[dict]:
     """A block's rows as the sinks take them (the inverse of :func:`columns_of`): floats for the scalar
     columns, arrays for the vectors."""
     n = len(columns["t"])
-    lists = {k: (v if k in VECTORS else v.tolist()) for k, v in columns.items()}
+    lists = {k: (v if k in schema.vectors else v.tolist()) for k, v in columns.items()}
     return [{k: v[i] for k, v in lists.items()} for i in range(n)]
 
 
-def read_channels(folder: Path, names=None) -> dict[str, np.ndarray]:
+def read_channels(folder: Path, names=None, schema: Schema = SINGLE) -> dict[str, np.ndarray]:
     """The rows an :class:`NpzSink`'s channel folder holds whole (every channel has them), as columns: what a
     run whose writer died had written.  Empty columns if no row was written."""
     folder = Path(folder)
-    names = tuple(names or (*COLUMNS, *VECTORS))
+    names = tuple(names or schema.names)
+    vectors = schema.vectors
     widths_file = folder / WIDTHS_FILE
     widths = json.loads(widths_file.read_text()) if widths_file.exists() else {}
     counts = []
     for n in names:
-        width = widths.get(n, 0) if n in VECTORS else 1
+        width = widths.get(n, 0) if n in vectors else 1
         if width:
             counts.append((folder / f"{n}.f64").stat().st_size // (8 * width))
     rows = min(counts) if widths and counts else 0
     out = {}
     for n in names:
-        width = widths.get(n, 0) if n in VECTORS else 1
+        width = widths.get(n, 0) if n in vectors else 1
         data = np.fromfile(folder / f"{n}.f64", dtype=float, count=rows * width)
-        out[n] = data.reshape(rows, width) if n in VECTORS else data
+        out[n] = data.reshape(rows, width) if n in vectors else data
     return out
 
 
@@ -292,9 +296,10 @@ class NpzSink(BlockSink):
     """Streams the rows to ``trajectory.npz``: each channel is appended to a raw float64 file in a folder
     beside it as the run goes; :meth:`close` assembles the .npz (deflated, as ``np.savez_compressed`` writes it,
     at zlib's fastest level: float data hardly compresses further, and the run waits for this) one channel at a
-    time, atomically, and removes the folder.  Memory does not grow with the run."""
+    time, atomically, and removes the folder.  Memory does not grow with the run.  ``schema``: the rows'
+    layout."""
 
-    def __init__(self, path: Path, meta: dict, *, durable: bool = False):
+    def __init__(self, path: Path, meta: dict, *, durable: bool = False, schema: Schema = SINGLE):
         self.path = Path(path)
         if self.path.exists():
             raise FileExistsError(f"{self.path} exists: a run never overwrites a file")
@@ -305,7 +310,8 @@ class NpzSink(BlockSink):
         self.durable = durable
         self._dir = self.path.with_name(self.path.name + ".parts")
         self._dir.mkdir()
-        self._names = (*COLUMNS, *VECTORS)
+        self.schema = schema
+        self._names = schema.names
         self._fh = {n: open(self._dir / f"{n}.f64", "wb") for n in self._names}  # noqa: SIM115 - closed in close()
         self._width: dict[str, int] = {}
         self._widths_saved = False
@@ -316,7 +322,7 @@ class NpzSink(BlockSink):
         blobs = {}
         for n in self._names:
             a = columns[n]
-            if n in VECTORS and self._width.setdefault(n, a.shape[1]) != a.shape[1]:
+            if n in self.schema.vectors and self._width.setdefault(n, a.shape[1]) != a.shape[1]:
                 raise ValueError(f"{n}: {a.shape[1]} values in these rows, {self._width[n]} before")
             blobs[n] = np.ascontiguousarray(a, dtype=float).tobytes()
         if not self._widths_saved:  # what a salvage needs to read the channels back (slung_mj.io.salvage)
@@ -350,14 +356,15 @@ class NpzSink(BlockSink):
 
     def _assemble(self, tmp: Path) -> None:
         """The .npz from the rows every channel holds (``_n``; a failed write may have left some longer)."""
-        units = json.dumps({n: (COLUMNS.get(n) or VECTORS[n])[0] for n in self._names})
+        units = json.dumps({n: self.schema.unit_doc(n)[0] for n in self._names})
+        vectors = self.schema.vectors
         with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
             for n in self._names:
-                width = self._width.get(n, 0) if n in VECTORS else 1
+                width = self._width.get(n, 0) if n in vectors else 1
                 data = np.fromfile(self._dir / f"{n}.f64", dtype=float, count=self._n * width)
                 if data.size < self._n * width:
                     raise OSError(f"{self._dir / n}.f64: {data.size} values, {self._n * width} written")
-                if n in VECTORS:
+                if n in vectors:
                     data = data.reshape(self._n, self._width.get(n, 0)) if self._n else np.zeros((0, 0))
                 _zip_array(zf, n, data)
             _zip_array(zf, "__units__", np.array(units))
@@ -375,18 +382,19 @@ def _zip_array(zf: zipfile.ZipFile, name: str, data: np.ndarray) -> None:
 
 class CsvSink(BlockSink):
     """Streams rows to CSV as they come, flushed after each block (the Record's 50 rows): a crash loses at
-    most the block being written, and never leaves part of a row."""
+    most the block being written, and never leaves part of a row.  It holds the scalar columns of ``schema``."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, schema: Schema = SINGLE):
         self.path = Path(path)
+        self._columns = tuple(schema.columns)
         # never overwrite a file already written; the sink owns the handle and closes it in close()
         self._fh = open(self.path, "x", newline="")  # noqa: SIM115
-        csv.writer(self._fh).writerow([f"{n} [{COLUMNS[n][0]}]" for n in COLUMNS])
+        csv.writer(self._fh).writerow([f"{n} [{schema.columns[n][0]}]" for n in self._columns])
         self._n = 0
 
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
         # the same text as csv.writer with repr(): shortest round-trip floats, "\r\n" line ends
-        m = np.column_stack([columns[n] for n in COLUMNS]).tolist()
+        m = np.column_stack([columns[n] for n in self._columns]).tolist()
         self._fh.flush()
         end = self._fh.tell()
         try:

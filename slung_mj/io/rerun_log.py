@@ -33,7 +33,7 @@ from ..frames import ned_to_world, wxyz_to_xyzw
 from ..units import plot_unit
 from .errors import ViewerError
 from .record import BlockSink
-from .schema import COLUMNS, TOPICS, VECTORS
+from .schema import SINGLE, Schema
 from .shapes import axis_z, fallback_parts
 
 TIMELINE = "sim_time"
@@ -67,9 +67,30 @@ def blueprint() -> rrb.Blueprint:
     )
 
 
-def _static_scene(rec: rr.RecordingStream, scene: dict) -> None:
+def formation_blueprint(schema: Schema) -> rrb.Blueprint:
+    """A formation's: the 3D view on the left; the lines' tensions, the separation and each helicopter's
+    power on the right."""
+    names = schema.helicopters
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="/world", name="formation + slung load"),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="/plots", name="line tensions [N]",
+                                   contents=[f"/plots/{n}/line/tension" for n in names]),
+                rrb.TimeSeriesView(origin="/plots/formation/separation", name="separation [m]"),
+                rrb.TimeSeriesView(origin="/plots", name="main-rotor power [W]",
+                                   contents=[f"/plots/{n}/rotor/power" for n in names]),
+            ),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=False,
+    )
+
+
+def _static_scene(rec: rr.RecordingStream, scene: dict, schema: Schema = SINGLE) -> None:
     rec.log("/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    _helicopter(rec, scene.get("helicopter_parts") or fallback_parts(scene))
+    for name in schema.helicopters:  # one helicopter: /world/helicopter; a formation's: /world/helicopter_1, ...
+        _helicopter(rec, scene.get("helicopter_parts") or fallback_parts(scene), name)
     kind = scene.get("load_kind", "none")
     size = scene.get("load_size", (2.4, 1.8, 1.8))
     if kind == "box":
@@ -80,9 +101,9 @@ def _static_scene(rec: rr.RecordingStream, scene: dict) -> None:
                                                     fill_mode="solid"), static=True)
 
 
-def _helicopter(rec: rr.RecordingStream, parts: list[dict]) -> None:
+def _helicopter(rec: rr.RecordingStream, parts: list[dict], name: str = "helicopter") -> None:
     """The helicopter's parts (:func:`slung_mj.io.shapes.body_parts`, body frame FLU) as static children of
-    ``/world/helicopter``, one entity each (``/world/helicopter/tail_boom``, ...)."""
+    ``/world/<name>``, one entity each (``/world/helicopter/tail_boom``, ...)."""
     for p in parts:
         kind, half, quat = p["kind"], p["half"], wxyz_to_xyzw(np.asarray(p["quat"], dtype=float))
         colour = [[int(round(255 * c)) for c in p["rgba"]]]
@@ -99,23 +120,29 @@ def _helicopter(rec: rr.RecordingStream, parts: list[dict]) -> None:
             start = np.asarray(p["pos"]) - half[2] * axis_z(p["quat"])
             arch = rr.Capsules3D(lengths=[2 * half[2]], radii=[half[0]], translations=[start], quaternions=[quat],
                                  colors=colour)
-        rec.log(f"/world/helicopter/{p['name']}", arch, static=True)
+        rec.log(f"/world/{name}/{p['name']}", arch, static=True)
 
 
-def _send_block(rec: rr.RecordingStream, rows: dict[str, np.ndarray], has_load: bool) -> None:
+def _send_block(rec: rr.RecordingStream, rows: dict[str, np.ndarray], has_load: bool, schema: Schema = SINGLE,
+                qpos_at: dict[str, int] | None = None) -> None:
     t = rows["t"]
     idx = [rr.TimeColumn(TIMELINE, duration=t)]
-    pos = ned_to_world(np.stack([rows["x"], rows["y"], rows["z"]], axis=1))
-    quat = wxyz_to_xyzw(rows["qpos"][:, 3:7])
-    rec.send_columns("/world/helicopter", indexes=idx, columns=rr.Transform3D.columns(translation=pos, quaternion=quat))
-    hook = ned_to_world(np.stack([rows["hook_x"], rows["hook_y"], rows["hook_z"]], axis=1))
-    rec.send_columns("/world/hook", indexes=idx, columns=rr.Points3D.columns(positions=hook).partition([1] * len(t)))
+    single = schema.kind == "single"
+    for name in schema.helicopters:  # each one's CG and attitude (its free joint's quaternion in qpos)
+        pre, a = ("", 0) if single else (f"{name}.", int((qpos_at or {})[name]))
+        pos = ned_to_world(np.stack([rows[pre + "x"], rows[pre + "y"], rows[pre + "z"]], axis=1))
+        quat = wxyz_to_xyzw(rows["qpos"][:, a + 3:a + 7])
+        rec.send_columns(f"/world/{name}", indexes=idx,
+                         columns=rr.Transform3D.columns(translation=pos, quaternion=quat))
+        hook = ned_to_world(np.stack([rows[pre + "hook_x"], rows[pre + "hook_y"], rows[pre + "hook_z"]], axis=1))
+        rec.send_columns("/world/hook" if single else f"/world/{name}_hook", indexes=idx,
+                         columns=rr.Points3D.columns(positions=hook).partition([1] * len(t)))
     if has_load:
         lpos = ned_to_world(np.stack([rows["load_x"], rows["load_y"], rows["load_z"]], axis=1))
         lq = wxyz_to_xyzw(rows["load_quat"])
         rec.send_columns("/world/load", indexes=idx, columns=rr.Transform3D.columns(translation=lpos, quaternion=lq))
-        legs = rows.get("leg_points")
-        if legs is not None and legs.size:  # a bridle: each line (main lines and legs) a strip of two points
+        legs = rows.get("leg_points", rows.get("line_points"))
+        if legs is not None and legs.size:  # a bridle, a formation: each line a strip of two points
             pts = ned_to_world(legs.reshape(len(t), -1, 2, 3))
         else:  # one rope: its polyline
             pts = ned_to_world(rows["sling_points"].reshape(len(t), -1, 3))[:, None]
@@ -124,24 +151,24 @@ def _send_block(rec: rr.RecordingStream, rows: dict[str, np.ndarray], has_load: 
                          columns=rr.LineStrips3D.columns(strips=list(pts.reshape(-1, pts.shape[2], 3)),
                                                          colors=[[242, 204, 51]] * (n * len(t)),
                                                          radii=[0.04] * (n * len(t))).partition([n] * len(t)))
-    for topic, fields in TOPICS.items():
+    for topic, pairs in schema.topics.items():
         if topic == "/load/state" and not has_load:
             continue
-        for name in fields:
-            if name == "t" or name in VECTORS:
+        for field, column in pairs:
+            if field == "t" or column in schema.vectors:
                 continue
-            factor = plot_unit(COLUMNS[name][0])[1]
-            values = rows[name] if factor == 1.0 else np.asarray(rows[name], dtype=float) * factor
-            rec.send_columns(_plot_path(topic, name), indexes=idx, columns=rr.Scalars.columns(scalars=values))
+            factor = plot_unit(schema.columns[column][0])[1]
+            values = rows[column] if factor == 1.0 else np.asarray(rows[column], dtype=float) * factor
+            rec.send_columns(_plot_path(topic, field), indexes=idx, columns=rr.Scalars.columns(scalars=values))
 
 
-def _series_names(rec: rr.RecordingStream) -> None:
-    for topic, fields in TOPICS.items():
-        for name in fields:
-            if name == "t" or name in VECTORS:
+def _series_names(rec: rr.RecordingStream, schema: Schema = SINGLE) -> None:
+    for topic, pairs in schema.topics.items():
+        for field, column in pairs:
+            if field == "t" or column in schema.vectors:
                 continue
-            unit = plot_unit(COLUMNS[name][0])[0]
-            rec.log(_plot_path(topic, name), rr.SeriesLines(names=[f"{name} [{unit}]"]), static=True)
+            unit = plot_unit(schema.columns[column][0])[0]
+            rec.log(_plot_path(topic, field), rr.SeriesLines(names=[f"{field} [{unit}]"]), static=True)
 
 
 class RerunSink(BlockSink):
@@ -153,10 +180,14 @@ class RerunSink(BlockSink):
         connect: URL of a running viewer (e.g. ``rerun+http://127.0.0.1:9876/proxy``) to stream to.
         scene: geometry for the static 3D scene (see :func:`scene_info`).
         meta: run metadata; the scenario name becomes the recording name.
+        schema: the rows' layout (:class:`~slung_mj.io.schema.Schema`): a formation's helicopters are
+            ``/world/helicopter_1``, ... (their free joints' qpos addresses in the scene's ``helicopter_qpos``),
+            their plots ``/plots/helicopter_1/state/x``, ...
     """
 
     def __init__(self, path: Path | None = None, *, spawn: bool = False, connect: str | None = None,
-                 scene: dict | None = None, meta: dict | None = None, block: int | None = None):
+                 scene: dict | None = None, meta: dict | None = None, block: int | None = None,
+                 schema: Schema = SINGLE):
         self.rec = rr.RecordingStream(APP_ID)
         sinks = []
         self._part = None
@@ -188,9 +219,10 @@ class RerunSink(BlockSink):
         self._has_load = self._scene.get("load_kind", "none") != "none"
         if meta and "scenario" in meta:
             self.rec.send_recording_name(str(meta["scenario"]))
-        self.rec.send_blueprint(blueprint())
-        _static_scene(self.rec, self._scene)
-        _series_names(self.rec)
+        self.schema = schema
+        self.rec.send_blueprint(blueprint() if schema.kind == "single" else formation_blueprint(schema))
+        _static_scene(self.rec, self._scene, schema)
+        _series_names(self.rec, schema)
         self._block = block
         self._blocks: list[dict] = []  # column blocks not sent yet
         self._pending = 0
@@ -207,7 +239,7 @@ class RerunSink(BlockSink):
             return
         blocks, self._blocks, self._pending = self._blocks, [], 0
         cols = blocks[0] if len(blocks) == 1 else {k: np.concatenate([b[k] for b in blocks]) for k in blocks[0]}
-        _send_block(self.rec, cols, self._has_load)
+        _send_block(self.rec, cols, self._has_load, self.schema, self._scene.get("helicopter_qpos"))
 
     def close(self) -> None:
         if not self._closed:

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .record import BLOCK_ROWS, load_npz, read_channels, rows_of
-from .schema import COLUMNS, VECTORS
+from .schema import SINGLE, Schema
 
 
 def _file_of(spec: tuple) -> Path | None:
@@ -27,18 +27,18 @@ def _file_of(spec: tuple) -> Path | None:
     return Path(args[0]) if args and args[0] is not None else None
 
 
-def _reference_rows(npz: Path) -> tuple[dict[str, np.ndarray], Path | None]:
+def _reference_rows(npz: Path, schema: Schema) -> tuple[dict[str, np.ndarray], Path | None]:
     """The rows the NPZ holds, and the channel folder they were read from (moved aside, to be removed once
     every file is written again; None when the NPZ was whole and stays as it is)."""
     parts = npz.with_name(npz.name + ".parts")
     if parts.is_dir():  # the writer died before assembling it: its channels are the only whole copy
         aside = parts.with_name(parts.name + ".salvaging")
         os.replace(parts, aside)
-        return read_channels(aside), aside
+        return read_channels(aside, schema=schema), aside
     if npz.exists():
         return load_npz(npz)[0], None
     # no row reached it (the writer died before its first block)
-    return {n: np.zeros((0, 0)) if n in VECTORS else np.zeros(0) for n in (*COLUMNS, *VECTORS)}, None
+    return {n: np.zeros((0, 0)) if n in schema.vectors else np.zeros(0) for n in schema.names}, None
 
 
 def salvage(specs: list[tuple]) -> tuple[int, float | None]:
@@ -54,7 +54,8 @@ def salvage(specs: list[tuple]) -> tuple[int, float | None]:
     from .writer import resolve
 
     npz_spec = next(s for s in specs if _file_of(s) is not None and _file_of(s).suffix == ".npz")
-    columns, aside = _reference_rows(_file_of(npz_spec))
+    schema = npz_spec[2].get("schema", SINGLE)  # the rows' layout, as the run opened its sinks with it
+    columns, aside = _reference_rows(_file_of(npz_spec), schema)
     n = len(columns["t"])
     whole = aside is None and _file_of(npz_spec).exists()  # an NPZ the writer finished is the reference itself
     for spec in [s for s in specs if s is not npz_spec] + ([] if whole else [npz_spec]):
@@ -69,7 +70,7 @@ def salvage(specs: list[tuple]) -> tuple[int, float | None]:
         with resolve(name)(*args, **kwargs) as sink:
             for i in range(0, n, BLOCK_ROWS):
                 block = {k: v[i:i + BLOCK_ROWS] for k, v in columns.items()}
-                sink.write_block(rows_of(block), block)
+                sink.write_block(rows_of(block, schema), block)
     if aside is not None:  # every file holds its rows now
         shutil.rmtree(aside)
     return n, (float(columns["t"][-1]) if n else None)

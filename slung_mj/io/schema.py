@@ -3,10 +3,22 @@
 No physics here: the sinks (CSV, NPZ, MCAP, Rerun, MP4) and the readers share these names; the run loop
 fills the rows (:func:`slung_mj.runs.sampling.sample`).  Quantities are in flight-mechanics terms (body
 FRD, earth NED, Euler 3-2-1, SI).
+
+A record's layout is a :class:`Schema`: :data:`SINGLE` is the one of a run with one helicopter (the
+:data:`COLUMNS`, :data:`VECTORS` and :data:`TOPICS` below); :func:`formation_schema` gives a twin-lift run's,
+each helicopter's channels under its own name (``/helicopter_1/state``, ...).  The sinks take the schema of
+the rows they are given.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import TYPE_CHECKING
+
 from ..config import CONTROL_NAMES, LEG_COUNTS, Config
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
 
 #: the leg tension columns, ``leg_tension_<i>``: one per leg of the largest bridle (NaN beyond the sling's legs)
 LEG_TENSIONS = tuple(f"leg_tension_{i}" for i in range(max(LEG_COUNTS)))
@@ -77,6 +89,107 @@ TOPICS: dict[str, tuple[str, ...]] = {
               *(f"wind_{part}_{c}" for part in ("rotor", "tail", "fuselage", "load") for c in "ned")),
     "/mujoco/qpos": ("t", "qpos"),
 }
+
+
+@dataclass(frozen=True, eq=False)
+class Schema:
+    """The layout of a record: its scalar columns, its array channels, and the channels (MCAP topics, Rerun plot
+    groups) that carry them.
+
+    Attributes:
+        columns: record column -> (unit, description), one float per row.
+        vectors: record channel -> (unit, description), one array per row (its length fixed for a run).
+        topics: topic -> ((message field, record column), ...): a topic's fields in order, each with the record
+            column it carries (a field's name may be shorter than its column's: ``x`` of ``/helicopter_1/state``
+            is ``helicopter_1.x``).  A topic's array fields come after its scalars.
+        kind: ``single`` (one helicopter) or ``formation``; the 3D sinks draw the scene it describes.
+        helicopters: the helicopters' names, in the record's order (``("helicopter",)`` for one).
+    """
+
+    columns: Mapping[str, tuple[str, str]]
+    vectors: Mapping[str, tuple[str, str]]
+    topics: Mapping[str, tuple[tuple[str, str], ...]]
+    kind: str = "single"
+    helicopters: tuple[str, ...] = ("helicopter",)
+
+    def __post_init__(self):
+        for name in ("columns", "vectors", "topics"):  # read-only views: a schema is shared by every sink
+            object.__setattr__(self, name, MappingProxyType(dict(getattr(self, name))))
+        clash = set(self.columns) & set(self.vectors)
+        if clash:
+            raise ValueError(f"schema: {sorted(clash)} are both columns and array channels")
+        for topic, fields in self.topics.items():
+            for _, column in fields:
+                if column not in self.columns and column not in self.vectors:
+                    raise ValueError(f"schema topic {topic}: column {column!r} is not in the schema")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Every record name: the columns, then the array channels."""
+        return (*self.columns, *self.vectors)
+
+    def unit_doc(self, name: str) -> tuple[str, str]:
+        """(unit, description) of a record column or array channel."""
+        return self.vectors[name] if name in self.vectors else self.columns[name]
+
+    def __reduce__(self):  # pickles (the log writer process gets it) as plain dicts
+        return (Schema, (dict(self.columns), dict(self.vectors), dict(self.topics), self.kind, self.helicopters))
+
+
+def _same_names(topics: Mapping[str, Sequence[str]]) -> dict[str, tuple[tuple[str, str], ...]]:
+    return {topic: tuple((f, f) for f in fields) for topic, fields in topics.items()}
+
+
+#: the record of a run with one helicopter
+SINGLE = Schema(COLUMNS, VECTORS, _same_names(TOPICS))
+
+#: the columns each helicopter of a formation has under its name (``helicopter_1.x``): as :data:`COLUMNS` says
+FORMATION_HELICOPTER_COLUMNS = (
+    "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "airspeed", *CONTROL_NAMES,
+    "thrust", "ct", "inflow_ratio", "power", "torque", "tail_thrust", "tension", "hook_x", "hook_y", "hook_z")
+#: each helicopter's topics in a formation (under ``/<name>``): topic tail -> its fields
+FORMATION_HELICOPTER_TOPICS = {
+    "state": ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "airspeed"),
+    "controls": CONTROL_NAMES,
+    "rotor": ("thrust", "ct", "inflow_ratio", "power", "torque", "tail_thrust"),
+    "line": ("tension", "hook_x", "hook_y", "hook_z"),
+}
+#: the formation's own column and array channel
+FORMATION_CHANNELS = {
+    "separation": ("m", "distance between the first two helicopters' CGs"),
+    "line_points": ("m", "each line's two ends, hook then load, earth NED, flattened (lines x 2 x 3)"),
+}
+
+
+def formation_schema(names: Sequence[str]) -> Schema:
+    """The record of a formation whose helicopters are ``names`` (``helicopter_1``, ...): ``t``, each
+    helicopter's columns under its name (``helicopter_1.x``, :data:`FORMATION_HELICOPTER_COLUMNS`, units as in
+    :data:`COLUMNS`; ``tension`` is its own line's, ``hook_*`` its hook's), the load's columns as in a single
+    run, the separation, and the array channels ``qpos``, ``load_quat`` and ``line_points``.
+
+    Topics: ``/<name>/state``, ``/<name>/controls``, ``/<name>/rotor``, ``/<name>/line`` per helicopter, the
+    message fields named as in a single run (``x``, ``theta_0``, ...); ``/load/state``, ``/formation`` and
+    ``/mujoco/qpos``."""
+    names = tuple(names)
+    columns: dict[str, tuple[str, str]] = {"t": COLUMNS["t"]}
+    topics: dict[str, tuple[tuple[str, str], ...]] = {}
+    for name in names:
+        for c in FORMATION_HELICOPTER_COLUMNS:
+            unit, doc = COLUMNS[c]
+            if c == "tension":
+                doc = "its line's tension at the hook"
+            columns[f"{name}.{c}"] = (unit, doc)
+        for tail, fields in FORMATION_HELICOPTER_TOPICS.items():
+            topics[f"/{name}/{tail}"] = (("t", "t"), *((f, f"{name}.{f}") for f in fields))
+    load = ("load_x", "load_y", "load_z", "load_vx", "load_vy", "load_vz")
+    columns |= {c: COLUMNS[c] for c in load}
+    columns["separation"] = FORMATION_CHANNELS["separation"]
+    vectors = {"qpos": VECTORS["qpos"], "load_quat": VECTORS["load_quat"],
+               "line_points": FORMATION_CHANNELS["line_points"]}
+    topics["/load/state"] = tuple((f, f) for f in ("t", *load, "load_quat"))
+    topics["/formation"] = (("t", "t"), ("separation", "separation"), ("line_points", "line_points"))
+    topics["/mujoco/qpos"] = (("t", "t"), ("qpos", "qpos"))
+    return Schema(columns, vectors, topics, kind="formation", helicopters=names)
 
 
 def scene_info(cfg: Config) -> dict:
