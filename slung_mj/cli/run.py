@@ -85,6 +85,9 @@ def print_summary(name: str, s: dict) -> None:
     """The run's summary (summary.json's ``s``) in a few lines."""
     print(f"{name}: {headline(s['status'], s['reason'])}; {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s wall "
           f"({s['realtime_factor'] or 0.0:.1f}x real time)")
+    if "helicopters" in s:  # a formation
+        _print_formation(s)
+        return
     if s["max_cable_angle_deg"] is not None:
         print(f"  max cable angle {s['max_cable_angle_deg']:.2f} deg, max tension {s['max_tension_N']:.0f} N "
               f"(static {s['static_tension_N']:.0f} N)")
@@ -95,6 +98,18 @@ def print_summary(name: str, s: dict) -> None:
               + (f"; position error {err:.2f} m" if err is not None else ""))
     if s["mujoco_warnings"]:
         print("  MuJoCo warnings: " + ", ".join(f"{k} x {n}" for k, n in s["mujoco_warnings"].items()))
+    print(f"  written: {s.get('folder')}")
+
+
+def _print_formation(s: dict) -> None:
+    """A formation run's lines: the closest approach, each helicopter's line, power and control margin."""
+    print(f"  closest approach {s['min_separation_m']:.2f} m (formation {s['formation']}, "
+          f"{s['separation_m']:g} m apart)")
+    for n in s["helicopters"]:
+        peak, margin = s[f"power_{n}_max_kw"], s[f"control_margin_{n}_deg"]
+        print(f"  {n}: max tension {s['max_tension_N'][n]:.0f} N; power max {peak:.0f} kW of "
+              f"{s[f'power_{n}_installed_kw']:.0f} kW installed (trim {s[f'power_{n}_trim_kw']:.0f} kW); "
+              f"least control margin {margin:.2f} deg")
     print(f"  written: {s.get('folder')}")
 
 

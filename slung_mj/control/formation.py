@@ -140,25 +140,47 @@ class FormationAutopilot:
         rig: the formation, at its trim when the autopilot starts (t = ``rig.time``).
         design: its coordinated autopilot; each helicopter's actuators are its configuration's
             (:meth:`~slung_mj.control.actuators.Actuators.for_autopilot`).
+        path: optional ``t -> (offset, rate)`` of the whole formation, earth NED [m, m/s], ``t`` from the
+            autopilot's start (a scenario's ``Script.path``): every body's reference moves by it, its velocity
+            reference by the rate.  The gain is the trim's, so the path's speeds should stay small beside it.
     """
 
-    def __init__(self, rig: Rig, design: FormationDesign):
-        self.rig, self.design = rig, design
+    def __init__(self, rig: Rig, design: FormationDesign, path=None):
+        self.rig, self.design, self.path = rig, design, path
         self.t0 = rig.time
         self.integral = np.zeros(len(design.integrated))
         self.actuators = [Actuators.for_autopilot(h.controls.as_tuple(), h.config) for h in rig.helicopters]
         # the free bodies' and the load's translations: the reference moves with the trim's ground velocity
         starts = [h.qadr for h in rig.helicopters] + [rig.loads[0].sling.qadr]
         self._moving = [a + k for a in starts for k in range(3)]
+        # their velocities (a free joint's first three dofs, the load's slide or free joint's): world axes
+        self._moving_dofs = [a + k for a in [h.vadr for h in rig.helicopters] + [rig.loads[0].sling.vadr]
+                             for k in range(3)]
         self._dq = np.zeros(rig.model.nv)
 
+    def _path(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """The path's offset and rate at ``t``, MuJoCo world [m, m/s] (zeros without a path)."""
+        if self.path is None:
+            return np.zeros(3), np.zeros(3)
+        offset, rate = self.path(t - self.t0)
+        return np.array([offset[0], -offset[1], -offset[2]]), np.array([rate[0], -rate[1], -rate[2]])  # NED->world
+
     def reference(self, t: float) -> np.ndarray:
-        """The reference qpos at sim time ``t`` [s]: the trim's, moved along by its ground velocity."""
+        """The reference qpos at sim time ``t`` [s]: the trim's, moved along by its ground velocity and by the
+        path's offset."""
         q = self.design.q_trim.copy()
-        v = self.design.velocity_world * (t - self.t0)
+        v = self.design.velocity_world * (t - self.t0) + self._path(t)[0]
         for k, i in enumerate(self._moving):
             q[i] += v[k % 3]
         return q
+
+    def velocity_reference(self, t: float) -> np.ndarray:
+        """The reference qvel at sim time ``t`` [s]: the trim's, plus the path's rate on every body."""
+        v = self.design.v_trim.copy()
+        rate = self._path(t)[1]
+        for k, i in enumerate(self._moving_dofs):
+            v[i] += rate[k % 3]
+        return v
 
     def update(self, dt: float) -> None:
         """One control period ``dt`` [s]: the state error, its integrals, the command through the actuators, and
@@ -169,7 +191,7 @@ class FormationAutopilot:
         nv = m.nv
         z = np.zeros(des.gain.shape[1])
         z[:nv] = self._dq
-        z[nv:2 * nv] = d.qvel - des.v_trim
+        z[nv:2 * nv] = d.qvel - (des.v_trim if self.path is None else self.velocity_reference(rig.time))
         self.integral += self._dq[list(des.integrated)] * dt
         ni = len(self.integral)
         z[2 * nv:2 * nv + ni] = self.integral

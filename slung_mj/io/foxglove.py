@@ -59,12 +59,23 @@ def _colour(c, rgba) -> None:
     c.r, c.g, c.b, c.a = rgba
 
 
-def layout() -> dict:
-    """The Foxglove layout (see the module's text): the 3D panel on the left, following the ``helicopter``
-    frame's position (the camera keeps its own orientation, so the helicopter's heading shows), the three
-    plots stacked on the right."""
+def formation_plots(names) -> dict:
+    """A formation's plots (helicopters ``names``): each line's tension, each main rotor's power, the
+    separation."""
+    return {
+        "Plot!tension": ("line tensions [N]", [(f"/{n}/line.tension", n) for n in names]),
+        "Plot!power": ("main-rotor power [W]", [(f"/{n}/rotor.power", n) for n in names]),
+        "Plot!separation": ("separation [m]", [("/formation.separation", "between the CGs")]),
+    }
+
+
+def layout(plots: dict | None = None, follow: str = "helicopter") -> dict:
+    """The Foxglove layout (see the module's text): the 3D panel on the left, following the ``follow`` frame's
+    position (the camera keeps its own orientation, so the helicopter's heading shows), the three plots
+    (:data:`PLOTS`, or a formation's: :func:`formation_plots`, following the ``load``) stacked on the right."""
+    plots_ = PLOTS if plots is None else plots
     config = {PANEL_3D: {
-        "followTf": "helicopter", "followMode": "follow-position",
+        "followTf": follow, "followMode": "follow-position",
         # the camera 40 m from the helicopter, looking down 30 deg from the horizontal (phi from the zenith)
         "cameraState": {"perspective": True, "distance": 40.0, "phi": 60.0, "thetaOffset": 200.0,
                         "target": [0, 0, 0], "targetOffset": [0, 0, 0], "targetOrientation": [0, 0, 0, 1],
@@ -76,12 +87,12 @@ def layout() -> dict:
                             "lineWidth": 1, "color": "#9aa58aff", "position": [0, 0, 0], "rotation": [0, 0, 0],
                             "order": 1}},
     }}
-    for pid, (title, paths) in PLOTS.items():
+    for pid, (title, paths) in plots_.items():
         config[pid] = {"title": title, "paths": [{"value": v, "label": label, "enabled": True,
                                                   "timestampMethod": "receiveTime"} for v, label in paths],
                        "showXAxisLabels": True, "showYAxisLabels": True, "showLegend": True, "legendDisplay": "top",
                        "isSynced": True, "xAxisVal": "timestamp"}
-    plots = list(PLOTS)
+    plots = list(plots_)
     return {"configById": config, "globalVariables": {}, "userNodes": {},
             "playbackConfig": {"speed": 1.0},
             "layout": {"direction": "row", "first": PANEL_3D, "splitPercentage": 60,
@@ -90,7 +101,9 @@ def layout() -> dict:
                                              "splitPercentage": 50}}}}
 
 
-def write_layout(path: Path) -> Path:
-    """Write :func:`layout` to ``path`` (JSON, replaced atomically: a salvage of the run writes it again)."""
-    write_atomic(Path(path), (json.dumps(layout(), indent=2) + "\n").encode())
+def write_layout(path: Path, helicopters: tuple[str, ...] | None = None) -> Path:
+    """Write :func:`layout` to ``path`` (JSON, replaced atomically: a salvage of the run writes it again);
+    ``helicopters``: a formation's names (its plots, the camera on the load)."""
+    spec = layout() if helicopters is None else layout(formation_plots(helicopters), follow="load")
+    write_atomic(Path(path), (json.dumps(spec, indent=2) + "\n").encode())
     return Path(path)

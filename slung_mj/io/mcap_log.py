@@ -255,7 +255,7 @@ class McapSink(BlockSink):
         if layout is not None:
             from .foxglove import write_layout
 
-            write_layout(layout)
+            write_layout(layout, None if schema.kind == "single" else schema.helicopters)
 
     def write_block(self, rows: list[dict], columns: dict[str, np.ndarray]) -> None:
         """The rows of a block, their record messages encoded together (a single row is a block of one)."""

@@ -106,46 +106,53 @@ def check_viewer(outputs: Outputs) -> None:
         rerun_log.check_viewer_url(outputs.rerun_connect)
 
 
-def scene_of(cfg: Config, model=None) -> dict:
+def scene_of(cfg: Config, model=None, prefix: str = "") -> dict:
     """What the 3D logs draw (:func:`slung_mj.io.schema.scene_info`) with the helicopter's parts as the MP4
     draws them, read from ``model`` (the run's own MjModel), or from one built from ``cfg`` (about 30 ms, for
-    a replay): every view shows the same helicopter."""
+    a replay): every view shows the same helicopter.  ``prefix``: the helicopter's name prefix in a rig's
+    model (``heli0/``)."""
     from ..io.schema import scene_info
     from ..io.shapes import body_parts
+    from ..model import names
 
     if model is None:
         from ..model.build import build_model
 
         model = build_model(cfg)
-    return scene_info(cfg) | {"helicopter_parts": body_parts(model)}
+    return scene_info(cfg) | {"helicopter_parts": body_parts(model, prefix + names.HELICOPTER)}
 
 
 def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str],
-               model=None, *, writer_process: bool = False) -> list[tuple]:
+               model=None, *, writer_process: bool = False, schema=None, scene: dict | None = None) -> list[tuple]:
     """The file sinks ``outputs`` asks for, as ``("module:Class", args, kwargs)`` (opened here or in the log
     writer process, which imports the module), the NPZ last; their file names are appended to ``files``.
     The MCAP's log times count from the wall clock now (the run's start), which its spec carries so that a
     salvage writes the same; its Foxglove layout file goes beside it.  ``model``: the run's MjModel, whose
     helicopter the 3D logs draw (only they need the scene); ``writer_process``: the sinks open in the log
-    writer process, whose NPZ then flushes each block (``NpzSink.durable``), so that a salvage finds them."""
+    writer process, whose NPZ then flushes each block (``NpzSink.durable``), so that a salvage finds them.
+    ``schema``: the rows' layout (:class:`~slung_mj.io.schema.Schema`; None: one helicopter's), given to every
+    sink with ``scene`` (what the 3D logs draw; None: :func:`scene_of` ``model``)."""
     needs_scene = outputs.mcap or outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect
-    scene = scene_of(cfg, model) if needs_scene else None
+    if scene is None:
+        scene = scene_of(cfg, model) if needs_scene else None
+    layout = {} if schema is None else {"schema": schema}
     specs: list[tuple] = []
     if outputs.csv:
-        specs.append(("slung_mj.io.record:CsvSink", (folder / "trajectory.csv",), {}))
+        specs.append(("slung_mj.io.record:CsvSink", (folder / "trajectory.csv",), dict(layout)))
         files.append("trajectory.csv")
     if outputs.mcap:
         specs.append(("slung_mj.io.mcap_log:McapSink", (folder / "trajectory.mcap", meta, scene),
                       {"precision": outputs.mcap_precision, "start_ns": time.time_ns(),
-                       "layout": folder / "foxglove_layout.json"}))
+                       "layout": folder / "foxglove_layout.json", **layout}))
         files += ["trajectory.mcap", "foxglove_layout.json"]
     if outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
         path = folder / "trajectory.rrd" if outputs.rrd else None
         specs.append(("slung_mj.io.rerun_log:RerunSink", (path,), {
-            "spawn": outputs.rerun_spawn, "connect": outputs.rerun_connect, "scene": scene, "meta": meta}))
+            "spawn": outputs.rerun_spawn, "connect": outputs.rerun_connect, "scene": scene, "meta": meta, **layout}))
         if path is not None:
             files.append("trajectory.rrd")
-    specs.append(("slung_mj.io.record:NpzSink", (folder / "trajectory.npz", meta), {"durable": writer_process}))
+    specs.append(("slung_mj.io.record:NpzSink", (folder / "trajectory.npz", meta),
+                  {"durable": writer_process, **layout}))
     files.append("trajectory.npz")
     return specs
 

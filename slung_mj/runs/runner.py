@@ -125,6 +125,14 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
     duration = _checked_duration(scenario, duration, log_rate, control_rate, cfg)
     progress = sys.stderr.isatty() if progress is None else progress
     check_viewer(outputs)
+    if cfg.rig.helicopters > 1:  # a formation (twin lift): its own loop, each helicopter recorded by name
+        if controller is not None:
+            raise ConfigError(f"scenario {scenario.name}: a formation is flown by its coordinated autopilot; "
+                              "a controller of your own is not taken")
+        from .formation import run_formation
+
+        return run_formation(scenario, cfg, duration=duration, out=out, log_rate=log_rate,
+                             control_rate=control_rate, outputs=outputs, keep_arrays=keep_arrays)
     with contextlib.ExitStack() as stack:
         # the log writer starts first, so that it imports its libraries while the run builds and trims
         writer = start_writer(outputs) if out is not None else None

@@ -1,0 +1,251 @@
+"""A formation's run (twin lift): two helicopters carrying one load, trimmed, flown by the coordinated autopilot
+and recorded, each helicopter under its own name.
+
+A scenario whose configuration has ``rig.helicopters`` > 1 runs here (:func:`run_formation`; ``run_scenario``
+and ``slung-mj run`` send it): the formation is trimmed at the scenario's start (:func:`~slung_mj.analysis.
+rig_trim.rig_trim_condition`, heading north), the coordinated autopilot is designed about that trim
+(:func:`~slung_mj.control.formation.design_formation`) and flies it, tracking the scenario's path with the whole
+formation (``Script.path``); the scenario's pilot inputs (``Script.pilot``) are added to ``helicopter_1``'s
+controls, the formation's lead, as a disturbance the autopilot must answer.
+
+The record (:func:`~slung_mj.io.schema.formation_schema`) has each helicopter's state, controls, rotor and line
+under its name (``helicopter_1.x``; MCAP ``/helicopter_1/state``, ...), the load's state and the separation;
+the summary gives the closest approach (``min_separation_m``) and each helicopter's power and control margins
+(``power_helicopter_1_max_kw``, ...).  The run ends early (status ``crashed``) if two rotor discs come within
+``rotor_clearance`` of overlapping, a body reaches the ground, or the state stops being finite (``diverged``).
+
+Not yet: gusts and turbulence, the hoist and mass changes (the single run's effects), video.
+"""
+from __future__ import annotations
+
+import math
+import time
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .. import frames
+from ..analysis.rig_trim import rig_trim_condition
+from ..config import Config, ConfigError, to_dict
+from ..control.formation import FormationAutopilot, design_formation
+from ..files import dumps, write_atomic
+from ..io.record import Record
+from ..io.schema import FORMATION_HELICOPTER_COLUMNS, Schema, formation_schema
+from ..model.helicopter import engine_power
+from ..model.state import PilotControls
+from .outputs import Outputs, new_run_folder, scene_of, sink_specs
+from .status import RunStatus
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from ..model.rig import Rig
+    from .runner import RunResult
+    from .scenario import Scenario
+
+__all__ = ["sample_formation", "run_formation", "ROTOR_CLEARANCE"]
+
+#: the closest two rotor discs may come [m] (between their tips, in plan) before the run ends: a rotor
+#: tip's clearance, as the single run's envelope ends at the ground
+ROTOR_CLEARANCE = 1.0
+
+
+def _keys(schema: Schema) -> dict[str, tuple[str, ...]]:
+    return {n: tuple(f"{n}.{c}" for c in FORMATION_HELICOPTER_COLUMNS) for n in schema.helicopters}
+
+
+def sample_formation(rig: Rig, schema: Schema, keys: dict[str, tuple[str, ...]] | None = None) -> dict:
+    """One row of ``schema`` (:func:`~slung_mj.io.schema.formation_schema` of ``rig``'s helicopters) from the
+    rig's current state (call after ``rig.forward()``): floats and numpy arrays, SI, body FRD, earth NED."""
+    d = rig.data
+    keys = keys or _keys(schema)
+    row: dict = {"t": float(d.time)}
+    for h, s in zip(rig.helicopters, rig.suspensions, strict=True):
+        fs = h.flight_state(rig.wind)
+        rs = h.helicopter.rotor_state()
+        hook = frames.world_to_ned(d.site_xpos[h.hook_sid])
+        values = (*fs.position, *fs.euler, *fs.velocity_body, *fs.rates, fs.airspeed, *h.controls.as_tuple(),
+                  rs.thrust, rs.thrust_coefficient, rs.inflow_ratio, rs.power, rs.torque, rs.tail_thrust,
+                  s.tension(), *hook.tolist())
+        row.update(zip(keys[h.name], values, strict=True))
+    load = rig.loads[0]
+    lp, lv = load.position(), frames.world_to_ned(np.asarray(load.sling.load_velocity(d)))
+    row.update(load_x=lp[0], load_y=lp[1], load_z=lp[2], load_vx=lv[0], load_vy=lv[1], load_vz=lv[2])
+    a, b = (d.qpos[h.qadr:h.qadr + 3] for h in rig.helicopters[:2])
+    row["separation"] = float(np.linalg.norm(a - b))
+    row["qpos"] = np.array(d.qpos, dtype=float)
+    row["load_quat"] = load.quaternion()
+    row["line_points"] = np.concatenate([s.sling_points()[[0, -1]].reshape(-1) for s in rig.suspensions])
+    return row
+
+
+def _ticks(dt: float, duration: float, log_rate: float, control_rate: float) -> tuple[int, int, int]:
+    """(physics steps, steps per control tick, steps per log row)."""
+    for name, rate in (("log_rate", log_rate), ("control_rate", control_rate)):
+        if not (rate > 0 and math.isfinite(rate)):
+            raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
+    return (int(round(duration / dt)), max(1, int(round(1.0 / (control_rate * dt)))),
+            max(1, int(round(1.0 / (log_rate * dt)))))
+
+
+def _end_of(rig: Rig, clearance: float) -> tuple[RunStatus, str] | None:
+    """Whether the flight must end now: a non-finite state, a body on the ground, two rotor discs within
+    ``clearance`` [m] of each other (tip to tip, in plan)."""
+    d = rig.data
+    if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+        return RunStatus.DIVERGED, f"the state is not finite at t = {d.time:.3f} s"
+    for h in rig.helicopters:
+        if d.xpos[h.bid][2] <= 0.0:
+            return RunStatus.CRASHED, f"{h.name} reached the ground at t = {d.time:.2f} s"
+    if d.xpos[rig.loads[0].model.bid][2] <= 0.0:
+        return RunStatus.CRASHED, f"the load reached the ground at t = {d.time:.2f} s"
+    hs = rig.helicopters
+    for i in range(len(hs)):
+        for j in range(i + 1, len(hs)):
+            gap = float(np.linalg.norm(d.xpos[hs[i].bid][:2] - d.xpos[hs[j].bid][:2]))
+            tips = hs[i].config.airframe.main_rotor.radius + hs[j].config.airframe.main_rotor.radius
+            if gap - tips < clearance:
+                return RunStatus.CRASHED, (f"{hs[i].name} and {hs[j].name}: rotor tips {gap - tips:.2f} m apart at "
+                                           f"t = {d.time:.2f} s (below the {clearance:g} m clearance)")
+    return None
+
+
+def run_formation(scenario: Scenario, cfg: Config, *, duration: float, out: Path | None, log_rate: float = 50.0,
+                  control_rate: float = 100.0, outputs: Outputs | None = None,
+                  keep_arrays: bool = True) -> RunResult:
+    """Run a formation ``scenario`` (configuration ``cfg``, ``rig.helicopters`` > 1) headless for ``duration``
+    [s]; the files of ``outputs`` (CSV, MCAP, Rerun, NPZ; no video yet) go into a new run folder under ``out``
+    (None: in memory only).  Returns the run's :class:`~slung_mj.runs.runner.RunResult`."""
+    from .runner import RunResult, versions
+
+    outputs = outputs or Outputs()
+    if outputs.mp4:
+        raise ConfigError("--mp4: a formation's video is not drawn yet; run without --mp4 (the MCAP and the "
+                          "Rerun recording show both helicopters)")
+    start = scenario.start
+    if start.heading != 0.0 or start.load_clearance is not None or start.ground_speed is not None:
+        raise ConfigError(f"scenario {scenario.name}: a formation starts heading north at its altitude and "
+                          "airspeed (heading, load_clearance and ground_speed are not taken)")
+    t_wall = time.perf_counter()
+    rig, trim = rig_trim_condition(cfg, airspeed=start.airspeed, altitude=start.altitude)
+    folder = None
+    try:
+        schema = formation_schema(trim.names)
+        design = design_formation(rig)
+        ap = FormationAutopilot(rig, design, path=scenario.script.path)
+        steps, per_control, per_log = _ticks(rig.model.opt.timestep, duration, log_rate, control_rate)
+        dt_control = per_control * rig.model.opt.timestep
+        meta = {"scenario": scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
+                "physics_timestep": rig.model.opt.timestep, "control_rate": 1.0 / dt_control,
+                "log_rate": 1.0 / (per_log * rig.model.opt.timestep), "trim": trim.as_dict(),
+                "time_epoch": "sim time t = 0 at the trimmed start", "controller": "formation",
+                "helicopters": list(trim.names), "altitude": start.altitude}
+        files: list[str] = []
+        sinks = []
+        if out is not None:
+            folder = new_run_folder(out, scenario.name)
+            write_atomic(folder / "config.json", dumps(meta, indent=2).encode())
+            files.append("config.json")
+            scene = None
+            if outputs.mcap or outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
+                lead = rig.helicopters[0]
+                scene = scene_of(cfg, rig.model, lead.prefix) | {
+                    "helicopter_qpos": {h.name: h.qadr for h in rig.helicopters}}
+            specs = sink_specs(folder, outputs, meta, cfg, files, writer_process=False, schema=schema, scene=scene)
+            from ..io.writer import resolve
+
+            try:
+                for name, args, kwargs in specs:
+                    sinks.append(resolve(name)(*args, **kwargs))
+            except BaseException:
+                for s_ in sinks:
+                    s_.close()
+                raise
+        tracked = ("t", "separation", *(f"{n}.{c}" for n in trim.names
+                                        for c in ("power", "tension", *_CONTROLS)))
+        record = Record(sinks, keep=keep_arrays or folder is None, tracked=tracked, schema=schema)
+        keys = _keys(schema)
+        lows = {n: [math.inf] * 4 for n in trim.names}
+        pilot = scenario.script.pilot
+        lead = rig.helicopters[0]
+        status, reason, closest = RunStatus.OK, f"ran {duration:g} s", math.inf
+        t0 = rig.time
+        try:
+            for k in range(steps):
+                if k % per_control == 0:
+                    ap.update(dt_control)
+                    dp = pilot(rig.time - t0)
+                    if any(dp):
+                        c = lead.controls.as_tuple()
+                        lead.controls = PilotControls(*(a + b for a, b in zip(c, dp, strict=True)))
+                if k % per_log == 0:
+                    rig.forward()
+                    row = sample_formation(rig, schema, keys)
+                    record.append(row)
+                    closest = min(closest, row["separation"])
+                    for n in trim.names:
+                        lo = lows[n]
+                        for i, c in enumerate(_CONTROLS):
+                            lo[i] = min(lo[i], row[f"{n}.{c}"])
+                rig.step(1)
+                ended = _end_of(rig, ROTOR_CLEARANCE)
+                if ended is not None:
+                    status, reason = ended
+                    break
+            rig.forward()
+            row = sample_formation(rig, schema, keys)
+            record.append(row)
+            closest = min(closest, row["separation"])
+        finally:
+            record.close()
+        wall = time.perf_counter() - t_wall
+        summary = {"scenario": scenario.name, "status": status.value, "exit_code": status.exit_code,
+                   "reason": reason, "sim_time": float(rig.time - t0), "wall_time": wall,
+                   "realtime_factor": float(rig.time - t0) / wall if wall > 0 else None,
+                   "helicopters": list(trim.names), "formation": cfg.rig.formation,
+                   "separation_m": cfg.rig.separation, "min_separation_m": closest,
+                   "max_tension_N": {n: record.nanmax(f"{n}.tension") for n in trim.names},
+                   "static_tension_N": cfg.load_mass * cfg.environment.gravity, "trim": trim.as_dict(),
+                   "airframe": cfg.airframe.name, "sling": cfg.sling.kind, "load": cfg.load.kind,
+                   "physics_timestep": rig.model.opt.timestep, "rows": len(record), "controller": "formation",
+                   "autopilot": {"stable": design.analysis["stable"],
+                                 "min_gain_margin_db": min(m["gain_margin_db"] for m in design.analysis["margins"]),
+                                 "min_phase_margin_deg": min(m["phase_margin_deg"]
+                                                             for m in design.analysis["margins"])}}
+        summary |= _power_and_control_margins(rig, record, trim, lows)
+        arrays = record.arrays() if record.keep else {}
+        if folder is not None:
+            summary["folder"] = str(folder)
+            files = [f for f in files if (folder / f).exists()]
+            summary["files"] = [str(folder / f) for f in [*files, "summary.json"]]
+            write_atomic(folder / "summary.json", dumps(summary, indent=2).encode())
+            files.append("summary.json")
+        else:
+            summary["files"] = []
+        return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
+    finally:
+        rig.close()
+
+
+_CONTROLS = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
+
+
+def _power_and_control_margins(rig: Rig, record: Record, trim, lows: dict[str, list[float]]) -> dict:
+    """Each helicopter's power (its engine's largest power over the run, installed, margin [kW]) and control
+    margin (the least distance of any control to its travel over the run [deg])."""
+    out = {}
+    for h, tp in zip(rig.helicopters, trim.helicopters, strict=True):
+        af, n = h.config.airframe, h.name
+        # the engine's power at the main rotor's largest shaft power, with the trim's tail-rotor power (the
+        # record keeps the main rotor's shaft power; the tail rotor's is a few per cent of it)
+        peak = record.nanmax(f"{n}.power")
+        need = engine_power(af, peak, tp.tail_power) if peak is not None else None
+        out[f"power_{n}_trim_kw"] = tp.power_total / 1e3
+        out[f"power_{n}_max_kw"] = need / 1e3 if need is not None else None
+        out[f"power_{n}_installed_kw"] = af.installed_power / 1e3
+        out[f"power_{n}_margin_kw"] = (af.installed_power - need) / 1e3 if need is not None else None
+        lo, hi = h.helicopter.control_min, h.helicopter.control_max
+        margins = [min(hi[i] - record.nanmax(f"{n}.{c}"), lows[n][i] - lo[i]) for i, c in enumerate(_CONTROLS)
+                   if record.nanmax(f"{n}.{c}") is not None]
+        out[f"control_margin_{n}_deg"] = math.degrees(min(margins)) if margins else None
+    return out

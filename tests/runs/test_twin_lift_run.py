@@ -1,0 +1,112 @@
+"""A formation's run (slung_mj.runs.formation): the twin-lift-hover scenario flown by the coordinated autopilot,
+its record under each helicopter's name in every log, its summary, and its envelope's rotor clearance."""
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from slung_mj.config import ConfigError
+from slung_mj.io.mcap_log import read_mcap, read_metadata, read_record
+from slung_mj.io.record import load_npz
+from slung_mj.runs.runner import Outputs, run_scenario
+from slung_mj.runs.scenario import get
+
+NAMES = ("helicopter_1", "helicopter_2")
+G = 9.80665
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory):
+    """The 60 s of twin-lift-hover (the doublet at 5 s, the 20 m move from 20 to 40 s), every file written."""
+    out = tmp_path_factory.mktemp("twin")
+    return run_scenario(get("twin-lift-hover"), duration=60.0, out=out,
+                        outputs=Outputs(writer_process=False), progress=False)
+
+
+def test_it_flies_the_scenario_and_keeps_its_separation(flown):
+    """The run ends ok; the helicopters never close to within 90 % of their 20 m separation (their rotor tips
+    are 10.2 m apart at 20 m), and each one's power stays within its installed power."""
+    s = flown.summary
+    assert s["status"] == "ok", s["reason"]
+    assert s["helicopters"] == list(NAMES)
+    assert 0.9 * 20.0 < s["min_separation_m"] <= 20.0 + 1e-6
+    for n in NAMES:
+        assert 0.0 < s[f"power_{n}_max_kw"] < s[f"power_{n}_installed_kw"]
+        assert s[f"power_{n}_margin_kw"] == pytest.approx(s[f"power_{n}_installed_kw"] - s[f"power_{n}_max_kw"])
+        assert s[f"control_margin_{n}_deg"] > 0.0
+    assert s["autopilot"]["stable"]
+
+
+def test_the_lines_carry_the_loads_weight_at_the_start(flown):
+    """Static equilibrium of the load at the trimmed start (a point mass at rest): the lines' vertical components,
+    from each recorded tension and its line's direction, sum to m g within 0.5 %, and share it equally within
+    0.5 % (the formation is symmetric)."""
+    a = flown.load_arrays()
+    lines = a["line_points"][0].reshape(2, 2, 3)  # hook, then load, earth NED
+    vertical = []
+    for k, n in enumerate(NAMES):
+        hook, load = lines[k]
+        up = (load[2] - hook[2]) / np.linalg.norm(load - hook)  # cosine of the line's angle from the vertical
+        vertical.append(a[f"{n}.tension"][0] * up)
+    weight = 1500.0 * G
+    assert sum(vertical) == pytest.approx(weight, rel=5e-3)
+    assert vertical[0] == pytest.approx(vertical[1], rel=5e-3)
+
+
+def test_the_formation_holds_its_point_and_flies_the_move(flown):
+    """Before the doublet (0-5 s) every body stays within 0.1 m of its start; the 20 m move north from 20 to
+    40 s brings both helicopters and the load to within 0.25 m of 20 m north of their starts by 60 s."""
+    a = flown.load_arrays()
+    t = a["t"]
+    quiet = t < 5.0
+    for c in ("helicopter_1.x", "helicopter_1.y", "helicopter_1.z", "helicopter_2.y", "load_x", "load_y", "load_z"):
+        assert np.max(np.abs(a[c][quiet] - a[c][0])) < 0.1, c
+    for c in ("helicopter_1.x", "helicopter_2.x", "load_x"):
+        assert a[c][-1] - a[c][0] == pytest.approx(20.0, abs=0.25), c
+
+
+def test_every_log_has_each_helicopter_under_its_name(flown):
+    """MCAP: /helicopter_1/state, ... with the single run's field names, read back into the record's columns
+    (equal to the NPZ's to float32 rounding); CSV: each helicopter's columns by name; the Rerun recording and
+    the Foxglove layout are written."""
+    folder = flown.folder
+    topics = read_mcap(folder / "trajectory.mcap")
+    for n in NAMES:
+        for tail in ("state", "controls", "rotor", "line"):
+            assert f"/{n}/{tail}" in topics
+        assert {"x", "y", "z", "phi", "theta", "psi"} <= set(topics[f"/{n}/state"])
+        assert "power" in topics[f"/{n}/rotor"]
+    assert "/formation" in topics and "/load/state" in topics
+    arrays, _ = read_record(folder / "trajectory.mcap")
+    npz, meta = load_npz(folder / "trajectory.npz")
+    assert meta["helicopters"] == list(NAMES)
+    assert read_metadata(folder / "trajectory.mcap")["helicopters"] == list(NAMES)
+    for c in ("helicopter_1.x", "helicopter_2.theta_0", "helicopter_2.tension", "load_z", "separation"):
+        np.testing.assert_allclose(arrays[c], npz[c], rtol=1e-6, atol=1e-5)
+    np.testing.assert_array_equal(arrays["qpos"], npz["qpos"])  # always doubles
+    with open(folder / "trajectory.csv", newline="") as fh:
+        header = next(csv.reader(fh))
+    assert "helicopter_1.x [m]" in header and "helicopter_2.power [W]" in header and "separation [m]" in header
+    assert (folder / "trajectory.rrd").stat().st_size > 0
+    assert "/helicopter_1/line.tension" in (folder / "foxglove_layout.json").read_text()
+
+
+def test_rotor_discs_too_close_end_the_run():
+    """Two Bo105s (4.91 m rotors) 10.5 m apart have their tips 0.68 m apart, inside the 1 m clearance: the run
+    ends at once, crashed, naming both."""
+    r = run_scenario(get("twin-lift-hover"), assignments=["rig.separation=10.5m"], duration=2.0,
+                     out=None, progress=False)
+    assert r.status == "crashed"
+    assert "helicopter_1 and helicopter_2" in r.reason and "rotor tips" in r.reason
+    assert r.sim_time < 0.01
+
+
+def test_what_a_formation_does_not_take_is_refused():
+    """A video, and a controller of one's own, are refused with a ConfigError that says so."""
+    sc = get("twin-lift-hover")
+    with pytest.raises(ConfigError, match="--mp4"):
+        run_scenario(sc, duration=1.0, out=None, outputs=Outputs(mp4=True), progress=False)
+    with pytest.raises(ConfigError, match="coordinated autopilot"):
+        run_scenario(sc, duration=1.0, out=None, controller=lambda *a: None, progress=False)
