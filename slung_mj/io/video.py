@@ -112,9 +112,10 @@ def frame_count(start: float, end: float, fps: int = FPS, speed: float = 1.0) ->
     return int(math.floor((end - start) * fps / speed + 1e-6)) + 1 if end >= start else 0
 
 
-def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target):
+def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target, extent: float = 0.0):
     """The free camera of ``preset``, aimed at the midpoint of helicopter and load (world positions [m],
-    MuJoCo world frame: x north, y west, z up).
+    MuJoCo world frame: x north, y west, z up), far enough back to frame them, or ``extent`` [m] (a formation's
+    largest distance between its bodies) where that is more.
 
     ``heading`` [rad] is the helicopter's nose direction in the world frame, counter-clockwise from north seen
     from above (``atan2`` of its body x axis' y and x), which is the convention of MuJoCo's camera azimuth:
@@ -124,7 +125,7 @@ def _camera(mujoco, preset: str, heli_w, load_w, heading: float, first_target):
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
     mid = 0.5 * (heli_w + load_w) if load_w is not None else heli_w
-    span = float(np.linalg.norm(heli_w - load_w)) if load_w is not None else 0.0
+    span = max(float(np.linalg.norm(heli_w - load_w)) if load_w is not None else 0.0, extent)
     dist = max(20.0, 1.3 * span + 10.0)
     if preset == "chase":
         cam.lookat[:] = mid
@@ -350,7 +351,11 @@ class SceneRenderer:
         self._option.geomgroup[3] = 1
         self.camera = camera
         self._target0 = None
-        self._hid = model.body("helicopter").id
+        # the helicopter, or every helicopter of a formation (``helicopter_1/helicopter``, ...): the camera aims
+        # between their middle and the load
+        self._hids = [b for b in range(model.nbody)
+                      if model.body(b).name == "helicopter" or model.body(b).name.endswith("/helicopter")]
+        self._hid = self._hids[0]
         self._lid = model.body("load").id if _has_body(model, "load") else -1
 
     def scene(self, qpos) -> None:
@@ -361,13 +366,17 @@ class SceneRenderer:
         # mj_fwdPosition, not mj_kinematics: the tendon paths (the rigid and elastic slings) are computed
         # there, and without them the rope is not drawn
         mj.mj_fwdPosition(self.model, d)
-        heli = d.xpos[self._hid].copy()
+        heli = d.xpos[self._hids].mean(axis=0) if len(self._hids) > 1 else d.xpos[self._hid].copy()
         load = d.xpos[self._lid].copy() if self._lid >= 0 else None
         if self._target0 is None:
             self._target0 = heli.copy()
         xm = d.xmat[self._hid]
         heading = math.atan2(xm[3], xm[0])
-        self.renderer.update_scene(d, camera=_camera(mj, self.camera, heli, load, heading, self._target0),
+        extent = 0.0
+        if len(self._hids) > 1:  # a formation: every helicopter and the load in the frame
+            pts = d.xpos[self._hids + ([self._lid] if self._lid >= 0 else [])]
+            extent = float(np.max(np.linalg.norm(pts[:, None] - pts[None], axis=2)))
+        self.renderer.update_scene(d, camera=_camera(mj, self.camera, heli, load, heading, self._target0, extent),
                                    scene_option=self._option)
 
     def render(self, qpos, target=None) -> np.ndarray:

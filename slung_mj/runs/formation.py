@@ -14,10 +14,12 @@ the summary gives the closest approach (``min_separation_m``) and each helicopte
 (``power_helicopter_1_max_kw``, ...).  The run ends early (status ``crashed``) if two rotor discs come within
 ``rotor_clearance`` of overlapping, a body reaches the ground, or the state stops being finite (``diverged``).
 
-Not yet: gusts and turbulence, the hoist and mass changes (the single run's effects), video.
+Its video is drawn from the log (``slung-mj render``: both helicopters and both lines, the overlay giving
+the lead's numbers).  Not yet: gusts and turbulence, the hoist and mass changes (the single run's effects).
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from typing import TYPE_CHECKING
@@ -34,6 +36,7 @@ from ..io.schema import FORMATION_HELICOPTER_COLUMNS, Schema, formation_schema
 from ..model.helicopter import engine_power
 from ..model.state import PilotControls
 from .outputs import Outputs, new_run_folder, scene_of, sink_specs
+from .runner import _Interrupts, _ticks
 from .status import RunStatus
 
 if TYPE_CHECKING:
@@ -79,15 +82,6 @@ def sample_formation(rig: Rig, schema: Schema, keys: dict[str, tuple[str, ...]] 
     return row
 
 
-def _ticks(dt: float, duration: float, log_rate: float, control_rate: float) -> tuple[int, int, int]:
-    """(physics steps, steps per control tick, steps per log row)."""
-    for name, rate in (("log_rate", log_rate), ("control_rate", control_rate)):
-        if not (rate > 0 and math.isfinite(rate)):
-            raise ConfigError(f"{name} = {rate}: must be a positive rate in Hz")
-    return (int(round(duration / dt)), max(1, int(round(1.0 / (control_rate * dt)))),
-            max(1, int(round(1.0 / (log_rate * dt)))))
-
-
 def _end_of(rig: Rig, clearance: float) -> tuple[RunStatus, str] | None:
     """Whether the flight must end now: a non-finite state, a body on the ground, two rotor discs within
     ``clearance`` [m] of each other (tip to tip, in plan)."""
@@ -114,95 +108,131 @@ def run_formation(scenario: Scenario, cfg: Config, *, duration: float, out: Path
                   control_rate: float = 100.0, outputs: Outputs | None = None,
                   keep_arrays: bool = True) -> RunResult:
     """Run a formation ``scenario`` (configuration ``cfg``, ``rig.helicopters`` > 1) headless for ``duration``
-    [s]; the files of ``outputs`` (CSV, MCAP, Rerun, NPZ; no video yet) go into a new run folder under ``out``
-    (None: in memory only).  Returns the run's :class:`~slung_mj.runs.runner.RunResult`."""
-    from .runner import RunResult, versions
+    [s]; the files of ``outputs`` (CSV, MCAP, Rerun, NPZ; the video afterwards, from the log) go into a new run
+    folder under ``out`` (None: in memory only).  Returns the run's :class:`~slung_mj.runs.runner.RunResult`.
 
+    As a single run's: a first Ctrl-C (SIGINT, SIGTERM, SIGHUP) stops before the next step (status
+    ``interrupted``), and once the run folder exists it always ends with a ``summary.json``: an exception writes
+    one (status ``failed``, or ``interrupted`` for a second signal) before it is raised again."""
     outputs = outputs or Outputs()
     if outputs.mp4:
-        raise ConfigError("--mp4: a formation's video is not drawn yet; run without --mp4 (the MCAP and the "
-                          "Rerun recording show both helicopters)")
+        raise ConfigError("--mp4: a formation's video is drawn from its log, not during the run: run without "
+                          "--mp4, then 'slung-mj render RUN_FOLDER'")
     start = scenario.start
     if start.heading != 0.0 or start.load_clearance is not None or start.ground_speed is not None:
         raise ConfigError(f"scenario {scenario.name}: a formation starts heading north at its altitude and "
                           "airspeed (heading, load_clearance and ground_speed are not taken)")
     t_wall = time.perf_counter()
     rig, trim = rig_trim_condition(cfg, airspeed=start.airspeed, altitude=start.altitude)
-    folder = None
+    run = None
     try:
-        schema = formation_schema(trim.names)
-        design = design_formation(rig)
-        ap = FormationAutopilot(rig, design, path=scenario.script.path)
-        steps, per_control, per_log = _ticks(rig.model.opt.timestep, duration, log_rate, control_rate)
-        dt_control = per_control * rig.model.opt.timestep
-        meta = {"scenario": scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
-                "physics_timestep": rig.model.opt.timestep, "control_rate": 1.0 / dt_control,
-                "log_rate": 1.0 / (per_log * rig.model.opt.timestep), "trim": trim.as_dict(),
+        ticks = _ticks(cfg, rig.model.opt.timestep, duration, log_rate, control_rate)
+        run = _FormationRun(scenario, cfg, rig, trim, ticks)
+        run.open(out, outputs, keep_arrays)
+        summary = run.fly(duration, time.perf_counter() - t_wall)
+        return run.finish(summary)
+    except BaseException as exc:
+        if run is not None:
+            run.fail(exc)
+        raise
+    finally:
+        rig.close()
+
+
+class _FormationRun:
+    """One formation run's autopilot, record, folder and summary."""
+
+    def __init__(self, scenario: Scenario, cfg: Config, rig: Rig, trim, ticks: tuple[int, int, int]):
+        self.scenario, self.cfg, self.rig, self.trim, self.ticks = scenario, cfg, rig, trim, ticks
+        self.schema = formation_schema(trim.names)
+        self.design = design_formation(rig)
+        self.folder: Path | None = None
+        self.files: list[str] = []
+        self.record: Record | None = None
+        self.summary_written = False
+        self.t0 = rig.time
+
+    def open(self, out: Path | None, outputs: Outputs, keep_arrays: bool) -> None:
+        """The run folder, ``config.json`` and the sinks (in this process)."""
+        from ..io.writer import resolve
+        from .runner import versions
+
+        rig, cfg, trim = self.rig, self.cfg, self.trim
+        dt = rig.model.opt.timestep
+        meta = {"scenario": self.scenario.name, "config": to_dict(cfg), "versions": versions(), "seed": cfg.seed,
+                "physics_timestep": dt, "control_rate": 1.0 / (self.ticks[1] * dt),
+                "log_rate": 1.0 / (self.ticks[2] * dt), "trim": trim.as_dict(),
                 "time_epoch": "sim time t = 0 at the trimmed start", "controller": "formation",
-                "helicopters": list(trim.names), "altitude": start.altitude}
-        files: list[str] = []
+                "helicopters": list(trim.names), "altitude": self.scenario.start.altitude}
         sinks = []
         if out is not None:
-            folder = new_run_folder(out, scenario.name)
+            self.folder = folder = new_run_folder(out, self.scenario.name)
             write_atomic(folder / "config.json", dumps(meta, indent=2).encode())
-            files.append("config.json")
+            self.files.append("config.json")
             scene = None
             if outputs.mcap or outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
-                lead = rig.helicopters[0]
-                scene = scene_of(cfg, rig.model, lead.prefix) | {
+                scene = scene_of(cfg, rig.model, rig.helicopters[0].prefix) | {
                     "helicopter_qpos": {h.name: h.qadr for h in rig.helicopters}}
-            specs = sink_specs(folder, outputs, meta, cfg, files, writer_process=False, schema=schema, scene=scene)
-            from ..io.writer import resolve
-
+            specs = sink_specs(folder, outputs, meta, cfg, self.files, schema=self.schema, scene=scene)
             try:
                 for name, args, kwargs in specs:
                     sinks.append(resolve(name)(*args, **kwargs))
-            except BaseException:
+            except BaseException:  # close the sinks already opened, so their files end properly
                 for s_ in sinks:
                     s_.close()
                 raise
-        tracked = ("t", "separation", *(f"{n}.{c}" for n in trim.names
-                                        for c in ("power", "tension", *_CONTROLS)))
-        record = Record(sinks, keep=keep_arrays or folder is None, tracked=tracked, schema=schema)
+        tracked = ("t", "separation", *(f"{n}.{c}" for n in trim.names for c in ("power", "tension", *_CONTROLS)))
+        self.record = Record(sinks, keep=keep_arrays or self.folder is None, tracked=tracked, schema=self.schema)
+
+    def fly(self, duration: float, wall_start: float) -> dict:
+        """The flight, its files closed; the summary."""
+
+        rig, trim, record, schema = self.rig, self.trim, self.record, self.schema
+        steps, per_control, per_log = self.ticks
+        dt_control = per_control * rig.model.opt.timestep
+        ap = FormationAutopilot(rig, self.design, path=self.scenario.script.path)
         keys = _keys(schema)
         lows = {n: [math.inf] * 4 for n in trim.names}
-        pilot = scenario.script.pilot
-        lead = rig.helicopters[0]
+        pilot, lead = self.scenario.script.pilot, rig.helicopters[0]
         status, reason, closest = RunStatus.OK, f"ran {duration:g} s", math.inf
-        t0 = rig.time
+        t0 = time.perf_counter()
         try:
-            for k in range(steps):
-                if k % per_control == 0:
-                    ap.update(dt_control)
-                    dp = pilot(rig.time - t0)
-                    if any(dp):
-                        c = lead.controls.as_tuple()
-                        lead.controls = PilotControls(*(a + b for a, b in zip(c, dp, strict=True)))
-                if k % per_log == 0:
-                    rig.forward()
-                    row = sample_formation(rig, schema, keys)
-                    record.append(row)
-                    closest = min(closest, row["separation"])
-                    for n in trim.names:
-                        lo = lows[n]
-                        for i, c in enumerate(_CONTROLS):
-                            lo[i] = min(lo[i], row[f"{n}.{c}"])
-                rig.step(1)
-                ended = _end_of(rig, ROTOR_CLEARANCE)
-                if ended is not None:
-                    status, reason = ended
-                    break
-            rig.forward()
-            row = sample_formation(rig, schema, keys)
-            record.append(row)
-            closest = min(closest, row["separation"])
+            with _Interrupts() as stop:
+                for k in range(steps + 1):
+                    if stop.signal is not None:
+                        status, reason = RunStatus.INTERRUPTED, f"interrupted ({stop.signal}) at t = {rig.time:.3f} s"
+                        break
+                    if k % per_control == 0 and k < steps:
+                        ap.update(dt_control)
+                        dp = pilot(rig.time - self.t0)
+                        if any(dp):
+                            c = lead.controls.as_tuple()
+                            lead.controls = PilotControls(*(a + b for a, b in zip(c, dp, strict=True)))
+                    if k % per_log == 0 or k == steps:
+                        rig.forward()
+                        row = sample_formation(rig, schema, keys)
+                        record.append(row)
+                        closest = min(closest, row["separation"])
+                        for n in trim.names:
+                            lo = lows[n]
+                            for i, c in enumerate(_CONTROLS):
+                                lo[i] = min(lo[i], row[f"{n}.{c}"])
+                    if k == steps:
+                        break
+                    rig.step(1)
+                    ended = _end_of(rig, ROTOR_CLEARANCE)
+                    if ended is not None:
+                        status, reason = ended
+                        break
         finally:
             record.close()
-        wall = time.perf_counter() - t_wall
-        summary = {"scenario": scenario.name, "status": status.value, "exit_code": status.exit_code,
-                   "reason": reason, "sim_time": float(rig.time - t0), "wall_time": wall,
-                   "realtime_factor": float(rig.time - t0) / wall if wall > 0 else None,
-                   "helicopters": list(trim.names), "formation": cfg.rig.formation,
+        wall = time.perf_counter() - t0
+        sim_time = float(rig.time - self.t0)
+        cfg, design = self.cfg, self.design
+        summary = {"scenario": self.scenario.name, "status": status.value, "exit_code": status.exit_code,
+                   "reason": reason, "sim_time": sim_time, "wall_time": wall,
+                   "realtime_factor": sim_time / wall if wall > 0 else None,
+                   "start_up_s": wall_start, "helicopters": list(trim.names), "formation": cfg.rig.formation,
                    "separation_m": cfg.rig.separation, "min_separation_m": closest,
                    "max_tension_N": {n: record.nanmax(f"{n}.tension") for n in trim.names},
                    "static_tension_N": cfg.load_mass * cfg.environment.gravity, "trim": trim.as_dict(),
@@ -212,19 +242,47 @@ def run_formation(scenario: Scenario, cfg: Config, *, duration: float, out: Path
                                  "min_gain_margin_db": min(m["gain_margin_db"] for m in design.analysis["margins"]),
                                  "min_phase_margin_deg": min(m["phase_margin_deg"]
                                                              for m in design.analysis["margins"])}}
-        summary |= _power_and_control_margins(rig, record, trim, lows)
-        arrays = record.arrays() if record.keep else {}
-        if folder is not None:
-            summary["folder"] = str(folder)
-            files = [f for f in files if (folder / f).exists()]
-            summary["files"] = [str(folder / f) for f in [*files, "summary.json"]]
-            write_atomic(folder / "summary.json", dumps(summary, indent=2).encode())
-            files.append("summary.json")
+        if stop.signal is not None:
+            summary["signal"] = stop.signal
+        return summary | _power_and_control_margins(rig, record, trim, lows)
+
+    def _write_summary(self, summary: dict) -> None:
+        folder = self.folder
+        summary["folder"] = str(folder)
+        self.files = [f for f in self.files if (folder / f).exists()]
+        summary["files"] = [str(folder / f) for f in [*self.files, "summary.json"]]
+        write_atomic(folder / "summary.json", dumps(summary, indent=2).encode())
+        self.files.append("summary.json")
+        self.summary_written = True
+
+    def finish(self, summary: dict) -> RunResult:
+        """Write ``summary.json``; the run's result."""
+        from .runner import RunResult
+
+        if self.folder is not None:
+            self._write_summary(summary)
         else:
             summary["files"] = []
-        return RunResult(status, reason, summary["sim_time"], wall, folder, files, arrays, summary)
-    finally:
-        rig.close()
+        arrays = self.record.arrays() if self.record.keep else {}
+        return RunResult(RunStatus(summary["status"]), summary["reason"], summary["sim_time"],
+                         summary["wall_time"], self.folder, self.files, arrays, summary)
+
+    def fail(self, exc: BaseException) -> None:
+        """A ``summary.json`` for a run that ``exc`` ended (failed, or interrupted for a second signal), unless the
+        run wrote one; the files are closed first."""
+        if self.folder is None or self.summary_written:
+            return
+        if self.record is not None:
+            with contextlib.suppress(Exception):
+                self.record.close()
+        status = RunStatus.INTERRUPTED if isinstance(exc, KeyboardInterrupt) else RunStatus.FAILED
+        rows = len(self.record) if self.record is not None else 0
+        reason = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        summary = {"scenario": self.scenario.name, "status": status.value, "exit_code": status.exit_code,
+                   "reason": reason, "sim_time": (self.record.last("t") or 0.0) if rows else 0.0, "rows": rows,
+                   "helicopters": list(self.trim.names)}
+        with contextlib.suppress(Exception):  # the disk that failed the run may fail this too
+            self._write_summary(summary)
 
 
 _CONTROLS = ("theta_0", "theta_1s", "theta_1c", "theta_0t")

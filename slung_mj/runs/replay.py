@@ -62,7 +62,9 @@ def _check_rows(src: Path, arrays: dict[str, np.ndarray], cfg: Config, nq: int |
     if not n:
         return
     shapes = {"qpos": (nq or 7, nq is None)}
-    if cfg.load.kind != "none":
+    if cfg.rig.helicopters > 1:  # a formation: its lines are in line_points
+        shapes |= {"load_quat": (4, False)}
+    elif cfg.load.kind != "none":
         shapes |= {"load_quat": (4, False), "sling_points": (6, True)}
     for name, (width, at_least) in shapes.items():
         a = arrays.get(name)
@@ -157,6 +159,18 @@ def render_log(source: Path, output: Path, *, start: float = 0.0, end: float | N
             or not isinstance(altitude, (int, float)) or not math.isfinite(altitude):
         raise ConfigError(f"{src}: its metadata's mount = {mount!r}, altitude = {altitude!r}: expected mount "
                           "free, fixed or translating and a finite altitude in m")
-    model = build_model(cfg, mount=mount, position_world=(0.0, 0.0, float(altitude)))
+    if cfg.rig.helicopters > 1:  # a formation: its rig's model, both helicopters and their lines
+        from ..model.rig import RigSpec, build_rig_model, make_slings
+
+        spec = RigSpec.formation(cfg, altitude=float(altitude))
+        model = build_rig_model(spec, make_slings(spec))
+    else:
+        model = build_model(cfg, mount=mount, position_world=(0.0, 0.0, float(altitude)))
     _check_rows(src, arrays, cfg, nq=model.nq)
+    if cfg.rig.helicopters > 1:  # the overlay gives the formation's lead's numbers (its own line's tension)
+        from ..io.schema import FORMATION_HELICOPTER_COLUMNS
+
+        lead = meta.get("helicopters", ["helicopter_1"])[0]
+        arrays = {**arrays, **{c: arrays[f"{lead}.{c}"] for c in FORMATION_HELICOPTER_COLUMNS
+                               if f"{lead}.{c}" in arrays}}
     return render_arrays(model, arrays, output, start=start, end=end, fps=fps, speed=speed, **video)

@@ -106,7 +106,83 @@ def test_rotor_discs_too_close_end_the_run():
 def test_what_a_formation_does_not_take_is_refused():
     """A video, and a controller of one's own, are refused with a ConfigError that says so."""
     sc = get("twin-lift-hover")
-    with pytest.raises(ConfigError, match="--mp4"):
+    with pytest.raises(ConfigError, match="slung-mj render"):
         run_scenario(sc, duration=1.0, out=None, outputs=Outputs(mp4=True), progress=False)
     with pytest.raises(ConfigError, match="coordinated autopilot"):
         run_scenario(sc, duration=1.0, out=None, controller=lambda *a: None, progress=False)
+
+
+def _with_pilot(pilot):
+    from dataclasses import replace
+
+    from slung_mj.runs.scenario import Script
+
+    return replace(get("twin-lift-hover"), script=Script(pilot=pilot))
+
+
+def test_a_first_signal_stops_the_formation_with_its_files_whole(tmp_path):
+    """SIGINT at 0.5 s: the run ends interrupted before its next step, its summary.json says so, and the NPZ and
+    the MCAP hold the same rows."""
+    import os
+    import signal
+
+    sent = []
+
+    def pilot(t):
+        if t >= 0.5 and not sent:
+            sent.append(t)
+            os.kill(os.getpid(), signal.SIGINT)
+        return (0.0, 0.0, 0.0, 0.0)
+
+    r = run_scenario(_with_pilot(pilot), duration=5.0, out=tmp_path, outputs=Outputs(writer_process=False),
+                     progress=False)
+    assert r.status == "interrupted" and r.summary["signal"] == "SIGINT"
+    assert 0.5 <= r.sim_time < 0.6
+    npz, _ = load_npz(r.folder / "trajectory.npz")
+    mcap, _ = read_record(r.folder / "trajectory.mcap")
+    assert len(npz["t"]) == len(mcap["t"]) == r.summary["rows"]
+
+
+def test_an_error_in_the_flight_leaves_a_summary(tmp_path):
+    """A pilot input that raises ends the run: the error propagates, and the run folder still ends with a
+    summary.json (status failed, the error named) beside files that read."""
+    import json
+
+    def pilot(t):
+        if t >= 0.3:
+            raise RuntimeError("stick broke")
+        return (0.0, 0.0, 0.0, 0.0)
+
+    with pytest.raises(RuntimeError, match="stick broke"):
+        run_scenario(_with_pilot(pilot), duration=5.0, out=tmp_path, outputs=Outputs(writer_process=False),
+                     progress=False)
+    (folder,) = tmp_path.iterdir()
+    s = json.loads((folder / "summary.json").read_text())
+    assert s["status"] == "failed" and "stick broke" in s["reason"]
+    npz, _ = load_npz(folder / "trajectory.npz")
+    assert len(npz["t"]) == s["rows"] > 0
+
+
+def test_its_video_shows_both_helicopters_and_both_lines(flown, tmp_path):
+    """slung-mj render of a formation's log: the chase camera behind the abreast pair frames both helicopters,
+    one in each half of the picture (their red fuselages), and both lines (yellow) meet at the load."""
+    from slung_mj.io.video import SceneRenderer
+    from slung_mj.runs.replay import render_log
+
+    n = render_log(flown.folder, tmp_path / "video.mp4", end=0.2, fps=10, size=(320, 180))
+    assert n == 3 and (tmp_path / "video.mp4").stat().st_size > 0
+    from slung_mj.model.rig import RigSpec, build_rig_model, make_slings
+    from slung_mj.runs.replay import logged_config, read_log
+
+    arrays, meta = read_log(flown.folder / "trajectory.npz")
+    spec = RigSpec.formation(logged_config(flown.folder, meta), altitude=meta["altitude"])
+    r = SceneRenderer(build_rig_model(spec, make_slings(spec)), (320, 180), "chase")
+    try:
+        img = r.render(arrays["qpos"][0]).astype(int)
+    finally:
+        r.close()
+    red = (img[..., 0] > 150) & (img[..., 1] < 110) & (img[..., 2] < 110)
+    yellow = (img[..., 0] > 180) & (img[..., 1] > 180) & (img[..., 2] < 100)
+    half = img.shape[1] // 2
+    assert red[:, :half].sum() > 20 and red[:, half:].sum() > 20, (red[:, :half].sum(), red[:, half:].sum())
+    assert yellow[:, :half].sum() > 10 and yellow[:, half:].sum() > 10
