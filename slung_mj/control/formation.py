@@ -20,7 +20,8 @@ force to the ropes (Li, Horn and Langelaan's hierarchy of a load-level controlle
 helicopter's own autopilot is not built).
 
 Flying it (:class:`FormationAutopilot`): ``delta_c = u_trim - K (z - z_trim)`` at each control tick, the
-reference moving with the trim's ground velocity, each helicopter's actuators the single autopilot's
+reference moving with the trim's ground velocity, a path's offset and a heading command (the error turned back
+into the design's axes), each helicopter's actuators the single autopilot's
 (:class:`~slung_mj.control.actuators.Actuators`: lag, rate limit, travel).
 """
 from __future__ import annotations
@@ -140,13 +141,24 @@ class FormationAutopilot:
         rig: the formation, at its trim when the autopilot starts (t = ``rig.time``).
         design: its coordinated autopilot; each helicopter's actuators are its configuration's
             (:meth:`~slung_mj.control.actuators.Actuators.for_autopilot`).
-        path: optional ``t -> (offset, rate)`` of the whole formation, earth NED [m, m/s], ``t`` from the
+        path: optional ``t -> (offset, rate)`` of the formation's middle, earth NED [m, m/s], ``t`` from the
             autopilot's start (a scenario's ``Script.path``): every body's reference moves by it, its velocity
-            reference by the rate.  The gain is the trim's, so the path's speeds should stay small beside it.
+            reference by the rate.
+        heading: optional ``t -> psi`` [rad] (a scenario's ``Script.heading``): the whole formation's reference
+            turned to that heading about its middle (from a hover trim only).
+
+    The gain is designed at one trim, heading north.  A heading command is flown by turning the reference, and
+    turning the error back into the design's axes before the gain acts: in still air the formation's dynamics
+    do not change when the whole of it is turned about the vertical, so the north design holds at every
+    heading.  The error's world-axes parts (each body's position and velocity) are the ones turned; a free
+    joint's rotation and angular velocity are in its body's own axes already.
     """
 
-    def __init__(self, rig: Rig, design: FormationDesign, path=None):
-        self.rig, self.design, self.path = rig, design, path
+    def __init__(self, rig: Rig, design: FormationDesign, path=None, heading=None):
+        self.rig, self.design, self.path, self.heading = rig, design, path, heading
+        if heading is not None and float(np.linalg.norm(design.velocity_world)) > 0.0:
+            raise ValueError("a heading command for a formation trimmed in forward flight: its reference turns "
+                             "about a point, which a formation in steady flight is not; start from a hover")
         self.t0 = rig.time
         self.integral = np.zeros(len(design.integrated))
         self.actuators = [Actuators.for_autopilot(h.controls.as_tuple(), h.config) for h in rig.helicopters]
@@ -156,6 +168,10 @@ class FormationAutopilot:
         # their velocities (a free joint's first three dofs, the load's slide or free joint's): world axes
         self._moving_dofs = [a + k for a in [h.vadr for h in rig.helicopters] + [rig.loads[0].sling.vadr]
                              for k in range(3)]
+        self._quats = [h.qadr + 3 for h in rig.helicopters]  # each helicopter's attitude in qpos (w x y z)
+        self._spins = [h.vadr + 3 for h in rig.helicopters]  # its angular velocity, body axes
+        q = design.q_trim
+        self._middle = np.mean([q[h.qadr:h.qadr + 3] for h in rig.helicopters], axis=0)
         self._dq = np.zeros(rig.model.nv)
 
     def _path(self, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -165,33 +181,82 @@ class FormationAutopilot:
         offset, rate = self.path(t - self.t0)
         return np.array([offset[0], -offset[1], -offset[2]]), np.array([rate[0], -rate[1], -rate[2]])  # NED->world
 
+    def _turn(self, t: float) -> tuple[float, float]:
+        """The reference's turn about the world's z (up) at ``t`` and its rate [rad, rad/s]: minus the heading
+        (psi is clockwise seen from above, about NED z down), the rate by a central difference."""
+        if self.heading is None:
+            return 0.0, 0.0
+        h, tau = 1e-3, t - self.t0
+        return -float(self.heading(tau)), -(float(self.heading(tau + h)) - float(self.heading(max(tau - h, 0.0)))) \
+            / (tau + h - max(tau - h, 0.0))
+
     def reference(self, t: float) -> np.ndarray:
-        """The reference qpos at sim time ``t`` [s]: the trim's, moved along by its ground velocity and by the
-        path's offset."""
+        """The reference qpos at sim time ``t`` [s]: the trim's, turned to the heading about the formation's
+        middle, moved along by its ground velocity and by the path's offset."""
         q = self.design.q_trim.copy()
         v = self.design.velocity_world * (t - self.t0) + self._path(t)[0]
-        for k, i in enumerate(self._moving):
-            q[i] += v[k % 3]
+        angle, _ = self._turn(t)
+        c, s_ = np.cos(angle), np.sin(angle)
+        rot = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+        mid = self._middle
+        for a in range(0, len(self._moving), 3):
+            i = self._moving[a]
+            if angle:
+                q[i:i + 3] = mid + rot @ (q[i:i + 3] - mid)
+            q[i:i + 3] += v
+        if angle:
+            turn = np.array([np.cos(angle / 2), 0.0, 0.0, np.sin(angle / 2)])
+            for i in self._quats:
+                out = np.zeros(4)
+                mujoco.mju_mulQuat(out, turn, q[i:i + 4].copy())
+                q[i:i + 4] = out
         return q
 
     def velocity_reference(self, t: float) -> np.ndarray:
-        """The reference qvel at sim time ``t`` [s]: the trim's, plus the path's rate on every body."""
+        """The reference qvel at sim time ``t`` [s]: the trim's, plus the path's rate on every body and, turning,
+        each body's velocity about the middle and each helicopter's rate of turn (in its axes)."""
         v = self.design.v_trim.copy()
         rate = self._path(t)[1]
-        for k, i in enumerate(self._moving_dofs):
-            v[i] += rate[k % 3]
+        angle, omega = self._turn(t)
+        q = self.reference(t) if omega else None
+        for a in range(0, len(self._moving_dofs), 3):
+            i, j = self._moving_dofs[a], self._moving[a]
+            v[i:i + 3] += rate
+            if omega:
+                r = q[j:j + 3] - (self._middle + self._path(t)[0])
+                v[i:i + 3] += np.cross([0.0, 0.0, omega], r)
+        if omega:
+            for qi, vi in zip(self._quats, self._spins, strict=True):
+                mat = np.zeros(9)
+                mujoco.mju_quat2Mat(mat, q[qi:qi + 4])
+                v[vi:vi + 3] += mat.reshape(3, 3).T @ np.array([0.0, 0.0, omega])
         return v
+
+    def _design_axes(self, t: float, dq: np.ndarray, dv: np.ndarray) -> None:
+        """Turn the world-axes parts of the errors ``dq``, ``dv`` (in place) back into the design's axes."""
+        angle, _ = self._turn(t)
+        if not angle:
+            return
+        c, s_ = np.cos(angle), np.sin(angle)
+        back = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]])
+        for a in range(0, len(self._moving_dofs), 3):
+            i = self._moving_dofs[a]
+            dq[i:i + 3] = back @ dq[i:i + 3]
+            dv[i:i + 3] = back @ dv[i:i + 3]
 
     def update(self, dt: float) -> None:
         """One control period ``dt`` [s]: the state error, its integrals, the command through the actuators, and
         each helicopter's controls set."""
         rig, des = self.rig, self.design
         m, d = rig.model, rig.data
-        mujoco.mj_differentiatePos(m, self._dq, 1.0, self.reference(rig.time), d.qpos)
+        t = rig.time
+        mujoco.mj_differentiatePos(m, self._dq, 1.0, self.reference(t), d.qpos)
+        dv = d.qvel - (des.v_trim if self.path is None and self.heading is None else self.velocity_reference(t))
+        self._design_axes(t, self._dq, dv)
         nv = m.nv
         z = np.zeros(des.gain.shape[1])
         z[:nv] = self._dq
-        z[nv:2 * nv] = d.qvel - (des.v_trim if self.path is None else self.velocity_reference(rig.time))
+        z[nv:2 * nv] = dv
         self.integral += self._dq[list(des.integrated)] * dt
         ni = len(self.integral)
         z[2 * nv:2 * nv + ni] = self.integral
@@ -205,4 +270,3 @@ class FormationAutopilot:
     def controls(self) -> dict[str, tuple[float, ...]]:
         """Each helicopter's controls now, by name [rad] (CONTROL_NAMES order)."""
         return {h.name: h.controls.as_tuple() for h in self.rig.helicopters}
-

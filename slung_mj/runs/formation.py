@@ -190,7 +190,8 @@ class _FormationRun:
         rig, trim, record, schema = self.rig, self.trim, self.record, self.schema
         steps, per_control, per_log = self.ticks
         dt_control = per_control * rig.model.opt.timestep
-        ap = FormationAutopilot(rig, self.design, path=self.scenario.script.path)
+        script = self.scenario.script
+        ap = FormationAutopilot(rig, self.design, path=script.path, heading=script.heading)
         keys = _keys(schema)
         lows = {n: [math.inf] * 4 for n in trim.names}
         pilot, lead = self.scenario.script.pilot, rig.helicopters[0]

@@ -18,13 +18,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from ..model.atmosphere import Gust
 from ..model.state import CONTROL_INDEX
 from .effects import AldsSwitch, Gusts, LoadMassChanges
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from ..analysis.trim import TrimPoint
     from ..config import Config
     from ..control import Reference
@@ -229,6 +229,42 @@ def move(start: float, duration: float, offset: tuple[float, float, float]):
         return tuple(f * o for o in offset), tuple(fd * o for o in offset)
 
     return path
+
+
+def ramp(start: float, duration: float, low: float, high: float) -> Callable[[float], float]:
+    """``low`` until ``start``, ``high`` from ``start + duration`` [s], and between them a half-cosine blend
+    (smooth in value and rate): a speed or heading schedule for :func:`ground_track`."""
+
+    def value(t: float) -> float:
+        if t <= start:
+            return low
+        if t >= start + duration:
+            return high
+        return low + (high - low) * 0.5 * (1.0 - math.cos(math.pi * (t - start) / duration))
+
+    return value
+
+
+def ground_track(speed: Callable[[float], float], heading: Callable[[float], float], end: float,
+                 step: float = 0.01) -> tuple[Callable, Callable[[float], float]]:
+    """A path (``t -> (offset, rate)``, earth NED [m, m/s]) and a heading (``t -> psi`` [rad]) flown at the
+    ground speed ``speed(t)`` [m/s] along ``heading(t)``: the offset is the integral of
+    ``speed * (cos psi, sin psi, 0)``, by the trapezoidal rule on a grid of ``step`` [s] up to ``end`` [s]
+    (linearly between its points, held after ``end``)."""
+    ts = np.arange(0.0, end + step, step)
+    v = np.array([speed(t) for t in ts])
+    psi = np.array([heading(t) for t in ts])
+    vn, ve = v * np.cos(psi), v * np.sin(psi)
+    north = np.concatenate([[0.0], np.cumsum(0.5 * (vn[1:] + vn[:-1]) * step)])
+    east = np.concatenate([[0.0], np.cumsum(0.5 * (ve[1:] + ve[:-1]) * step)])
+
+    def path(t: float):
+        t = min(max(t, 0.0), ts[-1])
+        s_, p_ = speed(t), heading(t)
+        return ((float(np.interp(t, ts, north)), float(np.interp(t, ts, east)), 0.0),
+                (s_ * math.cos(p_), s_ * math.sin(p_), 0.0))
+
+    return path, heading
 
 
 def add_paths(*paths):

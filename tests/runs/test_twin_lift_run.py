@@ -3,6 +3,7 @@ its record under each helicopter's name in every log, its summary, and its envel
 from __future__ import annotations
 
 import csv
+import math
 
 import numpy as np
 import pytest
@@ -186,3 +187,51 @@ def test_its_video_shows_both_helicopters_and_both_lines(flown, tmp_path):
     half = img.shape[1] // 2
     assert red[:, :half].sum() > 20 and red[:, half:].sum() > 20, (red[:, :half].sum(), red[:, half:].sum())
     assert yellow[:, :half].sum() > 10 and yellow[:, half:].sum() > 10
+
+
+@pytest.fixture(scope="module")
+def transport():
+    """The whole of twin-lift-transport (130 s), in memory."""
+    return run_scenario(get("twin-lift-transport"), out=None, progress=False)
+
+
+def test_the_transport_flies_its_track_and_keeps_the_formation(transport):
+    """To 40 kt over the ground, the 90 deg right turn and the stop: the run ends ok, heading east (within
+    1 deg) with the formation's middle within 1.5 m of the track's end; the load's speed in the cruise is 40 kt
+    within 1.5 kt (its swing); the helicopters never close to within 85 % of their 20 m (17.9 m measured, in the
+    turn) and stay within their installed power."""
+    from slung_mj.units import KNOT
+
+    sc = get("twin-lift-transport")
+    r, a = transport, transport.arrays
+    assert r.status == "ok", r.reason
+    assert r.summary["min_separation_m"] > 0.85 * 20.0
+    for n in NAMES:
+        assert r.summary[f"power_{n}_max_kw"] < r.summary[f"power_{n}_installed_kw"]
+        assert math.degrees(a[f"{n}.psi"][-1]) == pytest.approx(90.0, abs=1.0)
+    end = np.array(sc.script.path(sc.duration)[0][:2])
+    middle = np.mean([[a[f"{n}.x"][-1], a[f"{n}.y"][-1]] for n in NAMES], axis=0)
+    assert np.linalg.norm(middle - end) < 1.5
+    t = a["t"]
+    cruise = (t > 33.0) & (t < 44.0)
+    speed = np.hypot(a["load_vx"], a["load_vy"])[cruise]
+    assert np.all(np.abs(speed - 40 * KNOT) < 1.5 * KNOT)
+
+
+def test_in_the_cruise_the_lines_tow_the_load_against_its_drag(transport):
+    """Newton's second law along the track for the load in the 40 kt cruise north (33-44 s): the lines' recorded
+    tensions along their recorded directions, less the drag 1/2 rho V^2 S C_D at the recorded speed, equal the
+    load's mass times its recorded acceleration, within 2 % of the drag (mean over the window)."""
+    from slung_mj.runs.start import scenario_config
+
+    a = transport.arrays
+    cfg = scenario_config(get("twin-lift-transport"), [])
+    t = a["t"]
+    lines = a["line_points"].reshape(len(t), 2, 2, 3)
+    forward = sum(a[f"{n}.tension"] * (lines[:, k, 0, 0] - lines[:, k, 1, 0])
+                  / np.linalg.norm(lines[:, k, 0] - lines[:, k, 1], axis=1) for k, n in enumerate(NAMES))
+    v = np.hypot(a["load_vx"], a["load_vy"])
+    drag = 0.5 * cfg.environment.air_density * v * v * cfg.load.reference_area * cfg.load.cd0
+    ma = cfg.load.mass * np.gradient(a["load_vx"], t)
+    w = (t > 33.0) & (t < 44.0)
+    assert np.mean(forward[w] - drag[w]) == pytest.approx(np.mean(ma[w]), abs=0.02 * np.mean(drag[w]))
