@@ -36,7 +36,7 @@ from ..io.schema import FORMATION_HELICOPTER_COLUMNS, Schema, formation_schema
 from ..model.helicopter import engine_power
 from ..model.state import PilotControls
 from .outputs import Outputs, new_run_folder, scene_of, sink_specs
-from .runner import _Interrupts, _ticks
+from .runner import _Interrupts, _ticks, write_summary
 from .status import RunStatus
 
 if TYPE_CHECKING:
@@ -248,12 +248,7 @@ class _FormationRun:
         return summary | _power_and_control_margins(rig, record, trim, lows)
 
     def _write_summary(self, summary: dict) -> None:
-        folder = self.folder
-        summary["folder"] = str(folder)
-        self.files = [f for f in self.files if (folder / f).exists()]
-        summary["files"] = [str(folder / f) for f in [*self.files, "summary.json"]]
-        write_atomic(folder / "summary.json", dumps(summary, indent=2).encode())
-        self.files.append("summary.json")
+        self.files = write_summary(self.folder, self.files, summary)
         self.summary_written = True
 
     def finish(self, summary: dict) -> RunResult:

@@ -158,6 +158,17 @@ def run_scenario(scenario: Scenario, *, assignments: Sequence[str] = (), duratio
             raise
 
 
+def write_summary(folder: Path, files: list[str], summary: dict) -> list[str]:
+    """Write ``summary`` as the run folder's ``summary.json``, with its ``folder`` and the ``files`` there are
+    (a log that could not be finished keeps its .part name and is not listed); returns those files, and
+    ``summary.json``."""
+    summary["folder"] = str(folder)
+    files = [f for f in files if (folder / f).exists()]
+    summary["files"] = [str(folder / f) for f in [*files, "summary.json"]]
+    write_atomic(folder / "summary.json", dumps(summary, indent=2).encode())
+    return [*files, "summary.json"]
+
+
 def _checked_duration(scenario: Scenario, duration: float | None, log_rate: float, control_rate: float,
                       cfg: Config) -> float:
     """The run's duration [s] (the scenario's by default, long enough for ``cfg``'s frequency sweep); raises
@@ -315,13 +326,7 @@ class _Run:
         return out
 
     def _write_summary(self, summary: dict) -> None:
-        folder = self.folder
-        summary["folder"] = str(folder)
-        # the files there are (a log that could not be finished keeps its .part name and is not listed)
-        self.files = [f for f in self.files if (folder / f).exists()]
-        summary["files"] = [str(folder / f) for f in self.files + ["summary.json"]]
-        write_atomic(folder / "summary.json", dumps(summary, indent=2).encode())
-        self.files.append("summary.json")
+        self.files = write_summary(self.folder, self.files, summary)
         self.summary_written = True
 
     def finish(self, summary: dict) -> RunResult:
