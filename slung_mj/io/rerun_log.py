@@ -281,15 +281,15 @@ def _disconnect(rec: rr.RecordingStream, timeout: float) -> bool:
 
 
 def write_rrd(arrays: dict[str, np.ndarray], path: Path, *, scene: dict | None = None,
-              meta: dict | None = None) -> Path:
-    """Write a whole trajectory (``Record.arrays()`` layout) to a new .rrd file."""
-    sink = RerunSink(path, scene=scene, meta=meta, block=10**9)
+              meta: dict | None = None, schema: Schema = SINGLE) -> Path:
+    """Write a whole trajectory (``Record.arrays()`` layout, of ``schema``) to a new .rrd file."""
+    sink = RerunSink(path, scene=scene, meta=meta, block=10**9, schema=schema)
     n = len(arrays["t"])
     has_load = bool(n) and math.isfinite(float(arrays["load_x"][0])) if "load_x" in arrays else False
     if scene is None:
         sink._has_load = has_load
     if n:
-        _send_block(sink.rec, arrays, sink._has_load)
+        _send_block(sink.rec, arrays, sink._has_load, schema, sink._scene.get("helicopter_qpos"))
     sink.close()
     return Path(path)
 

@@ -126,7 +126,21 @@ def rerun_recording(source: Path, save: Path | None = None) -> Path:
             os.close(fd)
             dst = Path(name)
             dst.unlink()  # the Rerun file sink creates it
-        rerun_log.write_rrd(arrays, dst, scene=scene_of(cfg), meta=meta)
+        if cfg.rig.helicopters > 1:  # a formation: each helicopter under its name, drawn from its rig's model
+            from ..io.schema import formation_schema
+            from ..model import names as model_names
+            from ..model.rig import RigSpec, build_rig_model, make_slings
+
+            spec = RigSpec.formation(cfg, altitude=float(meta.get("altitude", 30.0)))
+            model = build_rig_model(spec, make_slings(spec))
+            names = [spec.name("helicopter", i) for i in range(len(spec.helicopters))]
+            prefixes = [spec.prefix("helicopter", i) for i in range(len(spec.helicopters))]
+            qpos_at = {n: int(model.jnt_qposadr[model.body(pre + model_names.HELICOPTER).jntadr[0]])
+                       for n, pre in zip(names, prefixes, strict=True)}
+            scene = scene_of(cfg, model, prefixes[0]) | {"helicopter_qpos": qpos_at}
+            rerun_log.write_rrd(arrays, dst, scene=scene, meta=meta, schema=formation_schema(names))
+        else:
+            rerun_log.write_rrd(arrays, dst, scene=scene_of(cfg), meta=meta)
         return dst
     check_rrd(src)  # not "saved", nor handed to the viewer, unless it starts as a recording does
     if save is not None:

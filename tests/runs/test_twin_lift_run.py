@@ -94,6 +94,14 @@ def test_every_log_has_each_helicopter_under_its_name(flown):
     assert "/helicopter_1/line.tension" in (folder / "foxglove_layout.json").read_text()
 
 
+def test_replay_converts_a_formations_mcap(flown, tmp_path):
+    """slung-mj replay of a formation's MCAP writes a Rerun recording of it (each helicopter under its name)."""
+    from slung_mj.runs.replay import rerun_recording
+
+    out = rerun_recording(flown.folder / "trajectory.mcap", save=tmp_path / "formation.rrd")
+    assert out.stat().st_size > 0.5 * (flown.folder / "trajectory.rrd").stat().st_size
+
+
 def test_rotor_discs_too_close_end_the_run():
     """Two Bo105s (4.91 m rotors) 10.5 m apart have their tips 0.68 m apart, inside the 1 m clearance: the run
     ends at once, crashed, naming both."""
