@@ -107,7 +107,7 @@ def _print_formation(s: dict) -> None:
           f"{s['separation_m']:g} m apart)")
     for n in s["helicopters"]:
         peak, margin = s[f"power_{n}_max_kw"], s[f"control_margin_{n}_deg"]
-        print(f"  {n}: max tension {s['max_tension_N'][n]:.0f} N; power max {peak:.0f} kW of "
+        print(f"  {n}: max tension {s[f'max_tension_{n}_N']:.0f} N; power max {peak:.0f} kW of "
               f"{s[f'power_{n}_installed_kw']:.0f} kW installed (trim {s[f'power_{n}_trim_kw']:.0f} kW); "
               f"least control margin {margin:.2f} deg")
     print(f"  written: {s.get('folder')}")

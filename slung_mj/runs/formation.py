@@ -235,7 +235,10 @@ class _FormationRun:
                    "realtime_factor": sim_time / wall if wall > 0 else None,
                    "start_up_s": wall_start, "helicopters": list(trim.names), "formation": cfg.rig.formation,
                    "separation_m": cfg.rig.separation, "min_separation_m": closest,
-                   "max_tension_N": {n: record.nanmax(f"{n}.tension") for n in trim.names},
+                   # the larger line's (a number, as a single run's: a sweep's table has a column of them)
+                   "max_tension_N": max((v for n in trim.names if (v := record.nanmax(f"{n}.tension")) is not None),
+                                        default=None),
+                   **{f"max_tension_{n}_N": record.nanmax(f"{n}.tension") for n in trim.names},
                    "static_tension_N": cfg.load_mass * cfg.environment.gravity, "trim": trim.as_dict(),
                    "airframe": cfg.airframe.name, "sling": cfg.sling.kind, "load": cfg.load.kind,
                    "physics_timestep": rig.model.opt.timestep, "rows": len(record), "controller": "formation",

@@ -36,7 +36,11 @@ def _run_files(run: Path) -> tuple[dict, dict]:
         raise ConfigError(f"{run}: not a run folder with trajectory.npz and config.json (slung-mj run writes "
                           "them; --no-npz runs cannot be identified)")
     arrays, _ = load_npz(npz)
-    return arrays, json.loads(meta_file.read_text())
+    meta = json.loads(meta_file.read_text())
+    if isinstance(meta, dict) and meta.get("helicopters"):
+        raise ConfigError(f"{run}: a formation's run ({', '.join(map(str, meta['helicopters']))}); identify reads "
+                          "the run of one helicopter (a formation's frequency sweep is not flown yet)")
+    return arrays, meta
 
 
 def identify_run(run: Path, *, axis: str | None = None, outputs: Sequence[str] | None = None,

@@ -243,3 +243,23 @@ def test_in_the_cruise_the_lines_tow_the_load_against_its_drag(transport):
     ma = cfg.load.mass * np.gradient(a["load_vx"], t)
     w = (t > 33.0) & (t < 44.0)
     assert np.mean(forward[w] - drag[w]) == pytest.approx(np.mean(ma[w]), abs=0.02 * np.mean(drag[w]))
+
+
+def test_a_formations_summary_sweeps(tmp_path):
+    """slung-mj sweep over a formation scenario: every case ok, each row's max_tension_N a number (the larger
+    line's), rising with the load's mass; identify refuses a formation's run, saying why."""
+    import subprocess
+    import sys
+
+    from slung_mj.runs.identify import identify_run
+
+    subprocess.run([sys.executable, "-m", "slung_mj", "sweep", "twin-lift-hover", "--grid", "load.mass=1200:1500:2",
+                    "--duration", "1", "--out", str(tmp_path), "--no-progress"], check=True, capture_output=True)
+    with open(tmp_path / "sweep.csv", newline="") as fh:
+        cases = list(csv.DictReader(fh))
+    assert [c["status"] for c in cases] == ["ok", "ok"]
+    tensions = [float(c["max_tension_N"]) for c in cases]  # a number in every row, not a mapping
+    assert tensions[0] < tensions[1]
+    folder = next(p for p in (tmp_path / "case-0000").iterdir() if p.is_dir())
+    with pytest.raises(ConfigError, match="formation"):
+        identify_run(folder, axis="theta_1c")
