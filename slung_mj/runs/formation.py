@@ -186,51 +186,69 @@ class _FormationRun:
 
     def fly(self, duration: float, wall_start: float) -> dict:
         """The flight, its files closed; the summary."""
-
-        rig, trim, record, schema = self.rig, self.trim, self.record, self.schema
-        steps, per_control, per_log = self.ticks
-        dt_control = per_control * rig.model.opt.timestep
+        rig, record = self.rig, self.record
         script = self.scenario.script
         ap = FormationAutopilot(rig, self.design, path=script.path, heading=script.heading)
-        keys = _keys(schema)
-        lows = {n: [math.inf] * 4 for n in trim.names}
-        pilot, lead = self.scenario.script.pilot, rig.helicopters[0]
-        status, reason, closest = RunStatus.OK, f"ran {duration:g} s", math.inf
+        self._lows = {n: [math.inf] * 4 for n in self.trim.names}
+        self._closest = math.inf
         t0 = time.perf_counter()
         try:
             with _Interrupts() as stop:
-                for k in range(steps + 1):
-                    if stop.signal is not None:
-                        status, reason = RunStatus.INTERRUPTED, f"interrupted ({stop.signal}) at t = {rig.time:.3f} s"
-                        break
-                    if k % per_control == 0 and k < steps:
-                        ap.update(dt_control)
-                        dp = pilot(rig.time - self.t0)
-                        if any(dp):
-                            c = lead.controls.as_tuple()
-                            lead.controls = PilotControls(*(a + b for a, b in zip(c, dp, strict=True)))
-                    if k % per_log == 0 or k == steps:
-                        rig.forward()
-                        row = sample_formation(rig, schema, keys)
-                        record.append(row)
-                        closest = min(closest, row["separation"])
-                        for n in trim.names:
-                            lo = lows[n]
-                            for i, c in enumerate(_CONTROLS):
-                                lo[i] = min(lo[i], row[f"{n}.{c}"])
-                    if k == steps:
-                        break
-                    rig.step(1)
-                    ended = _end_of(rig, ROTOR_CLEARANCE)
-                    if ended is not None:
-                        status, reason = ended
-                        break
+                status, reason = self._loop(ap, stop, duration)
         finally:
             record.close()
         wall = time.perf_counter() - t0
+        summary = self._summary(status, reason, wall, wall_start)
+        if stop.signal is not None:
+            summary["signal"] = stop.signal
+        return summary | _power_and_control_margins(rig, record, self.trim, self._lows)
+
+    def _loop(self, ap: FormationAutopilot, stop: _Interrupts, duration: float) -> tuple[RunStatus, str]:
+        """Step to the end (or the first signal, or the envelope's end): control ticks, rows, steps."""
+        rig = self.rig
+        steps, per_control, per_log = self.ticks
+        dt_control = per_control * rig.model.opt.timestep
+        keys = _keys(self.schema)
+        for k in range(steps + 1):
+            if stop.signal is not None:
+                return RunStatus.INTERRUPTED, f"interrupted ({stop.signal}) at t = {rig.time:.3f} s"
+            if k % per_control == 0 and k < steps:
+                ap.update(dt_control)
+                self._pilot_input()
+            if k % per_log == 0 or k == steps:
+                self._sample(keys)
+            if k == steps:
+                break
+            rig.step(1)
+            ended = _end_of(rig, ROTOR_CLEARANCE)
+            if ended is not None:
+                return ended
+        return RunStatus.OK, f"ran {duration:g} s"
+
+    def _pilot_input(self) -> None:
+        """The scenario's pilot input, added to the lead's controls (a disturbance for the autopilot)."""
+        dp = self.scenario.script.pilot(self.rig.time - self.t0)
+        if any(dp):
+            lead = self.rig.helicopters[0]
+            lead.controls = PilotControls(*(a + b for a, b in zip(lead.controls.as_tuple(), dp, strict=True)))
+
+    def _sample(self, keys) -> None:
+        """A row recorded, and the running extremes the record does not keep (the closest approach, each
+        control's least value)."""
+        self.rig.forward()
+        row = sample_formation(self.rig, self.schema, keys)
+        self.record.append(row)
+        self._closest = min(self._closest, row["separation"])
+        for n, lo in self._lows.items():
+            for i, c in enumerate(_CONTROLS):
+                lo[i] = min(lo[i], row[f"{n}.{c}"])
+
+    def _summary(self, status: RunStatus, reason: str, wall: float, wall_start: float) -> dict:
+        rig, trim, record = self.rig, self.trim, self.record
         sim_time = float(rig.time - self.t0)
+        closest = self._closest
         cfg, design = self.cfg, self.design
-        summary = {"scenario": self.scenario.name, "status": status.value, "exit_code": status.exit_code,
+        return {"scenario": self.scenario.name, "status": status.value, "exit_code": status.exit_code,
                    "reason": reason, "sim_time": sim_time, "wall_time": wall,
                    "realtime_factor": sim_time / wall if wall > 0 else None,
                    "start_up_s": wall_start, "helicopters": list(trim.names), "formation": cfg.rig.formation,
@@ -246,9 +264,6 @@ class _FormationRun:
                                  "min_gain_margin_db": min(m["gain_margin_db"] for m in design.analysis["margins"]),
                                  "min_phase_margin_deg": min(m["phase_margin_deg"]
                                                              for m in design.analysis["margins"])}}
-        if stop.signal is not None:
-            summary["signal"] = stop.signal
-        return summary | _power_and_control_margins(rig, record, trim, lows)
 
     def _write_summary(self, summary: dict) -> None:
         self.files = write_summary(self.folder, self.files, summary)
