@@ -36,7 +36,7 @@ from ..io.schema import FORMATION_HELICOPTER_COLUMNS, Schema, formation_schema
 from ..model.helicopter import engine_power
 from ..model.state import PilotControls
 from .outputs import Outputs, new_run_folder, scene_of, sink_specs
-from .runner import _Interrupts, _ticks, write_summary
+from .runner import RunFiles, _Interrupts, _ticks
 from .status import RunStatus
 
 if TYPE_CHECKING:
@@ -139,7 +139,7 @@ def run_formation(scenario: Scenario, cfg: Config, *, duration: float, out: Path
         rig.close()
 
 
-class _FormationRun:
+class _FormationRun(RunFiles):
     """One formation run's autopilot, record, folder and summary."""
 
     def __init__(self, scenario: Scenario, cfg: Config, rig: Rig, trim, ticks: tuple[int, int, int]):
@@ -149,6 +149,7 @@ class _FormationRun:
         self.folder: Path | None = None
         self.files: list[str] = []
         self.record: Record | None = None
+        self.arrays: dict[str, np.ndarray] = {}
         self.summary_written = False
         self.t0 = rig.time
 
@@ -198,6 +199,7 @@ class _FormationRun:
         finally:
             record.close()
         wall = time.perf_counter() - t0
+        self.arrays = record.arrays() if record.keep else {}
         summary = self._summary(status, reason, wall, wall_start)
         if stop.signal is not None:
             summary["signal"] = stop.signal
@@ -244,11 +246,12 @@ class _FormationRun:
                 lo[i] = min(lo[i], row[f"{n}.{c}"])
 
     def _summary(self, status: RunStatus, reason: str, wall: float, wall_start: float) -> dict:
+        """The summary's entries but the power and control margins."""
         rig, trim, record = self.rig, self.trim, self.record
         sim_time = float(rig.time - self.t0)
         closest = self._closest
         cfg, design = self.cfg, self.design
-        return {"scenario": self.scenario.name, "status": status.value, "exit_code": status.exit_code,
+        summary = {"scenario": self.scenario.name, "status": status.value, "exit_code": status.exit_code,
                    "reason": reason, "sim_time": sim_time, "wall_time": wall,
                    "realtime_factor": sim_time / wall if wall > 0 else None,
                    "start_up_s": wall_start, "helicopters": list(trim.names), "formation": cfg.rig.formation,
@@ -264,22 +267,7 @@ class _FormationRun:
                                  "min_gain_margin_db": min(m["gain_margin_db"] for m in design.analysis["margins"]),
                                  "min_phase_margin_deg": min(m["phase_margin_deg"]
                                                              for m in design.analysis["margins"])}}
-
-    def _write_summary(self, summary: dict) -> None:
-        self.files = write_summary(self.folder, self.files, summary)
-        self.summary_written = True
-
-    def finish(self, summary: dict) -> RunResult:
-        """Write ``summary.json``; the run's result."""
-        from .runner import RunResult
-
-        if self.folder is not None:
-            self._write_summary(summary)
-        else:
-            summary["files"] = []
-        arrays = self.record.arrays() if self.record.keep else {}
-        return RunResult(RunStatus(summary["status"]), summary["reason"], summary["sim_time"],
-                         summary["wall_time"], self.folder, self.files, arrays, summary)
+        return summary
 
     def fail(self, exc: BaseException) -> None:
         """A ``summary.json`` for a run that ``exc`` ended (failed, or interrupted for a second signal), unless the

@@ -191,7 +191,26 @@ def _quietly(close: Callable[[], None]) -> None:
         close()
 
 
-class _Run:
+class RunFiles:
+    """The end of a run's folder, shared by the single run and the formation's: ``summary.json`` naming the
+    files there are, and the run's result.  A subclass sets ``folder``, ``files``, ``arrays`` (the trajectory it
+    kept in memory, or ``{}``) and ``summary_written``."""
+
+    def _write_summary(self, summary: dict) -> None:
+        self.files = write_summary(self.folder, self.files, summary)
+        self.summary_written = True
+
+    def finish(self, summary: dict) -> RunResult:
+        """Write ``summary.json``; the run's result."""
+        if self.folder is not None:
+            self._write_summary(summary)
+        else:
+            summary["files"] = []
+        return RunResult(RunStatus(summary["status"]), summary["reason"], summary["sim_time"],
+                         summary["wall_time"], self.folder, self.files, self.arrays, summary)
+
+
+class _Run(RunFiles):
     """One run's folder, sinks and summary, from the opened sinks to ``summary.json``."""
 
     def __init__(self, scenario: Scenario, cfg: Config, sim: Simulator, trim: TrimPoint, folder: Path | None,
@@ -325,18 +344,6 @@ class _Run:
                 self.files.append(Path(path).name)
         return out
 
-    def _write_summary(self, summary: dict) -> None:
-        self.files = write_summary(self.folder, self.files, summary)
-        self.summary_written = True
-
-    def finish(self, summary: dict) -> RunResult:
-        """Write ``summary.json``; the run's result."""
-        if self.folder is not None:
-            self._write_summary(summary)
-        else:
-            summary["files"] = []
-        return RunResult(RunStatus(summary["status"]), summary["reason"], summary["sim_time"],
-                         summary["wall_time"], self.folder, self.files, self.arrays, summary)
 
     def fail(self, exc: BaseException) -> None:
         """A ``summary.json`` for a run that ``exc`` ended (status failed, or interrupted for a second signal),
