@@ -143,10 +143,6 @@ def _same_names(topics: Mapping[str, Sequence[str]]) -> dict[str, tuple[tuple[st
 #: the record of a run with one helicopter
 SINGLE = Schema(COLUMNS, VECTORS, _same_names(TOPICS))
 
-#: the columns each helicopter of a formation has under its name (``helicopter_1.x``): as :data:`COLUMNS` says
-FORMATION_HELICOPTER_COLUMNS = (
-    "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "airspeed", *CONTROL_NAMES,
-    "thrust", "ct", "inflow_ratio", "power", "torque", "tail_thrust", "tension", "hook_x", "hook_y", "hook_z")
 #: each helicopter's topics in a formation (under ``/<name>``): topic tail -> its fields
 FORMATION_HELICOPTER_TOPICS = {
     "state": ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "airspeed"),
@@ -154,6 +150,9 @@ FORMATION_HELICOPTER_TOPICS = {
     "rotor": ("thrust", "ct", "inflow_ratio", "power", "torque", "tail_thrust"),
     "line": ("tension", "hook_x", "hook_y", "hook_z"),
 }
+#: the columns each helicopter of a formation has under its name (``helicopter_1.x``), its topics' fields in
+#: order, units as :data:`COLUMNS` says
+FORMATION_HELICOPTER_COLUMNS = tuple(f for fields in FORMATION_HELICOPTER_TOPICS.values() for f in fields)
 #: the formation's own column and array channel
 FORMATION_CHANNELS = {
     "separation": ("m", "distance between the first two helicopters' CGs"),
