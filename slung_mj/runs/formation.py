@@ -35,7 +35,7 @@ from ..io.record import Record
 from ..io.schema import FORMATION_HELICOPTER_COLUMNS, Schema, formation_schema
 from ..model.helicopter import engine_power
 from ..model.state import PilotControls
-from .outputs import Outputs, new_run_folder, scene_of, sink_specs
+from .outputs import Outputs, formation_scene, new_run_folder, sink_specs
 from .runner import RunFiles, _Interrupts, _ticks
 from .status import RunStatus
 
@@ -172,8 +172,7 @@ class _FormationRun(RunFiles):
             self.files.append("config.json")
             scene = None
             if outputs.mcap or outputs.rrd or outputs.rerun_spawn or outputs.rerun_connect:
-                scene = scene_of(cfg, rig.model, rig.helicopters[0].prefix) | {
-                    "helicopter_qpos": {h.name: h.qadr for h in rig.helicopters}}
+                scene = formation_scene(cfg, rig.model, rig.spec)
             specs = sink_specs(folder, outputs, meta, cfg, self.files, schema=self.schema, scene=scene)
             try:
                 for name, args, kwargs in specs:

@@ -110,7 +110,7 @@ def scene_of(cfg: Config, model=None, prefix: str = "") -> dict:
     """What the 3D logs draw (:func:`slung_mj.io.schema.scene_info`) with the helicopter's parts as the MP4
     draws them, read from ``model`` (the run's own MjModel), or from one built from ``cfg`` (about 30 ms, for
     a replay): every view shows the same helicopter.  ``prefix``: the helicopter's name prefix in a rig's
-    model (``heli0/``)."""
+    model (``helicopter_1/``)."""
     from ..io.schema import scene_info
     from ..io.shapes import body_parts
     from ..model import names
@@ -120,6 +120,19 @@ def scene_of(cfg: Config, model=None, prefix: str = "") -> dict:
 
         model = build_model(cfg)
     return scene_info(cfg) | {"helicopter_parts": body_parts(model, prefix + names.HELICOPTER)}
+
+
+def formation_scene(cfg: Config, model, spec) -> dict:
+    """What a formation's 3D logs draw: :func:`scene_of` its first helicopter in the rig's ``model``, and each
+    helicopter's free joint's first qpos address by its name (``helicopter_qpos``), from the rig's ``spec``
+    (:class:`~slung_mj.model.rig.RigSpec`)."""
+    from ..model import names
+
+    n = len(spec.helicopters)
+    prefixes = [spec.prefix("helicopter", i) for i in range(n)]
+    at = {spec.name("helicopter", i): int(model.jnt_qposadr[model.body(prefixes[i] + names.HELICOPTER).jntadr[0]])
+          for i in range(n)}
+    return scene_of(cfg, model, prefixes[0]) | {"helicopter_qpos": at}
 
 
 def sink_specs(folder: Path, outputs: Outputs, meta: dict, cfg: Config, files: list[str],
@@ -166,4 +179,5 @@ def video_sink(folder: Path, outputs: Outputs, sim: Simulator, duration: float, 
                        quality=outputs.mp4_quality, progress=progress, total_time=duration)
 
 
-__all__ = ["new_run_folder", "study_folder", "Outputs", "start_writer", "check_viewer", "sink_specs", "video_sink"]
+__all__ = ["new_run_folder", "study_folder", "Outputs", "start_writer", "check_viewer", "formation_scene",
+           "sink_specs", "video_sink"]

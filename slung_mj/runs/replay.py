@@ -79,6 +79,24 @@ def _check_rows(src: Path, arrays: dict[str, np.ndarray], cfg: Config, nq: int |
                               f"metadata ({n} rows of {want}, load.kind = {cfg.load.kind})")
 
 
+def _mount_altitude(src: Path, meta: dict) -> tuple[str, float]:
+    """The mount and the start altitude [m] the log's metadata give; ConfigError naming ``src`` for others."""
+    mount, altitude = meta.get("mount", "free"), meta.get("altitude", 30.0)
+    if mount not in ("free", "fixed", "translating") or isinstance(altitude, bool) \
+            or not isinstance(altitude, (int, float)) or not math.isfinite(altitude):
+        raise ConfigError(f"{src}: its metadata's mount = {mount!r}, altitude = {altitude!r}: expected mount "
+                          "free, fixed or translating and a finite altitude in m")
+    return mount, float(altitude)
+
+
+def _formation_model(src: Path, cfg: Config, meta: dict):
+    """(rig spec, MjModel) of a formation's log: its rig as the run built it, at the logged altitude."""
+    from ..model.rig import RigSpec, build_rig_model, make_slings
+
+    spec = RigSpec.formation(cfg, altitude=_mount_altitude(src, meta)[1])
+    return spec, build_rig_model(spec, make_slings(spec))
+
+
 def read_log(path: Path) -> tuple[dict[str, np.ndarray], dict]:
     """(arrays, metadata) of a ``.mcap`` or ``.npz`` trajectory written by slung-mj."""
     path = Path(path)
@@ -128,17 +146,12 @@ def rerun_recording(source: Path, save: Path | None = None) -> Path:
             dst.unlink()  # the Rerun file sink creates it
         if cfg.rig.helicopters > 1:  # a formation: each helicopter under its name, drawn from its rig's model
             from ..io.schema import formation_schema
-            from ..model import names as model_names
-            from ..model.rig import RigSpec, build_rig_model, make_slings
+            from .outputs import formation_scene
 
-            spec = RigSpec.formation(cfg, altitude=float(meta.get("altitude", 30.0)))
-            model = build_rig_model(spec, make_slings(spec))
+            spec, model = _formation_model(src, cfg, meta)
             names = [spec.name("helicopter", i) for i in range(len(spec.helicopters))]
-            prefixes = [spec.prefix("helicopter", i) for i in range(len(spec.helicopters))]
-            qpos_at = {n: int(model.jnt_qposadr[model.body(pre + model_names.HELICOPTER).jntadr[0]])
-                       for n, pre in zip(names, prefixes, strict=True)}
-            scene = scene_of(cfg, model, prefixes[0]) | {"helicopter_qpos": qpos_at}
-            rerun_log.write_rrd(arrays, dst, scene=scene, meta=meta, schema=formation_schema(names))
+            rerun_log.write_rrd(arrays, dst, scene=formation_scene(cfg, model, spec), meta=meta,
+                                schema=formation_schema(names))
         else:
             rerun_log.write_rrd(arrays, dst, scene=scene_of(cfg), meta=meta)
         return dst
@@ -168,18 +181,11 @@ def render_log(source: Path, output: Path, *, start: float = 0.0, end: float | N
     cfg = logged_config(src, meta)  # first: a log of another tool is told as such, not as a log without rows
     if "qpos" not in arrays or not len(arrays.get("t", [])):
         raise ConfigError(f"{src}: no recorded MuJoCo states (qpos) to render")
-    mount, altitude = meta.get("mount", "free"), meta.get("altitude", 30.0)
-    if mount not in ("free", "fixed", "translating") or isinstance(altitude, bool) \
-            or not isinstance(altitude, (int, float)) or not math.isfinite(altitude):
-        raise ConfigError(f"{src}: its metadata's mount = {mount!r}, altitude = {altitude!r}: expected mount "
-                          "free, fixed or translating and a finite altitude in m")
+    mount, altitude = _mount_altitude(src, meta)
     if cfg.rig.helicopters > 1:  # a formation: its rig's model, both helicopters and their lines
-        from ..model.rig import RigSpec, build_rig_model, make_slings
-
-        spec = RigSpec.formation(cfg, altitude=float(altitude))
-        model = build_rig_model(spec, make_slings(spec))
+        model = _formation_model(src, cfg, meta)[1]
     else:
-        model = build_model(cfg, mount=mount, position_world=(0.0, 0.0, float(altitude)))
+        model = build_model(cfg, mount=mount, position_world=(0.0, 0.0, altitude))
     _check_rows(src, arrays, cfg, nq=model.nq)
     if cfg.rig.helicopters > 1:  # the overlay gives the formation's lead's numbers (its own line's tension)
         from ..io.schema import FORMATION_HELICOPTER_COLUMNS
