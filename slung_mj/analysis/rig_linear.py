@@ -10,7 +10,8 @@ Mode names: the physical name :func:`slung_mj.analysis.modes.analyse` gives (eac
 helicopter's, the load's as the load's relative to the middle of the formation), then which parts move, from
 the modal participation factors summed per part: ``"dutch roll: helicopter_1 and helicopter_2, opposed"``,
 ``"lateral pendulum: load"`` (the load moves on both ropes: with one point load, which rope moves is the load's
-motion seen from each hook).  Two helicopters in one mode are ``together`` or ``opposed``: the sign of the real
+motion seen from each hook); with a spreader bar, ``spreader_bar`` is a part too (its DOFs' roles ``bar_x``, ...,
+``bar_yaw``).  Two helicopters in one mode are ``together`` or ``opposed``: the sign of the real
 part of the ratio of their largest eigenvector components on the same DOF.
 """
 from __future__ import annotations
@@ -30,6 +31,17 @@ __all__ = ["linearize_rig", "rig_modes", "PART_SHARE"]
 PART_SHARE = 0.2
 
 _HELI_ROLES = ("x", "y", "z", "roll", "pitch", "yaw")
+#: a spreader bar's DOFs' roles (its free joint: world translations north, west, up; rotations in its own axes:
+#: tilting one end up, twisting about its own axis, yawing) and the names of the modes each one leads
+BAR_MOTIONS = {"bar_x": "bar swing fore-aft", "bar_y": "bar swing sideways", "bar_z": "bar bounce",
+               "bar_tilt": "bar tilt", "bar_twist": "bar twist", "bar_yaw": "bar yaw"}
+BAR_ROLES = tuple(BAR_MOTIONS)
+
+
+def _bar_roles(bar) -> tuple[str, ...]:
+    """The roles of a spreader bar's six DOFs (its model ``bar``: its axis is its body's x or y)."""
+    along = "bar_twist", "bar_tilt"
+    return ("bar_x", "bar_y", "bar_z", *(along if bar.axis[0] else along[::-1]), "bar_yaw")
 
 
 def _roles(rig) -> tuple[dict[int, str], dict[int, str]]:
@@ -39,9 +51,14 @@ def _roles(rig) -> tuple[dict[int, str], dict[int, str]]:
     for h in rig.helicopters:
         for k, r in enumerate(_HELI_ROLES):
             role[h.vadr + k], part[h.vadr + k] = r, h.name
-    va = rig.loads[0].sling.vadr
-    for k, r in enumerate(("load_x", "load_y", "load_z")):
-        role[va + k], part[va + k] = r, "load"
+    for ld in rig.loads:
+        va = ld.sling.vadr
+        if ld.model.has_attitude:  # the spreader bar (a formation's load is a point load)
+            for k, r in enumerate(_bar_roles(ld.model)):
+                role[va + k], part[va + k] = r, ld.name
+        else:
+            for k, r in enumerate(("load_x", "load_y", "load_z")):
+                role[va + k], part[va + k] = r, "load"
     nv = m.nv
     double = lambda d: d | {nv + i: v for i, v in d.items()}  # noqa: E731 - dq and v of a DOF share its role
     return double(role), double(part)
@@ -79,13 +96,14 @@ def linearize_rig(rig, *, eps: float = 1e-5) -> LinearModel:
     return LinearModel(A, B, full_state_names(m), controls, "full", None, x0, u0, _roles(rig)[0], pendulum)
 
 
-def _parts_moving(vec: np.ndarray, left: np.ndarray, part: dict[int, str], names: list[str]) -> str:
+def _parts_moving(vec: np.ndarray, left: np.ndarray, part: dict[int, str], names: list[str],
+                  helicopters: list[str]) -> str:
     """Which parts a mode moves (participation share >= PART_SHARE), and two helicopters together or opposed."""
     p = np.abs(left * vec)
     p = p / p.sum() if p.sum() > 0 else p
     share = {n: float(sum(p[i] for i, k in part.items() if k == n)) for n in names}
     moving = [n for n in names if share[n] >= PART_SHARE] or [max(names, key=share.get)]
-    helis = [n for n in moving if n != "load"]
+    helis = [n for n in moving if n in helicopters]
     text = " and ".join(moving) if len(moving) < 3 else ", ".join(moving[:-1]) + " and " + moving[-1]
     if len(helis) == 2:
         # the same DOF of each helicopter (their DOFs come in one order): the ratio of the largest pair
@@ -101,23 +119,27 @@ def rig_modes(model: LinearModel, rig) -> list[Mode]:
     """Every mode of the formation's linear model (:func:`linearize_rig`), sorted by frequency, each named by its
     motion and the parts that move (see the module docstring)."""
     part = _roles(rig)[1]
-    names = [h.name for h in rig.helicopters] + ["load"]
+    names = [h.name for h in rig.helicopters] + ["load"] + [ld.name for ld in rig.loads if ld.model.has_attitude]
     lam, vec = np.linalg.eig(model.A)
     left = np.linalg.pinv(vec)
     out = []
     for mode in analyse(model):
         k = int(np.argmin(np.abs(lam - mode.eigenvalue)))
         out.append(replace(mode, name=f"{_motion(mode, model.pendulum_frequency)}: "
-                                      f"{_parts_moving(vec[:, k], left[k, :], part, names)}"))
+                                      f"{_parts_moving(vec[:, k], left[k, :], part, names, names[:len(rig.helicopters)])}"))
     return out
 
 
 def _motion(mode: Mode, pendulum_frequency: float | None) -> str:
     """The mode's physical name: the single rig's (:func:`~slung_mj.analysis.modes.analyse`), except the ropes'
-    stretch.  With a load on two ropes, the load moving across the line between the hooks (or up and down) while
+    stretch and a spreader bar's own modes (:data:`BAR_MOTIONS`, named by the bar's DOF that leads them).  With a
+    load on two ropes, the load moving across the line between the hooks (or up and down) while
     the helicopters heave against it is not a pendulum or a phugoid, but a rope stretch: far above the pendulum
     (``bounce`` where the load moves mostly up and down, as the single rope's)."""
     p = mode.participation
+    lead = max(p, key=p.get) if p else ""
+    if lead in BAR_MOTIONS and p[lead] > 0.5:
+        return BAR_MOTIONS[lead]
     ropes = sum(p.get(r, 0.0) for r in ("load_x", "load_y", "load_z", "z"))
     if pendulum_frequency and mode.frequency > 3 * pendulum_frequency and ropes > 0.5:
         return "bounce" if p.get("load_z", 0.0) > 0.5 else "rope stretch"

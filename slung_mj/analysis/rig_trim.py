@@ -3,9 +3,11 @@ straight flight (hover, or forward flight along the formation's heading, north).
 
 The formation's geometry is given (``rig.separation``, ``rig.formation``): each helicopter's CG is held where the
 formation puts it, and all bodies move together at the flight's ground velocity.  Unknowns: each helicopter's
-``theta_0, theta_1s, theta_1c, theta_0t, phi, theta`` (heading north), then the load's position (earth NED [m]).
-Residuals: each helicopter's body-axes accelerations (its six ``udot vdot wdot pdot qdot rdot``, zero in steady
-straight flight) and the load's acceleration (its three slide joints'), all from the whole rig's MuJoCo model with
+``theta_0, theta_1s, theta_1c, theta_0t, phi, theta`` (heading north), then each load's position (earth NED [m]),
+a spreader bar's with its attitude (a rotation vector from level, MuJoCo world [rad]).  Residuals: each
+helicopter's body-axes accelerations (its six ``udot vdot wdot pdot qdot rdot``, zero in steady straight flight)
+and each load's acceleration (the point load's three slide joints', the bar's six), all from the whole rig's
+MuJoCo model with
 every helicopter's rotor model (:class:`~slung_mj.model.rig.Rig`, ``mj_forward``); :func:`scipy.optimize.root`
 (MINPACK hybrd) solves them, as the single helicopter's trim (:mod:`slung_mj.analysis.trim`) does.
 
@@ -77,11 +79,16 @@ class RigTrim:
                 "residual": self.residual}
 
 
+def _load_sizes(rig: Rig) -> list[int]:
+    """Each load's number of trim unknowns: its position, and a spreader bar's attitude."""
+    return [6 if ld.model.has_attitude else 3 for ld in rig.loads]
+
+
 def set_rig_state(rig: Rig, x: np.ndarray, velocity_ned: np.ndarray, positions_ned: np.ndarray,
                   psi: float = 0.0) -> None:
     """Put ``rig`` in the steady state ``x`` (the trim's unknowns, see the module docstring) moving at
     ``velocity_ned`` (earth NED [m/s], every body), each helicopter's CG at ``positions_ned[i]`` (NED [m]) and
-    heading ``psi`` [rad]; then ``mj_forward``."""
+    heading ``psi`` [rad] (a spreader bar's attitude turned with it); then ``mj_forward``."""
     m, d = rig.model, rig.data
     v_w = frames.ned_to_world(velocity_ned)
     for i, h in enumerate(rig.helicopters):
@@ -92,39 +99,63 @@ def set_rig_state(rig: Rig, x: np.ndarray, velocity_ned: np.ndarray, positions_n
         d.qpos[a + 3:a + 7] = frames.dcm_to_mj_quat(frames.euler_to_dcm(c[4], c[5], psi))
         d.qvel[b:b + 3] = v_w
         d.qvel[b + 3:b + 6] = 0.0
-    sl = rig.loads[0].sling  # the one point load's three slides, at its first rope's addresses
-    d.qpos[sl.qadr:sl.qadr + 3] = frames.ned_to_world(x[6 * len(rig.helicopters):]) - m.body_pos[sl.load.bid]
-    d.qvel[sl.vadr:sl.vadr + 3] = v_w
+    i = 6 * len(rig.helicopters)
+    heading = np.array([math.cos(psi / 2), 0.0, 0.0, -math.sin(psi / 2)])  # about world z (up): -psi
+    for ld, n in zip(rig.loads, _load_sizes(rig), strict=True):
+        sl = ld.sling  # its joints, at its first rope's addresses
+        pos = frames.ned_to_world(x[i:i + 3])
+        if n == 6:  # a free body: its CG, its attitude (level and unturned, then the rotation vector)
+            d.qpos[sl.qadr:sl.qadr + 3] = pos
+            tilt = np.zeros(4)
+            mujoco.mju_axisAngle2Quat(tilt, *_axis_angle(x[i + 3:i + 6]))
+            quat = np.zeros(4)
+            mujoco.mju_mulQuat(quat, heading, tilt)
+            d.qpos[sl.qadr + 3:sl.qadr + 7] = quat
+            d.qvel[sl.vadr + 3:sl.vadr + 6] = 0.0
+        else:  # three slides from the body's own position
+            d.qpos[sl.qadr:sl.qadr + 3] = pos - m.body_pos[sl.load.bid]
+        d.qvel[sl.vadr:sl.vadr + 3] = v_w
+        i += n
     mujoco.mj_forward(m, d)
 
 
+def _axis_angle(rotvec: np.ndarray) -> tuple[np.ndarray, float]:
+    """A rotation vector [rad] as (unit axis, angle) for ``mju_axisAngle2Quat`` (any axis for none)."""
+    angle = float(np.linalg.norm(rotvec))
+    return (np.asarray(rotvec, float) / angle if angle > 0 else np.array([0.0, 0.0, 1.0])), angle
+
+
 def _residual(rig: Rig) -> np.ndarray:
-    """Each helicopter's body-axes accelerations (u v w p q r dot, straight flight: no rates), then the load's
-    world acceleration [m/s^2, rad/s^2]."""
+    """Each helicopter's body-axes accelerations (u v w p q r dot, straight flight: no rates), then each load's
+    accelerations (its joints': world linear, a free body's angular in its own axes) [m/s^2, rad/s^2]."""
     d = rig.data
     out = []
     for h in rig.helicopters:
         r_fe = frames.mj_quat_to_dcm(d.qpos[h.qadr + 3:h.qadr + 7])
         a = d.qacc[h.vadr:h.vadr + 6]
         out += [r_fe.T @ frames.world_to_ned(a[:3]), frames.flu_to_frd(a[3:])]
-    va = rig.loads[0].sling.vadr
-    out.append(d.qacc[va:va + 3])
+    for ld, n in zip(rig.loads, _load_sizes(rig), strict=True):
+        va = ld.sling.vadr
+        out.append(d.qacc[va:va + n])
     return np.concatenate(out)
 
 
 def _guess(rig: Rig, config: Config, positions_ned: np.ndarray) -> np.ndarray:
     """The hover's starting point: each helicopter near a hover (as the single trim starts), banked away from the
     others by its rope's angle; the load below the middle of the formation, each rope stretched by its share of
-    the weight."""
-    n = len(rig.helicopters)
+    the weight (with a spreader bar: the bar below the middle, level, its ropes reaching its lugs, and the load
+    on its line below the bar)."""
     centre = positions_ned.mean(axis=0)
     sl, hook = config.sling, np.asarray(config.hook_position)
-    reach = float(np.linalg.norm(positions_ned[0, :2] - centre[:2]))
-    w = config.load.mass * config.environment.gravity
+    bar = config.rig.spreader_bar
+    g = config.environment.gravity
+    carried = config.load.mass + (bar.mass if bar.length > 0 else 0.0)
+    # each rope's reach sideways, towards the middle (> 0) or outwards (< 0, a bar longer than the separation)
+    reach = float(np.linalg.norm(positions_ned[0, :2] - centre[:2])) - bar.length / 2
     length = sl.length
     if sl.kind == "elastic":  # the formation's ropes are elastic (Config refuses others)
         vert = math.sqrt(length * length - reach * reach)
-        length += w / n * length / vert / sl.stiffness  # the tension's share along the rope, T / k
+        length += carried * g / len(positions_ned) * length / vert / sl.stiffness  # its share along it, T / k
     drop = math.sqrt(length * length - reach * reach)
     x = []
     for p in positions_ned:
@@ -132,8 +163,13 @@ def _guess(rig: Rig, config: Config, positions_ned: np.ndarray) -> np.ndarray:
         # roll away from the load's side (the rope pulls the hook inwards): phi ~ atan(lateral / vertical share)
         phi = math.copysign(math.atan2(reach, drop) * 0.5, side[1]) if abs(side[1]) > 1e-9 else 0.0
         x += [0.2, 0.0, 0.0, 0.05, phi, 0.0]
-    x = np.concatenate([x, centre + np.array([0.0, 0.0, hook[2] + drop])])
-    return x
+    below = centre + np.array([0.0, 0.0, hook[2] + drop])  # where the ropes end
+    if bar.length == 0:
+        return np.concatenate([x, below])
+    axis = below + [0.0, 0.0, bar.lug_height]
+    line = bar.line_length + config.load.mass * g / (sl.axial_stiffness / bar.line_length)
+    load = axis + [0.0, 0.0, bar.lug_height + line]
+    return np.concatenate([x, load, axis, np.zeros(3)])  # the loads in the rig's order: the load, then the bar
 
 
 def trim_rig(rig: Rig, *, airspeed: float = 0.0, altitude: float = FLIGHT_ALTITUDE, tol: float = 1e-10) -> RigTrim:
@@ -200,7 +236,7 @@ def _result(rig: Rig, x: np.ndarray, v_ned: np.ndarray, positions: np.ndarray, a
     config, d = rig.spec.config, rig.data
     res = _residual(rig)
     points = []
-    for i, (h, s) in enumerate(zip(rig.helicopters, rig.suspensions, strict=True)):
+    for i, (h, s) in enumerate(zip(rig.helicopters, rig.ropes, strict=True)):
         c = x[6 * i:6 * i + 6]
         check_limits(c, h.helicopter.control_min, h.helicopter.control_max, airspeed, h.name)
         r = h.helicopter.rotor_state()
@@ -218,7 +254,7 @@ def _result(rig: Rig, x: np.ndarray, v_ned: np.ndarray, positions: np.ndarray, a
             residual=float(np.max(np.abs(res[6 * i:6 * i + 6]))), cable_angle_long=float(th_c),
             cable_angle_lat=float(ph_c), tension=float(s.tension()), power_accessory=af.accessory_power,
             power_total=need))
-    load = x[6 * len(points):]
+    load = x[6 * len(points):6 * len(points) + 3]  # the load's: the first of the rig's loads
     return RigTrim(helicopters=tuple(points), names=tuple(h.name for h in rig.helicopters),
                    load_position=tuple(float(v) for v in load),
                    load_weight=config.load.mass * config.environment.gravity, airspeed=airspeed,

@@ -30,7 +30,7 @@ from .airframe import (
     TailRotor,
 )
 from .base import NAME_PATTERN, ConfigError, validate
-from .run import Autopilot, Config, Envelope, Formation, Physics, Sweep
+from .run import Autopilot, Config, Envelope, Formation, Physics, SpreaderBar, Sweep
 from .sling import (
     BOX,
     CHAIN,
@@ -72,7 +72,7 @@ __all__ = [
     # air
     "DRYDEN", "Wind", "Environment",
     # run
-    "Autopilot", "Physics", "Envelope", "Sweep", "Formation", "Config",
+    "Autopilot", "Physics", "Envelope", "Sweep", "SpreaderBar", "Formation", "Config",
     # TOML, overrides, round trip
     "AIRFRAME_DIR", "BUILTIN_AIRFRAMES", "MAX_AIRFRAME_BYTES", "SECTIONS", "SETTINGS", "load_airframe",
     "make_config", "override", "field_unit", "from_dict", "to_dict",

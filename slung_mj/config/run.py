@@ -104,6 +104,30 @@ class Sweep:
 
 
 @dataclass(frozen=True)
+class SpreaderBar:
+    """A rigid bar between the helicopters of a twin lift (the CH-54 demonstrations flew one): each helicopter's
+    rope (the ``sling`` section) holds one end of the bar, and one line from the bar's middle holds the load.  A
+    bar as long as the separation hangs the ropes plumb, so that neither helicopter carries the other's pull
+    sideways.  ``length = 0``: no bar, each rope holds the load itself."""
+
+    length: float = _f("length", ge=0, le=500, default=0.0,
+                       doc="between the bar's two rope lugs (0: no bar, the ropes meet at the load)")
+    mass: float = _f("mass", gt=0, le=5000, default=120.0,
+                     doc="the bar's mass, spread along its length (a 20 m aluminium tube of 15 cm with 5 mm walls "
+                         "weighs about 120 kg)")
+    diameter: float = _f("length", gt=0, le=2, default=0.15, doc="the bar's diameter (its drag and its drawing)")
+    lug_height: float = _f("length", gt=0, le=2, default=0.15,
+                           doc="the rope lugs above, and the load line's lug below, the bar's axis (the bar hangs "
+                               "upright: its axis below the lugs of its ropes)")
+    line_length: float = _f("length", gt=0, le=200, default=5.0,
+                            doc="unstretched line from the bar's lower lug to the load (elastic, the rope's EA and "
+                                "damping ratio)")
+    cd: float = _f(ge=0, le=3, default=1.2,
+                   doc="drag coefficient of the bar's cross-flow, on its diameter times its length (a circular "
+                       "cylinder's, subcritical)")
+
+
+@dataclass(frozen=True)
 class Formation:
     """Several helicopters carrying one load between them (twin lift: the CH-54 demonstrations; Li, Horn and
     Langelaan's coordinated transport): each of the same airframe, with its own hook and its own rope (the
@@ -115,6 +139,7 @@ class Formation:
     formation: str = _f(choices=("side", "trail"), default="side",
                         doc="side by side (abreast, the line between them across the flight path) or in trail "
                             "(one behind the other)")
+    spreader_bar: SpreaderBar = _f(default=SpreaderBar(), doc="a bar between the helicopters' ropes, the load on one line below it")
 
 
 @dataclass(frozen=True)
@@ -173,6 +198,10 @@ class Config:
         below, where the formation's trim cannot converge (a rope of the default EA stretches 36 mm on 30 m under
         the 7.8 kN of half a 1,500 kg load)."""
         if self.rig.helicopters == 1:
+            if self.rig.spreader_bar.length > 0:
+                raise ConfigError(f"{path}rig.spreader_bar.length = {self.rig.spreader_bar.length:g} m with "
+                                  f"{path}rig.helicopters = 1: a spreader bar joins two helicopters' ropes; allowed: "
+                                  f"{path}rig.spreader_bar.length = 0, or {path}rig.helicopters = 2")
             return
         allowed = {"load.kind": ("point",), "sling.kind": ("elastic",), "sling.legs": (1,), "hook.count": (1,)}
         for key, ok in allowed.items():
@@ -182,12 +211,16 @@ class Config:
                 raise ConfigError(f"{path}{key} = {value} with {path}rig.helicopters = {self.rig.helicopters}: twin "
                                   f"lift hangs one point load on one rope from each helicopter's hook; allowed: "
                                   f"{path}{key} = {' or '.join(str(v) for v in ok)}")
-        reach = self.rig.separation / 2
+        bar = self.rig.spreader_bar
+        if bar.length == 0:
+            reach, to = self.rig.separation / 2, "the load below the middle of the formation"
+        else:
+            reach, to = abs(self.rig.separation - bar.length) / 2, f"its end of the {bar.length:g} m spreader bar"
         if self.sling.length <= reach * 1.05:
             raise ConfigError(f"{path}sling.length = {self.sling.length:g} m with {path}rig.separation = "
-                              f"{self.rig.separation:g} m: each rope must reach the load below the middle of the "
-                              f"formation, {reach:g} m sideways; allowed: sling.length above {1.05 * reach:g} m "
-                              f"(18 deg from the horizontal), or a smaller separation")
+                              f"{self.rig.separation:g} m: each rope must reach {to}, {reach:g} m sideways; allowed: "
+                              f"sling.length above {1.05 * reach:g} m (18 deg from the horizontal), or a smaller "
+                              "separation")
 
     def _check_rigging(self, path: str) -> None:
         """A bridle (sling.legs > 1) holds a box by its attach points; two hooks split a bridle's legs."""

@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import mujoco
 import numpy as np
 
-from ..analysis.rig_linear import linearize_rig
+from ..analysis.rig_linear import BAR_ROLES, linearize_rig
 from ..model.state import PilotControls
 from .actuators import Actuators
 from .autopilot.design import CONTROL_SCALES, SCALES, Plant, loop_margins, riccati_gain
@@ -48,6 +48,9 @@ _ROLE_SCALES = {"x": SCALES["x"], "y": SCALES["y"], "z": SCALES["z"], "roll": SC
                 "load_z": SCALES["z"]}
 _RATE_SCALES = {"x": SCALES["u"], "y": SCALES["v"], "z": SCALES["w"], "roll": SCALES["p"], "pitch": SCALES["q"],
                 "yaw": SCALES["r"], "load_x": SCALES["u"], "load_y": SCALES["v"], "load_z": SCALES["w"]}
+# a spreader bar's: as the load's where it moves with it, as a helicopter's attitude where it turns
+for _bar, _as in zip(BAR_ROLES, ("load_x", "load_y", "load_z", "roll", "roll", "yaw"), strict=True):
+    _ROLE_SCALES[_bar], _RATE_SCALES[_bar] = _ROLE_SCALES[_as], _RATE_SCALES[_as]
 
 
 @dataclass
@@ -162,14 +165,17 @@ class FormationAutopilot:
         self.t0 = rig.time
         self.integral = np.zeros(len(design.integrated))
         self.actuators = [Actuators.for_autopilot(h.controls.as_tuple(), h.config) for h in rig.helicopters]
-        # the free bodies' and the load's translations: the reference moves with the trim's ground velocity
-        starts = [h.qadr for h in rig.helicopters] + [rig.loads[0].sling.qadr]
+        # the free bodies' and the loads' translations: the reference moves with the trim's ground velocity
+        starts = [h.qadr for h in rig.helicopters] + [ld.sling.qadr for ld in rig.loads]
         self._moving = [a + k for a in starts for k in range(3)]
         # their velocities (a free joint's first three dofs, the load's slide or free joint's): world axes
-        self._moving_dofs = [a + k for a in [h.vadr for h in rig.helicopters] + [rig.loads[0].sling.vadr]
+        self._moving_dofs = [a + k for a in [h.vadr for h in rig.helicopters] + [ld.sling.vadr for ld in rig.loads]
                              for k in range(3)]
-        self._quats = [h.qadr + 3 for h in rig.helicopters]  # each helicopter's attitude in qpos (w x y z)
-        self._spins = [h.vadr + 3 for h in rig.helicopters]  # its angular velocity, body axes
+        # each free body's attitude in qpos (w x y z) and its angular velocity (its own axes): the helicopters',
+        # a spreader bar's
+        turning = [ld.sling for ld in rig.loads if ld.model.has_attitude]
+        self._quats = [h.qadr + 3 for h in rig.helicopters] + [sl.qadr + 3 for sl in turning]
+        self._spins = [h.vadr + 3 for h in rig.helicopters] + [sl.vadr + 3 for sl in turning]
         q = design.q_trim
         self._middle = np.mean([q[h.qadr:h.qadr + 3] for h in rig.helicopters], axis=0)
         self._dq = np.zeros(rig.model.nv)

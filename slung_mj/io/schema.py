@@ -156,7 +156,8 @@ FORMATION_HELICOPTER_COLUMNS = tuple(f for fields in FORMATION_HELICOPTER_TOPICS
 #: the formation's own column and array channel
 FORMATION_CHANNELS = {
     "separation": ("m", "distance between the first two helicopters' CGs"),
-    "line_points": ("m", "each line's two ends, hook then load, earth NED, flattened (lines x 2 x 3)"),
+    "line_points": ("m", "each line's two ends, top first, earth NED, flattened (lines x 2 x 3): each helicopter's "
+                         "rope; with a spreader bar, then the load's line and the bar itself (lug to lug)"),
 }
 
 

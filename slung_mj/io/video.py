@@ -356,7 +356,8 @@ class SceneRenderer:
         self._hids = [b for b in range(model.nbody)
                       if model.body(b).name == "helicopter" or model.body(b).name.endswith("/helicopter")]
         self._hid = self._hids[0]
-        self._lid = model.body("load").id if _has_body(model, "load") else -1
+        # the load: ``load``, or ``load/load`` where a spreader bar is a load of the rig too
+        self._lid = next((model.body(n).id for n in ("load", "load/load") if _has_body(model, n)), -1)
 
     def scene(self, qpos) -> None:
         """Pose the model at ``qpos`` and update the renderer's scene from the camera preset."""

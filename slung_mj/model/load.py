@@ -21,6 +21,7 @@ import math
 from typing import TYPE_CHECKING, ClassVar
 
 import mujoco
+import numpy as np
 
 from ..config import Config
 from . import names
@@ -69,6 +70,16 @@ class LoadModel:
         #: the name prefixes of its own elements (``load``) and of the helicopter a swivel ties it to, set by
         #: slung_mj.model.rig before the load is added; all empty in the default rig
         self.prefixes = names.Prefixes()
+
+    @property
+    def suspended_mass(self) -> float:
+        """What the sling holding it carries [kg]: the load's mass (a spreader bar's: its own and its load's)."""
+        return self.mass
+
+    def lug_offset(self, lug: int | None) -> np.ndarray:
+        """Where a sling holds it, from its attachment site, body frame [m], shape (3,): every sling at the
+        attachment site (a spreader bar has a lug at each end)."""
+        return np.zeros(3)
 
     @property
     def has_drag(self) -> bool:

@@ -20,6 +20,9 @@ LOAD_SLIDE = "load_{axis}"  #: point load on a tendon: slide joints x, y, z (HAL
 LOAD_SWING = "load_swing"  #: load on a chain: ball joint under the last link
 LOAD_ATTACH = "load_attach"  #: site where the sling meets the load
 HOOK = "hook"  #: cargo-hook site on the helicopter
+SPREADER_BAR = "spreader_bar"  #: a twin lift's spreader bar: its part name (its body is ``spreader_bar/load``)
+BAR_LUG = "lug_{end}"  #: site of the spreader bar's rope lug at end 1 or 2 (helicopter_1's rope: end 1)
+BAR_LOWER_LUG = "lower_lug"  #: site of the spreader bar's lug below its middle, where the load's line hangs
 HOOK_CELL = "hook_cell"  #: chain: site on the first link at the hook, where the hook force is sensed
 CG = "cg"  #: site at the CG, FRD axes
 IMU = "imu"  #: IMU site at the CG, FRD axes
@@ -56,6 +59,7 @@ HELICOPTER_GEOMS = ("cabin", "canopy", "tail_boom", "fin", "tailplane", "mast", 
                     "tail_rotor_disc", "skid_left", "skid_right", "cabin_collision")
 MATERIAL_ROPE = "rope"  #: the sling (scene.xml)
 MATERIAL_LOAD = "load"  #: the load (scene.xml)
+MATERIAL_BAR = "metal"  #: a spreader bar (scene.xml's metal, as the helicopter's skids)
 
 # ----------------------------------------------------------------------------- keyframes
 

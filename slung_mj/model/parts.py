@@ -173,7 +173,8 @@ class LoadPart:
         name, prefix: its name and its elements' name prefix (``""`` where the rig has one load).
         model: its :class:`~slung_mj.model.load.LoadModel`.
         sling, helicopter: its first suspension's sling and helicopter (the sling gives the load's velocity;
-            a box's swivel ties it to that helicopter).
+            a box's swivel ties it to that helicopter; under a spreader bar, the helicopter of the bar's first
+            rope).
     """
 
     def __init__(self, name: str, prefix: str, load: LoadModel, sling: SlingBase, helicopter: HelicopterPart,
@@ -210,10 +211,11 @@ class SuspensionPart:
 
     Attributes:
         name, prefix: its name and its elements' name prefix (``""`` where the rig has one suspension).
-        sling: its :class:`~slung_mj.model.sling.SlingModel`; helicopter, load: the parts it joins.
+        sling: its :class:`~slung_mj.model.sling.SlingModel`; helicopter, load: the parts it joins (helicopter
+            None: the line from a spreader bar's lower lug, which holds no hook).
     """
 
-    def __init__(self, name: str, prefix: str, sling: SlingBase, helicopter: HelicopterPart, load: LoadPart,
+    def __init__(self, name: str, prefix: str, sling: SlingBase, helicopter: HelicopterPart | None, load: LoadPart,
                  data: mujoco.MjData):
         self.name, self.prefix, self.sling, self.helicopter, self.load = name, prefix, sling, helicopter, load
         self.data = data
@@ -235,6 +237,8 @@ class SuspensionPart:
         world z, ``tau`` on the load and ``-tau`` on the helicopter).
         """
         d = self.data
+        if self.helicopter is None:
+            raise ValueError(f"suspension {self.name!r} hangs from a spreader bar, not from a hook")
         r_fe = frames.mj_xmat_to_dcm(d.xmat[self.helicopter.bid])
         if self.sling.tandem:  # two hooks: each one's force at its own arm
             f_hooks = [r_fe.T @ frames.world_to_ned(f) for f in self.sling.hook_forces(d)]
@@ -265,7 +269,7 @@ class SuspensionPart:
     def sling_points(self) -> np.ndarray:
         """The sling as a polyline from the hook to the load attachment, earth NED [m], shape (K, 3)."""
         d = self.data
-        pts = [d.site_xpos[self.helicopter.hook_sid], *self.sling.points(d), d.site_xpos[self.sling.attach_sid]]
+        pts = [d.site_xpos[self.sling.hook_sid], *self.sling.points(d), d.site_xpos[self.sling.attach_sid]]
         return frames.world_to_ned(np.array(pts))
 
 
@@ -282,8 +286,9 @@ def make_parts(rig: RigSpec, model: mujoco.MjModel, data: mujoco.MjData, slings:
     for j in range(len(rig.loads)):
         k = rig.holders(j)[0]
         loads.append(LoadPart(rig.name("load", j), rig.prefix("load", j), slings[k].load, slings[k],
-                              helis[rig.suspensions[k].helicopter], data))
+                              helis[rig.top_helicopter(k)], data))
     suspensions = tuple(SuspensionPart(rig.name("suspension", k), rig.prefix("suspension", k), slings[k],
-                                       helis[s.helicopter], loads[s.load], data)
+                                       helis[s.helicopter] if s.helicopter is not None else None, loads[s.load],
+                                       data)
                         for k, s in enumerate(rig.suspensions))
     return helis, suspensions, tuple(loads)

@@ -33,6 +33,7 @@ The built parts (:mod:`slung_mj.model.parts`) carry their readers: ``HelicopterP
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -53,6 +54,7 @@ from .sling import SlingBase, TendonSling, make_sling
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
+    from .load import LoadModel
     from .state import FlightState
 
 __all__ = ["FORMATION_NAME", "HelicopterSpec", "SuspensionSpec", "LoadSpec", "RigSpec", "compose", "make_slings",
@@ -83,17 +85,22 @@ class HelicopterSpec:
 
 @dataclass(frozen=True)
 class SuspensionSpec:
-    """One helicopter's hook to one load, by their indices in the rig.
+    """One helicopter's hook to one load, by their indices in the rig (or a spreader bar's lower lug to one load).
 
     Attributes:
-        config: whose ``sling`` section it is (None: its helicopter's configuration).
+        helicopter: the helicopter whose hook holds it; None: it hangs from the lower lug of load ``above``.
+        config: whose ``sling`` section it is (None: its helicopter's configuration, or the rig's).
         name: its name prefix where the rig has several suspensions (None: ``sling<i>``).
+        above: the spreader bar (a load index) whose lower lug holds it, where ``helicopter`` is None.
+        lug: the rope lug of its load (a spreader bar) it holds, 0 or 1 (None: the load's attachment site).
     """
 
-    helicopter: int = 0
+    helicopter: int | None = 0
     load: int = 0
     config: Config | None = None
     name: str | None = None
+    above: int | None = None
+    lug: int | None = None
 
 
 @dataclass(frozen=True)
@@ -102,10 +109,13 @@ class LoadSpec:
 
     Attributes:
         name: its name prefix where the rig has several loads (None: ``load<i>``).
+        bar: it is the spreader bar of ``config.rig.spreader_bar`` (:mod:`slung_mj.model.spreader`), not the
+            ``load`` section's load.
     """
 
     config: Config
     name: str | None = None
+    bar: bool = False
 
 
 #: the name of a formation's i-th helicopter (1-based, as the logs' ``/helicopter_1/...`` topics)
@@ -155,8 +165,9 @@ class RigSpec:
         """The rig of ``config``'s ``rig`` section: ``rig.helicopters`` of its airframe heading north, their CGs
         ``rig.separation`` apart (``side``: abreast, ``helicopter_1`` to port, i.e. west; ``trail``:
         ``helicopter_1`` leading), the middle of the formation at ``altitude`` [m], each holding the one load on
-        its own rope (the ``sling`` section).  One helicopter: :meth:`single`.  ``euler``: each helicopter's
-        initial attitude (None: level)."""
+        its own rope (the ``sling`` section), or, with ``rig.spreader_bar.length`` > 0, each rope holding one end
+        of the bar and the load on its line below the bar's middle (the load first among the loads, the bar
+        second).  One helicopter: :meth:`single`.  ``euler``: each helicopter's initial attitude (None: level)."""
         n = config.rig.helicopters
         if n == 1:
             return cls.single(config, position_world=(0.0, 0.0, altitude))
@@ -168,16 +179,28 @@ class RigSpec:
         euler = [(0.0, 0.0, 0.0)] * n if euler is None else euler
         helis = tuple(HelicopterSpec(config, (x, y, altitude), euler=tuple(e), name=FORMATION_NAME.format(i=i + 1))
                       for i, ((x, y), e) in enumerate(zip(offsets, euler, strict=True)))
-        return cls(config, helis, tuple(SuspensionSpec(i, 0) for i in range(n)), (LoadSpec(config),))
+        bar = config.rig.spreader_bar
+        if bar.length == 0:
+            return cls(config, helis, tuple(SuspensionSpec(i, 0) for i in range(n)), (LoadSpec(config),))
+        line = dataclasses.replace(config, sling=dataclasses.replace(config.sling, length=bar.line_length))
+        ropes = tuple(SuspensionSpec(i, 1, lug=i, name=FORMATION_NAME.format(i=i + 1)) for i in range(n))
+        return cls(config, helis, (*ropes, SuspensionSpec(None, 0, line, "load_line", above=1)),
+                   (LoadSpec(config, "load"), LoadSpec(config, names.SPREADER_BAR, bar=True)))
 
     def _check(self) -> None:
         nh, nl = len(self.helicopters), len(self.loads)
         if nh == 0:
             raise ValueError("a rig needs at least one helicopter")
         for k, s in enumerate(self.suspensions):
-            if not (0 <= s.helicopter < nh and 0 <= s.load < nl):
-                raise ValueError(f"suspension {k}: helicopter {s.helicopter}, load {s.load}; the rig has "
-                                 f"{nh} helicopter(s) and {nl} load(s)")
+            top_ok = (0 <= s.helicopter < nh and s.above is None) if s.helicopter is not None else (
+                s.above is not None and 0 <= s.above < nl and self.loads[s.above].bar and s.above != s.load)
+            if not (top_ok and 0 <= s.load < nl):
+                raise ValueError(f"suspension {k}: helicopter {s.helicopter}, above {s.above}, load {s.load}; the "
+                                 f"rig has {nh} helicopter(s) and {nl} load(s), and a suspension hangs from a "
+                                 "helicopter or from a spreader bar above its load")
+            if (s.lug is not None) != self.loads[s.load].bar or (s.lug is not None and s.lug not in (0, 1)):
+                raise ValueError(f"suspension {k}: lug {s.lug}; a spreader bar is held by its lugs 0 and 1, any "
+                                 "other load by its attachment site (lug None)")
             if self.sling_config(k).sling.kind == "chain" and (nh, len(self.suspensions), nl) != (1, 1, 1):
                 raise ValueError(f"suspension {k}: sling.kind = chain only in the default rig (one helicopter, "
                                  "one suspension, one load); use a rigid or elastic sling")
@@ -215,7 +238,22 @@ class RigSpec:
     def sling_config(self, k: int) -> Config:
         """The configuration whose ``sling`` section suspension ``k`` has."""
         s = self.suspensions[k]
-        return s.config if s.config is not None else self.helicopters[s.helicopter].config
+        if s.config is not None:
+            return s.config
+        return self.helicopters[s.helicopter].config if s.helicopter is not None else self.config
+
+    def hanging_order(self) -> list[int]:
+        """The loads in the order they can be hung: each after whatever holds it (a load under a spreader bar
+        after the bar)."""
+        return sorted(range(len(self.loads)), key=lambda j: self.holders(j)[0])
+
+    def top_helicopter(self, k: int) -> int:
+        """The helicopter at the top of suspension ``k``: its own, or the one holding the spreader bar above it
+        (through the bar's first rope)."""
+        s = self.suspensions[k]
+        while s.helicopter is None:
+            s = self.suspensions[self.holders(s.above)[0]]
+        return s.helicopter
 
     def holders(self, j: int) -> list[int]:
         """The suspensions holding load ``j``, in order (the first one adds the load's body and joints)."""
@@ -228,7 +266,9 @@ class RigSpec:
 def make_slings(rig: RigSpec) -> list[SlingBase]:
     """Suspension k's sling model, each carrying its load's model (one model per load, shared by the
     suspensions that hold it)."""
-    loads = [make_load(ld.config) for ld in rig.loads]
+    from .spreader import SpreaderBarModel
+
+    loads = [SpreaderBarModel(ld.config) if ld.bar else make_load(ld.config) for ld in rig.loads]
     return [make_sling(rig.sling_config(k), loads[s.load]) for k, s in enumerate(rig.suspensions)]
 
 
@@ -237,16 +277,17 @@ def _hook_world(spec: mujoco.MjSpec, prefix: str, config: Config) -> np.ndarray:
     return np.array(spec.body(prefix + names.HELICOPTER).pos) + np.array(frd_to_flu(config.hook_position))
 
 
-def _shared_hang_point(rig: RigSpec, j: int, hooks: Sequence[np.ndarray]) -> np.ndarray:
+def _shared_hang_point(rig: RigSpec, j: int, hooks: Sequence[np.ndarray], load: LoadModel) -> np.ndarray:
     """Where load ``j``'s attachment hangs when several ropes hold it, MuJoCo world [m]: below the centroid of
     their hooks ``hooks`` (MuJoCo world [m], in :meth:`RigSpec.holders` order), as high as the ropes' unstretched
     lengths allow (the tightest one just taut; not an equilibrium of an uneven rig: the load settles from
-    there)."""
+    there).  A spreader bar (``load``, level and unturned) is held at its lugs, each rope reaching its own."""
     ks = rig.holders(j)
     centre = np.mean(hooks, axis=0)
     z = math.inf
     for k, hook in zip(ks, hooks, strict=True):
-        length, reach = rig.sling_config(k).sling.length, float(np.hypot(*(hook[:2] - centre[:2])))
+        lug = centre + load.lug_offset(rig.suspensions[k].lug)
+        length, reach = rig.sling_config(k).sling.length, float(np.hypot(*(hook[:2] - lug[:2])))
         if reach >= length:
             raise ValueError(f"suspension {k}: sling.length = {length:g} m cannot reach load {j}, {reach:.2f} m "
                              "sideways from its hook (the load starts below the centroid of its hooks)")
@@ -295,8 +336,9 @@ def compose(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjSpec:
     else:
         _add_helicopters(spec, rig)
     for k, (s, sling) in enumerate(zip(rig.suspensions, slings, strict=True)):
-        hp, lp = rig.prefix("helicopter", s.helicopter), rig.prefix("load", s.load)
+        hp, lp = rig.prefix("helicopter", rig.top_helicopter(k)), rig.prefix("load", s.load)
         sling.prefixes = names.Prefixes(hp, rig.prefix("suspension", k), lp)
+        _set_ends(rig, k, sling, slings)
         holders = rig.holders(s.load)
         if k != holders[0]:
             if not isinstance(sling, TendonSling):  # pragma: no cover - RigSpec refuses a chain here
@@ -305,13 +347,34 @@ def compose(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjSpec:
             continue
         # the load's swivel (a box's) ties it to the helicopter of its first suspension
         sling.load.prefixes = names.Prefixes(hp, "", lp)
-        if len(holders) == 1:
+        if s.above is not None:  # under a spreader bar: its lower lug, the bar level as compose placed it
+            bar = slings[rig.holders(s.above)[0]].load
+            sling.add_to_spec(spec, np.array(spec.body(bar.prefixes.load + names.LOAD).pos)
+                              - [0.0, 0.0, bar.lug_height])
+        elif len(holders) == 1:
             sling.add_to_spec(spec, _hook_world(spec, hp, rig.helicopters[s.helicopter].config))
         else:  # level hooks here: build_rig_model hangs it again from the compiled hooks
             hooks = [_hook_world(spec, rig.prefix("helicopter", rig.suspensions[i].helicopter),
                                  rig.helicopters[rig.suspensions[i].helicopter].config) for i in holders]
-            sling.add_to_spec(spec, _shared_hang_point(rig, s.load, hooks) + [0.0, 0.0, sling.sling.length])
+            sling.add_to_spec(spec, _shared_hang_point(rig, s.load, hooks, sling.load)
+                              + [0.0, 0.0, sling.sling.length])
     return spec
+
+
+def _set_ends(rig: RigSpec, k: int, sling: SlingBase, slings: Sequence[SlingBase]) -> None:
+    """Suspension ``k``'s ends where they are not a hook and a load's attachment site: a rope to a spreader
+    bar's lug, or the line from its lower lug (:attr:`SlingBase.ends`)."""
+    s = rig.suspensions[k]
+    body, upper, lower = sling.end_names()
+    if s.above is not None:
+        bar = slings[rig.holders(s.above)[0]].load
+        bar.prefixes = names.Prefixes("", "", rig.prefix("load", s.above))
+        body, upper = bar.prefixes.load + names.LOAD, bar.lower_lug_site
+    if s.lug is not None:
+        sling.load.prefixes = names.Prefixes(sling.prefixes.helicopter, "", sling.prefixes.load)
+        lower = sling.load.lug_site(s.lug)
+    if s.above is not None or s.lug is not None:
+        sling.ends = (body, upper, lower)
 
 
 def build_rig_model(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjModel:
@@ -339,15 +402,17 @@ def build_rig_model(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjModel
         mujoco.mj_kinematics(model, data)
         for sling in slings:
             sling.bind(model)
-        for j in range(len(rig.loads)):
+        for j in rig.hanging_order():
             ks = rig.holders(j)
             sling = slings[ks[0]]
             hook_w = data.site_xpos[sling.hook_sid].copy()
             if len(ks) > 1:
                 # the first sling's hang from a point above the shared one: its attachment lands on it
-                point = _shared_hang_point(rig, j, [data.site_xpos[slings[k].hook_sid].copy() for k in ks])
+                point = _shared_hang_point(rig, j, [data.site_xpos[slings[k].hook_sid].copy() for k in ks],
+                                           sling.load)
                 hook_w = point + [0.0, 0.0, sling.sling.length + sling.static_stretch()]
             sling.hang(data, hook_w, np.zeros(3), np.eye(3), np.zeros(3), exact=False)
+            mujoco.mj_kinematics(model, data)  # the next load may hang from this one
         model.key_qpos[model.key(names.KEY_HOVER).id] = data.qpos
         return model
     finally:
@@ -413,6 +478,17 @@ class Rig(CallbackOwner):
 
     #: what the compiled callback calls back in its Python mode (slung_mj.model.hotpath._python_rest)
     _python_part = _apply_forces
+
+    @property
+    def ropes(self) -> tuple:
+        """Each helicopter's rope, the suspension from its hook, in the helicopters' order (a formation's helicopter
+        has one hook and one rope; a spreader bar's line to the load is no helicopter's)."""
+        return tuple(next(s for s in self.suspensions if s.helicopter is h) for h in self.helicopters)
+
+    @property
+    def bar(self):
+        """The spreader bar's part (a :class:`~slung_mj.model.parts.LoadPart`), or None."""
+        return next((ld for ld, spec in zip(self.loads, self.spec.loads, strict=True) if spec.bar), None)
 
     def flight_states(self) -> list[FlightState]:
         """Each helicopter's flight state, in the rig's order."""

@@ -63,7 +63,7 @@ def sample_formation(rig: Rig, schema: Schema, keys: dict[str, tuple[str, ...]] 
     d = rig.data
     keys = keys or _keys(schema)
     row: dict = {"t": float(d.time)}
-    for h, s in zip(rig.helicopters, rig.suspensions, strict=True):
+    for h, s in zip(rig.helicopters, rig.ropes, strict=True):
         fs = h.flight_state(rig.wind)
         rs = h.helicopter.rotor_state()
         hook = frames.world_to_ned(d.site_xpos[h.hook_sid])
@@ -78,7 +78,11 @@ def sample_formation(rig: Rig, schema: Schema, keys: dict[str, tuple[str, ...]] 
     row["separation"] = float(np.linalg.norm(a - b))
     row["qpos"] = np.array(d.qpos, dtype=float)
     row["load_quat"] = load.quaternion()
-    row["line_points"] = np.concatenate([s.sling_points()[[0, -1]].reshape(-1) for s in rig.suspensions])
+    lines = [s.sling_points()[[0, -1]].reshape(-1) for s in rig.suspensions]
+    bar = rig.bar
+    if bar is not None:  # the bar itself, drawn as one more line: its lugs' ends
+        lines.append(frames.world_to_ned(d.site_xpos[[s.sling.attach_sid for s in rig.ropes]]).reshape(-1))
+    row["line_points"] = np.concatenate(lines)
     return row
 
 
@@ -91,8 +95,10 @@ def _end_of(rig: Rig, clearance: float) -> tuple[RunStatus, str] | None:
     for h in rig.helicopters:
         if d.xpos[h.bid][2] <= 0.0:
             return RunStatus.CRASHED, f"{h.name} reached the ground at t = {d.time:.2f} s"
-    if d.xpos[rig.loads[0].model.bid][2] <= 0.0:
-        return RunStatus.CRASHED, f"the load reached the ground at t = {d.time:.2f} s"
+    for ld in rig.loads:
+        if d.xpos[ld.model.bid][2] <= 0.0:
+            what = "the load" if ld is rig.loads[0] else f"the {ld.name.replace('_', ' ')}"
+            return RunStatus.CRASHED, f"{what} reached the ground at t = {d.time:.2f} s"
     hs = rig.helicopters
     for i in range(len(hs)):
         for j in range(i + 1, len(hs)):
@@ -191,6 +197,9 @@ class _FormationRun(RunFiles):
         ap = FormationAutopilot(rig, self.design, path=script.path, heading=script.heading)
         self._lows = {n: [math.inf] * 4 for n in self.trim.names}
         self._closest = math.inf
+        # a spreader bar's line to the load: no helicopter's column holds its tension, the summary its largest
+        self._load_line = next((s for s in rig.suspensions if s.helicopter is None), None)
+        self._line_max = -math.inf
         t0 = time.perf_counter()
         try:
             with _Interrupts() as stop:
@@ -240,6 +249,8 @@ class _FormationRun(RunFiles):
         row = sample_formation(self.rig, self.schema, keys)
         self.record.append(row)
         self._closest = min(self._closest, row["separation"])
+        if self._load_line is not None:
+            self._line_max = max(self._line_max, self._load_line.tension())
         for n, lo in self._lows.items():
             for i, c in enumerate(_CONTROLS):
                 lo[i] = min(lo[i], row[f"{n}.{c}"])
@@ -259,6 +270,8 @@ class _FormationRun(RunFiles):
                    "max_tension_N": max((v for n in trim.names if (v := record.nanmax(f"{n}.tension")) is not None),
                                         default=None),
                    **{f"max_tension_{n}_N": record.nanmax(f"{n}.tension") for n in trim.names},
+                   **({"max_tension_load_line_N": self._line_max, "spreader_bar_m": cfg.rig.spreader_bar.length}
+                      if self._load_line is not None and math.isfinite(self._line_max) else {}),
                    "static_tension_N": cfg.load_mass * cfg.environment.gravity, "trim": trim.as_dict(),
                    "airframe": cfg.airframe.name, "sling": cfg.sling.kind, "load": cfg.load.kind,
                    "physics_timestep": rig.model.opt.timestep, "rows": len(record), "controller": "formation",

@@ -149,13 +149,24 @@ class SlingBase:
         #: the name prefixes of its helicopter, itself and its load (set by slung_mj.model.rig before the sling
         #: adds itself; all empty in the default rig)
         self.prefixes = names.Prefixes()
+        #: (the body it hangs from, the site it hangs from, the site it holds) where they are not its helicopter,
+        #: its hook and its load's attachment site (a spreader bar's lines; set by slung_mj.model.rig)
+        self.ends: tuple[str, str, str] | None = None
+
+    def end_names(self) -> tuple[str, str, str]:
+        """The names of the body it hangs from, the site it hangs from and the site it holds: its helicopter,
+        its hook and its load's attachment site, unless :attr:`ends` says otherwise."""
+        if self.ends is not None:
+            return self.ends
+        p = self.prefixes
+        return p.helicopter + names.HELICOPTER, p.helicopter + names.HOOK, p.load + names.LOAD_ATTACH
 
     def bind(self, model: mujoco.MjModel) -> None:
-        p = self.prefixes
+        body, upper, lower = self.end_names()
         self.model = model
-        self.hid = model.body(p.helicopter + names.HELICOPTER).id
-        self.hook_sid = model.site(p.helicopter + names.HOOK).id
-        self.attach_sid = model.site(p.load + names.LOAD_ATTACH).id
+        self.hid = model.body(body).id
+        self.hook_sid = model.site(upper).id
+        self.attach_sid = model.site(lower).id
         self.load.bind(model)
 
     def timestep(self, base: float) -> float:

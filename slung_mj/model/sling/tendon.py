@@ -63,14 +63,15 @@ class TendonSling(SlingBase):
         load.add_geoms(body)
 
     def add_rope(self, spec: mujoco.MjSpec) -> None:
-        """The tendon from the hook to the load's attachment site (both in ``spec``), its tension and its
-        length sensor."""
+        """The tendon from the hook to the load's attachment site (both in ``spec``; or the ends
+        :meth:`~slung_mj.model.sling.base.SlingBase.end_names` names), its tension and its length sensor."""
         sl, p = self.sling, self.prefixes
         # the drawn width is at least 4 cm, so that the rope shows in a video of a 15 m sling
         ten = spec.add_tendon(name=p.sling + names.SLING, width=max(sl.diameter / 2, 0.04),
                               material=names.MATERIAL_ROPE, group=names.GROUP_SLUNG)
-        ten.wrap_site(p.helicopter + names.HOOK)
-        ten.wrap_site(p.load + names.LOAD_ATTACH)
+        _, upper, lower = self.end_names()
+        ten.wrap_site(upper)
+        ten.wrap_site(lower)
         self._add_tension(spec, ten)
         spec.add_sensor(name=p.sling + names.SENSOR_SLING_LENGTH, type=mujoco.mjtSensor.mjSENS_TENDONPOS,
                         objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=ten.name)
@@ -346,7 +347,7 @@ class ElasticSling(TendonSling):
         sl = config.sling
         self._L0 = sl.length
         self._c = sl.stiffness
-        self._d = 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * max(load.mass, 1e-9))  # HALAS eq. 18
+        self._d = 2.0 * sl.damping_ratio * math.sqrt(sl.stiffness * max(load.suspended_mass, 1e-9))  # HALAS eq. 18
         self._L0_rate = 0.0
         self.ctrl_adr = names.CTRL_SLING
         # (L0, L0_rate, c, d) as the compiled force callback reads them (slung_mj.model.hotpath)
@@ -386,7 +387,7 @@ class ElasticSling(TendonSling):
         # a longer rope is softer: c = EA / L (HALAS eq. 17); d = 2 D sqrt(c m_L) (eq. 18) with the load's mass
         sl = self.sling
         self._c = sl.axial_stiffness / self._L0
-        self._d = 2.0 * sl.damping_ratio * math.sqrt(self._c * max(self.load.mass, 1e-9))
+        self._d = 2.0 * sl.damping_ratio * math.sqrt(self._c * max(self.load.suspended_mass, 1e-9))
         self._rope_changed()
 
     def apply(self, data: mujoco.MjData) -> None:
@@ -404,7 +405,7 @@ class ElasticSling(TendonSling):
         return float(data.ctrl[self.ctrl_adr])
 
     def static_stretch(self) -> float:
-        return self.load.mass * self.config.environment.gravity / self._c
+        return self.load.suspended_mass * self.config.environment.gravity / self._c
 
     def _guess_length(self, tension: float) -> float:
         return self.sling.length + tension / self.sling.stiffness
