@@ -123,10 +123,11 @@ def rig_modes(model: LinearModel, rig) -> list[Mode]:
     lam, vec = np.linalg.eig(model.A)
     left = np.linalg.pinv(vec)
     out = []
+    helicopters = names[:len(rig.helicopters)]
     for mode in analyse(model):
         k = int(np.argmin(np.abs(lam - mode.eigenvalue)))
         out.append(replace(mode, name=f"{_motion(mode, model.pendulum_frequency)}: "
-                                      f"{_parts_moving(vec[:, k], left[k, :], part, names, names[:len(rig.helicopters)])}"))
+                                      f"{_parts_moving(vec[:, k], left[k, :], part, names, helicopters)}"))
     return out
 
 

@@ -139,7 +139,8 @@ class Formation:
     formation: str = _f(choices=("side", "trail"), default="side",
                         doc="side by side (abreast, the line between them across the flight path) or in trail "
                             "(one behind the other)")
-    spreader_bar: SpreaderBar = _f(default=SpreaderBar(), doc="a bar between the helicopters' ropes, the load on one line below it")
+    spreader_bar: SpreaderBar = _f(default=SpreaderBar(),
+                                   doc="a bar between the helicopters' ropes, the load on one line below it")
 
 
 @dataclass(frozen=True)
