@@ -214,19 +214,30 @@ def _solve(rig: Rig, x0: np.ndarray, v_ned: np.ndarray, positions: np.ndarray, t
     """The formation's trim at the ground velocity ``v_ned`` (earth NED [m/s]) from ``x0``: (unknowns, max
     |residual|); TrimError if it does not converge."""
     n = len(rig.helicopters)
+    # the solver's unknowns are shifted so that its difference steps (each unknown's size times 1.5e-8) are
+    # neither coarse nor lost in round-off: the loads' positions from the formation's middle (a position hundreds
+    # of metres up steps too coarsely for a stiff line), a bar's rotation vector from -1 rad (near zero, its steps
+    # would be 1e-12 rad and its column of the Jacobian noise)
+    shift = np.zeros_like(x0)
+    i = 6 * n
+    for size in _load_sizes(rig):
+        shift[i:i + 3] = positions.mean(axis=0)
+        shift[i + 3:i + size] = -1.0
+        i += size
 
-    def fun(x):
+    def fun(xr):
+        x = xr + shift
         # probes far outside any physical range are held at +-1.5 rad (as the single trim's)
         x = np.concatenate([np.clip(x[:6 * n], -1.5, 1.5), x[6 * n:]])
         set_rig_state(rig, x, v_ned, positions)
         return _residual(rig)
 
-    sol, res = _solve_root(fun, x0, tol, 6 * n)
+    sol, res = _solve_root(fun, x0 - shift, tol, 6 * n)
     err = float(np.max(np.abs(res))) if np.all(np.isfinite(res)) else float("inf")
     if not np.all(np.isfinite(sol.x)) or not _converged(res, 6 * n):
         why = " ".join(str(sol.message).split())
         raise TrimError(f"formation trim did not converge at V = {airspeed:.1f} m/s (max residual {err:.2e}): {why}")
-    return sol.x, err
+    return sol.x + shift, err
 
 
 def _result(rig: Rig, x: np.ndarray, v_ned: np.ndarray, positions: np.ndarray, airspeed: float,
