@@ -390,6 +390,28 @@ def twin_lift_trim() -> str:
     return "\n".join(lines) + f"\n\nInstalled: {installed:.0f} kW each; {alone}."
 
 
+def rig_fields() -> str:
+    """The ``rig`` section's fields (``rig.helicopters``, ..., ``rig.spreader_bar.*``): name, default and the
+    field's own doc, from the configuration classes."""
+    from dataclasses import fields
+
+    from slung_mj.config import Formation
+    from slung_mj.units import SI_UNIT
+
+    def rows(cls, prefix):
+        for f in fields(cls):
+            default, meta = getattr(cls(), f.name), f.metadata
+            if hasattr(default, "__dataclass_fields__"):
+                yield from rows(type(default), f"{prefix}{f.name}.")
+                continue
+            unit = SI_UNIT.get(meta["unit"], "") if meta["unit"] != "dimensionless" else ""
+            shown = f"`{default}`" if isinstance(default, str) else f"{default:g}{' ' + unit if unit else ''}"
+            allowed = f" ({', '.join(meta['choices'])})" if meta.get("choices") else ""
+            yield f"| `{prefix}{f.name}` | {shown} | {meta['doc']}{allowed} |"
+
+    return "\n".join(["| field | default | meaning |", "|---|---|---|", *rows(Formation, "rig.")])
+
+
 #: block name -> (page under docs/, function, cheap): a cheap block is rewritten by default and checked by
 #: tests/test_docs.py
 BLOCKS = {
@@ -405,6 +427,7 @@ BLOCKS = {
     "thanapalan-finding": ("studies.md", thanapalan_finding, False),
     "learning-results": ("learning.md", learning_results, True),
     "twin-lift-trim": ("model/twin-lift.md", twin_lift_trim, True),
+    "rig-fields": ("model/twin-lift.md", rig_fields, True),
     "learning-headline": ("../README.md", learning_headline, True),
 }
 BENCH = ("speed.md", "bench")
