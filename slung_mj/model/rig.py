@@ -188,26 +188,10 @@ class RigSpec:
                    (LoadSpec(config, "load"), LoadSpec(config, names.SPREADER_BAR, bar=True)))
 
     def _check(self) -> None:
-        nh, nl = len(self.helicopters), len(self.loads)
-        if nh == 0:
+        if not self.helicopters:
             raise ValueError("a rig needs at least one helicopter")
-        for k, s in enumerate(self.suspensions):
-            top_ok = (0 <= s.helicopter < nh and s.above is None) if s.helicopter is not None else (
-                s.above is not None and 0 <= s.above < nl and self.loads[s.above].bar and s.above != s.load)
-            if not (top_ok and 0 <= s.load < nl):
-                raise ValueError(f"suspension {k}: helicopter {s.helicopter}, above {s.above}, load {s.load}; the "
-                                 f"rig has {nh} helicopter(s) and {nl} load(s), and a suspension hangs from a "
-                                 "helicopter or from a spreader bar above its load")
-            if (s.lug is not None) != self.loads[s.load].bar or (s.lug is not None and s.lug not in (0, 1)):
-                raise ValueError(f"suspension {k}: lug {s.lug}; a spreader bar is held by its lugs 0 and 1, any "
-                                 "other load by its attachment site (lug None)")
-            if self.sling_config(k).sling.kind == "chain" and (nh, len(self.suspensions), nl) != (1, 1, 1):
-                raise ValueError(f"suspension {k}: sling.kind = chain only in the default rig (one helicopter, "
-                                 "one suspension, one load); use a rigid or elastic sling")
-            if self.sling_config(k).sling.legs > 1 and len(self.holders(s.load)) > 1:
-                raise ValueError(f"suspension {k}: a bridle (sling.legs = {self.sling_config(k).sling.legs}) holds "
-                                 f"load {s.load} alone; a load shared by several suspensions hangs on one rope "
-                                 "from each (sling.legs = 1)")
+        for k in range(len(self.suspensions)):
+            self._check_suspension(k)
         held = {s.load for s in self.suspensions}
         for j, ld in enumerate(self.loads):
             if ld.config.load.kind == "none":
@@ -219,6 +203,28 @@ class RigSpec:
             given = [self.name(kind, i) for i in range(len(parts))]
             if len(set(given)) != len(given) or any(not n or "/" in n for n in given):
                 raise ValueError(f"{kind} names {given}: each must be unique, non-empty and without '/'")
+
+    def _check_suspension(self, k: int) -> None:
+        """Suspension ``k`` joins parts the rig has, from a hook or a spreader bar above its load, holding a bar by
+        one of its two lugs and any other load by its attachment site; a chain only in the default rig, a bridle
+        only on a load it holds alone."""
+        s, nh, nl = self.suspensions[k], len(self.helicopters), len(self.loads)
+        top_ok = (0 <= s.helicopter < nh and s.above is None) if s.helicopter is not None else (
+            s.above is not None and 0 <= s.above < nl and self.loads[s.above].bar and s.above != s.load)
+        if not (top_ok and 0 <= s.load < nl):
+            raise ValueError(f"suspension {k}: helicopter {s.helicopter}, above {s.above}, load {s.load}; the rig "
+                             f"has {nh} helicopter(s) and {nl} load(s), and a suspension hangs from a helicopter or "
+                             "from a spreader bar above its load")
+        if (s.lug is not None) != self.loads[s.load].bar or (s.lug is not None and s.lug not in (0, 1)):
+            raise ValueError(f"suspension {k}: lug {s.lug}; a spreader bar is held by its lugs 0 and 1, any other "
+                             "load by its attachment site (lug None)")
+        sling = self.sling_config(k).sling
+        if sling.kind == "chain" and (nh, len(self.suspensions), nl) != (1, 1, 1):
+            raise ValueError(f"suspension {k}: sling.kind = chain only in the default rig (one helicopter, one "
+                             "suspension, one load); use a rigid or elastic sling")
+        if sling.legs > 1 and len(self.holders(s.load)) > 1:
+            raise ValueError(f"suspension {k}: a bridle (sling.legs = {sling.legs}) holds load {s.load} alone; a "
+                             "load shared by several suspensions hangs on one rope from each (sling.legs = 1)")
 
     def _parts(self, kind: str) -> tuple:
         return {"helicopter": self.helicopters, "suspension": self.suspensions, "load": self.loads}[kind]
