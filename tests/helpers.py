@@ -138,3 +138,32 @@ def relative_messages(path) -> list[tuple[str, int, bytes]]:
             data = m.SerializeToString()
         out.append((channel.topic, msg.log_time - start, data))
     return out
+
+
+def assert_eigenvalues_match_transition(lam: np.ndarray, transition: np.ndarray, dt: float,
+                                        floor: float = 1e-4) -> None:
+    """Every continuous-time eigenvalue ``lam`` against log(mu) / ``dt`` of a one-step transition matrix
+    (MuJoCo's ``mjd_transitionFD``), paired one to one (the assignment of least total distance): within 1 % of
+    its magnitude, or ``floor`` [1/s] for the zero modes."""
+    from scipy.optimize import linear_sum_assignment
+
+    lam_d = np.log(np.linalg.eigvals(transition).astype(complex)) / dt
+    cost = np.abs(lam[:, None] - lam_d[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    for i, j in zip(rows, cols, strict=True):
+        assert cost[i, j] < max(0.01 * abs(lam[i]), floor), (lam[i], lam_d[j])
+
+
+def assert_formation_ends_on_track(result, scenario, names, heading_deg: float, within: float = 1.5) -> None:
+    """A formation's run ended ok on its scenario's track: each helicopter within its installed power and on
+    ``heading_deg`` (within 1 deg) at the end, the formation's middle within ``within`` [m] of the track's end."""
+    import math
+
+    a = result.load_arrays()
+    assert result.status == "ok", result.reason
+    for n in names:
+        assert result.summary[f"power_{n}_max_kw"] < result.summary[f"power_{n}_installed_kw"]
+        assert abs(math.degrees(a[f"{n}.psi"][-1]) - heading_deg) < 1.0
+    end = np.array(scenario.script.path(scenario.duration)[0][:2])
+    middle = np.mean([[a[f"{n}.x"][-1], a[f"{n}.y"][-1]] for n in names], axis=0)
+    assert np.linalg.norm(middle - end) < within

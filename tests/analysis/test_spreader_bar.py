@@ -14,6 +14,7 @@ from slung_mj.analysis.rig_trim import rig_trim_condition
 from slung_mj.analysis.trim import trim_condition
 from slung_mj.config import ConfigError
 from slung_mj.units import KNOT
+from tests.helpers import assert_eigenvalues_match_transition
 
 LOAD, BAR, ROPE, LINE = 1500.0, 120.0, 20.0, 8.0  #: [kg, kg, m, m]
 G = 9.80665
@@ -141,15 +142,8 @@ def hover_linear():
 def test_the_linear_model_matches_mujocos_transition_matrix_per_mode(hover_linear):
     """Every eigenvalue of the continuous-time model against log(mu) / dt of mjd_transitionFD of the whole rig
     (paired one to one): within 1 % of its magnitude, the zero modes within 1e-3 1/s."""
-    from scipy.optimize import linear_sum_assignment
-
     lm, _, a, dt, _ = hover_linear
-    lam = np.linalg.eigvals(lm.A)
-    lam_d = np.log(np.linalg.eigvals(a).astype(complex)) / dt
-    cost = np.abs(lam[:, None] - lam_d[None, :])
-    rows, cols = linear_sum_assignment(cost)
-    for i, j in zip(rows, cols, strict=True):
-        assert cost[i, j] < max(0.01 * abs(lam[i]), 1e-3), (lam[i], lam_d[j])
+    assert_eigenvalues_match_transition(np.linalg.eigvals(lm.A), a, dt, floor=1e-3)
 
 
 def test_the_bars_yaw_is_the_pendulum_of_its_ropes(hover_linear):

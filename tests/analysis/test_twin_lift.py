@@ -15,6 +15,7 @@ from slung_mj.analysis.trim import TrimError, trim_condition
 from slung_mj.cli import main
 from slung_mj.config import ConfigError
 from slung_mj.units import KNOT
+from tests.helpers import assert_eigenvalues_match_transition
 
 LOAD = 1500.0  #: [kg]: more than one Bo105 can hover with, not more than two can
 ROPE = 30.0  #: [m]
@@ -158,15 +159,8 @@ def test_the_linear_model_matches_mujocos_transition_matrix_per_mode(side_hover_
     whole rig (paired one to one): within 1 % of its magnitude, the zero modes within 1e-4 1/s.  At 0.5 ms the
     step's own error (the rotor's forces are explicit in the step: log(1 + lambda dt) / dt, lambda^2 dt / 2 off)
     is 0.4 % for the 14 1/s roll subsidence."""
-    from scipy.optimize import linear_sum_assignment
-
     lm, _, a, dt = side_hover_linear
-    lam = np.linalg.eigvals(lm.A)
-    lam_d = np.log(np.linalg.eigvals(a).astype(complex)) / dt
-    cost = np.abs(lam[:, None] - lam_d[None, :])
-    rows, cols = linear_sum_assignment(cost)
-    for i, j in zip(rows, cols, strict=True):
-        assert cost[i, j] < max(0.01 * abs(lam[i]), 1e-4), (lam[i], lam_d[j])
+    assert_eigenvalues_match_transition(np.linalg.eigvals(lm.A), a, dt)
 
 
 def test_the_formations_modes_say_which_helicopter_and_which_line_move(side_hover_linear):

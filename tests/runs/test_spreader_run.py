@@ -13,6 +13,7 @@ from slung_mj.runs.runner import Outputs, run_scenario
 from slung_mj.runs.scenario import get
 from slung_mj.runs.start import scenario_config
 from slung_mj.units import KNOT
+from tests.helpers import assert_formation_ends_on_track
 
 NAMES = ("helicopter_1", "helicopter_2")
 
@@ -30,16 +31,8 @@ def test_it_flies_the_track_with_the_formation_kept(flown):
     middle within 1.5 m of the track's end, each helicopter within its installed power; the bar holds the
     helicopters apart: they never close to within 95 % of their 20 m (the two ropes to one load of
     twin-lift-transport let them close to 90 %)."""
-    sc = get("twin-lift-spreader")
-    r, a = flown, flown.load_arrays()
-    assert r.status == "ok", r.reason
-    assert r.summary["min_separation_m"] > 0.95 * 20.0
-    for n in NAMES:
-        assert r.summary[f"power_{n}_max_kw"] < r.summary[f"power_{n}_installed_kw"]
-        assert math.degrees(a[f"{n}.psi"][-1]) == pytest.approx(90.0, abs=1.0)
-    end = np.array(sc.script.path(sc.duration)[0][:2])
-    middle = np.mean([[a[f"{n}.x"][-1], a[f"{n}.y"][-1]] for n in NAMES], axis=0)
-    assert np.linalg.norm(middle - end) < 1.5
+    assert_formation_ends_on_track(flown, get("twin-lift-spreader"), NAMES, 90.0)
+    assert flown.summary["min_separation_m"] > 0.95 * 20.0
 
 
 def test_at_the_start_the_ropes_hang_plumb_and_the_line_holds_the_load(flown):

@@ -3,7 +3,6 @@ its record under each helicopter's name in every log, its summary, and its envel
 from __future__ import annotations
 
 import csv
-import math
 
 import numpy as np
 import pytest
@@ -13,6 +12,7 @@ from slung_mj.io.mcap_log import read_mcap, read_metadata, read_record
 from slung_mj.io.record import load_npz
 from slung_mj.runs.runner import Outputs, run_scenario
 from slung_mj.runs.scenario import get
+from tests.helpers import assert_formation_ends_on_track
 
 NAMES = ("helicopter_1", "helicopter_2")
 G = 9.80665
@@ -212,14 +212,8 @@ def test_the_transport_flies_its_track_and_keeps_the_formation(transport):
 
     sc = get("twin-lift-transport")
     r, a = transport, transport.arrays
-    assert r.status == "ok", r.reason
+    assert_formation_ends_on_track(r, sc, NAMES, 90.0)
     assert r.summary["min_separation_m"] > 0.85 * 20.0
-    for n in NAMES:
-        assert r.summary[f"power_{n}_max_kw"] < r.summary[f"power_{n}_installed_kw"]
-        assert math.degrees(a[f"{n}.psi"][-1]) == pytest.approx(90.0, abs=1.0)
-    end = np.array(sc.script.path(sc.duration)[0][:2])
-    middle = np.mean([[a[f"{n}.x"][-1], a[f"{n}.y"][-1]] for n in NAMES], axis=0)
-    assert np.linalg.norm(middle - end) < 1.5
     t = a["t"]
     cruise = (t > 33.0) & (t < 44.0)
     speed = np.hypot(a["load_vx"], a["load_vy"])[cruise]
