@@ -59,8 +59,11 @@ def _formation(args, cfg) -> int:
     print(f"trim: {cfg.rig.helicopters} x {cfg.airframe.name} {cfg.rig.formation} by side"
           if cfg.rig.formation == "side" else
           f"trim: {cfg.rig.helicopters} x {cfg.airframe.name} in trail", end="")
+    bar = cfg.rig.spreader_bar
+    under = (f" under a {bar.length:g} m, {bar.mass:g} kg spreader bar on a {bar.line_length:g} m line, the bar"
+             if bar.length > 0 else "")
     print(f", {rt.separation:.1f} m apart, true airspeed {kt(rt.airspeed):.1f} kt, {cfg.load.kind} load "
-          f"{cfg.load.mass:g} kg on {cfg.sling.length:g} m {cfg.sling.kind} ropes")
+          f"{cfg.load.mass:g} kg{under} on {cfg.sling.length:g} m {cfg.sling.kind} ropes")
     keys = ("theta_0", "theta_1s", "theta_1c", "theta_0t", "phi", "theta")
     names = rt.names
     print(f"  {'':12s}" + "".join(f"{n:>16s}" for n in names))
