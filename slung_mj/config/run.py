@@ -139,6 +139,9 @@ class Formation:
     formation: str = _f(choices=("side", "trail"), default="side",
                         doc="side by side (abreast, the line between them across the flight path) or in trail "
                             "(one behind the other)")
+    min_separation: float = _f("length", ge=0, le=500, default=0.0,
+                               doc="the closest the helicopters' CGs may come in plan (0: no limit but their rotor "
+                                   "tips' 1 m clearance): a run that comes closer ends upset")
     spreader_bar: SpreaderBar = _f(default=SpreaderBar(),
                                    doc="a bar between the helicopters' ropes, the load on one line below it")
 
@@ -212,6 +215,9 @@ class Config:
                 raise ConfigError(f"{path}{key} = {value} with {path}rig.helicopters = {self.rig.helicopters}: twin "
                                   f"lift hangs one point load on one rope from each helicopter's hook; allowed: "
                                   f"{path}{key} = {' or '.join(str(v) for v in ok)}")
+        if self.rig.min_separation >= self.rig.separation:
+            raise ConfigError(f"{path}rig.min_separation = {self.rig.min_separation:g} m with {path}rig.separation = "
+                              f"{self.rig.separation:g} m: allowed below the separation (0: no limit)")
         bar = self.rig.spreader_bar
         if bar.length == 0:
             reach, to = self.rig.separation / 2, "the load below the middle of the formation"

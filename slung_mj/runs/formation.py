@@ -88,7 +88,8 @@ def sample_formation(rig: Rig, schema: Schema, keys: dict[str, tuple[str, ...]] 
 
 def _end_of(rig: Rig, clearance: float) -> tuple[RunStatus, str] | None:
     """Whether the flight must end now: a non-finite state, a body on the ground, two rotor discs within
-    ``clearance`` [m] of each other (tip to tip, in plan)."""
+    ``clearance`` [m] of each other (tip to tip, in plan), or two CGs closer in plan than ``rig.min_separation``
+    (upset)."""
     d = rig.data
     if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
         return RunStatus.DIVERGED, f"the state is not finite at t = {d.time:.3f} s"
@@ -107,6 +108,10 @@ def _end_of(rig: Rig, clearance: float) -> tuple[RunStatus, str] | None:
             if gap - tips < clearance:
                 return RunStatus.CRASHED, (f"{hs[i].name} and {hs[j].name}: rotor tips {gap - tips:.2f} m apart at "
                                            f"t = {d.time:.2f} s (below the {clearance:g} m clearance)")
+            limit = rig.spec.config.rig.min_separation
+            if gap < limit:
+                return RunStatus.UPSET, (f"{hs[i].name} and {hs[j].name}: {gap:.2f} m apart at t = {d.time:.2f} s "
+                                         f"(below rig.min_separation = {limit:g} m)")
     return None
 
 
@@ -266,6 +271,7 @@ class _FormationRun(RunFiles):
                    "realtime_factor": sim_time / wall if wall > 0 else None,
                    "start_up_s": wall_start, "helicopters": list(trim.names), "formation": cfg.rig.formation,
                    "separation_m": cfg.rig.separation, "min_separation_m": closest,
+                   "min_separation_limit_m": cfg.rig.min_separation,
                    # the larger line's (a number, as a single run's: a sweep's table has a column of them)
                    "max_tension_N": max((v for n in trim.names if (v := record.nanmax(f"{n}.tension")) is not None),
                                         default=None),

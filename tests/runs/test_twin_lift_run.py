@@ -3,6 +3,7 @@ its record under each helicopter's name in every log, its summary, and its envel
 from __future__ import annotations
 
 import csv
+import math
 
 import numpy as np
 import pytest
@@ -110,6 +111,22 @@ def test_rotor_discs_too_close_end_the_run():
     assert r.status == "crashed"
     assert "helicopter_1 and helicopter_2" in r.reason and "rotor tips" in r.reason
     assert r.sim_time < 0.01
+
+
+def test_closing_within_the_minimum_separation_ends_the_run_upset():
+    """A 6 deg, 2 s lateral-cyclic doublet on helicopter_1 at 5 s closes the pair from 20 m to 14.0 m (12.1 m
+    without a limit): with rig.min_separation = 14 m the run ends upset there, naming the limit, and the summary
+    gives the limit beside the closest approach; a limit at or above the separation is refused by name."""
+    from slung_mj.runs.scenario import doublet
+
+    sc = _with_pilot(doublet("theta_1c", start=5.0, width=2.0, amplitude=math.radians(6.0)))
+    r = run_scenario(sc, assignments=["rig.min_separation=14m"], duration=20.0, out=None, progress=False)
+    assert r.status == "upset", r.reason
+    assert "below rig.min_separation = 14 m" in r.reason
+    assert 13.9 < r.summary["min_separation_m"] < 14.2 and r.summary["min_separation_limit_m"] == 14.0
+    assert 5.0 < r.sim_time < 20.0
+    with pytest.raises(ConfigError, match="rig.min_separation = 20 m with rig.separation = 20 m"):
+        run_scenario(sc, assignments=["rig.min_separation=20m"], duration=1.0, out=None, progress=False)
 
 
 def test_what_a_formation_does_not_take_is_refused():
