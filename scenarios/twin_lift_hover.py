@@ -11,6 +11,7 @@ SCENARIO = Scenario(
     description="two Bo105s abreast, 1,500 kg on two 30 m ropes, 60 s hover: doublet at 5 s, 20 m move at 20 s",
     duration=60.0,
     overrides=("airframe=bo105", "rig.helicopters=2", "rig.formation=side", "rig.separation=20m",
+               "rig.min_separation=15m",
                "sling.kind=elastic", "sling.length=30m", "load.kind=point", "load.mass=1500kg"),
     start=Start(altitude=50.0),
     script=Script(pilot=doublet("theta_1c", start=5.0, width=1.0, amplitude=math.radians(1.0)),

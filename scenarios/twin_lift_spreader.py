@@ -14,6 +14,7 @@ SCENARIO = Scenario(
                 "130 s",
     duration=DURATION,
     overrides=("airframe=bo105", "rig.helicopters=2", "rig.formation=side", "rig.separation=20m",
+               "rig.min_separation=15m",
                "rig.spreader_bar.length=20m", "rig.spreader_bar.mass=120kg", "rig.spreader_bar.line_length=8m",
                "sling.kind=elastic", "sling.length=20m", "load.kind=point", "load.mass=1500kg"),
     start=Start(altitude=50.0),

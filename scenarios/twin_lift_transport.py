@@ -26,6 +26,7 @@ SCENARIO = Scenario(
     description="two Bo105s abreast, 1,500 kg on two 30 m ropes: to 40 kt, a 90 deg right turn, a stop; 130 s",
     duration=DURATION,
     overrides=("airframe=bo105", "rig.helicopters=2", "rig.formation=side", "rig.separation=20m",
+               "rig.min_separation=15m",
                "sling.kind=elastic", "sling.length=30m", "load.kind=point", "load.mass=1500kg"),
     start=Start(altitude=50.0),
     script=Script(path=PATH, heading=HEADING),

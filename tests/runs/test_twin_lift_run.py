@@ -34,6 +34,7 @@ def test_it_flies_the_scenario_and_keeps_its_separation(flown):
     assert s["status"] == "ok", s["reason"]
     assert s["helicopters"] == list(NAMES)
     assert 0.9 * 20.0 < s["min_separation_m"] <= 20.0 + 1e-6
+    assert s["min_separation_limit_m"] == 15.0  # the scenario's rig.min_separation, never reached (status ok)
     for n in NAMES:
         assert 0.0 < s[f"power_{n}_max_kw"] < s[f"power_{n}_installed_kw"]
         assert s[f"power_{n}_margin_kw"] == pytest.approx(s[f"power_{n}_installed_kw"] - s[f"power_{n}_max_kw"])
@@ -106,7 +107,7 @@ def test_replay_converts_a_formations_mcap(flown, tmp_path):
 def test_rotor_discs_too_close_end_the_run():
     """Two Bo105s (4.91 m rotors) 10.5 m apart have their tips 0.68 m apart, inside the 1 m clearance: the run
     ends at once, crashed, naming both."""
-    r = run_scenario(get("twin-lift-hover"), assignments=["rig.separation=10.5m"], duration=2.0,
+    r = run_scenario(get("twin-lift-hover"), assignments=["rig.separation=10.5m", "rig.min_separation=0"], duration=2.0,
                      out=None, progress=False)
     assert r.status == "crashed"
     assert "helicopter_1 and helicopter_2" in r.reason and "rotor tips" in r.reason
