@@ -454,6 +454,9 @@ class Rig(CallbackOwner):
         self.helicopters, self.suspensions, self.loads = make_parts(spec, self.model, self.data, slings)
         self.wind = tuple(float(x) for x in spec.config.wind.velocity)
         self._wind_world = (self.wind[0], -self.wind[1], -self.wind[2])  # NED -> MuJoCo world (NWU)
+        # the air at each helicopter and each load, MuJoCo world, where a gust or turbulence moves it (set_wind)
+        self._heli_air: list[tuple[float, float, float]] | None = None
+        self._load_air: list[tuple[float, float, float]] | None = None
         # the compiled callback takes this MjData in its Python mode only: a C structure describes one
         # helicopter, and this model has other offsets
         self._register(hotpath.attach_python)
@@ -466,14 +469,29 @@ class Rig(CallbackOwner):
         """Always False: a rig's forces are computed in Python (the compiled callback hands them back)."""
         return False
 
+    def set_wind(self, helicopters: Sequence[Sequence[float]] | None,
+                 loads: Sequence[Sequence[float]] | None = None) -> None:
+        """The air's velocity at each helicopter (its CG, for all its parts) and at each load, earth NED [m/s],
+        in the rig's order, from the next evaluation (a gust's, turbulence's); None: the steady wind there.  The
+        rotors' slipstreams are still carried by the steady wind."""
+        def world(vs):
+            return None if vs is None else [(float(v[0]), -float(v[1]), -float(v[2])) for v in vs]
+
+        for what, vs, parts in (("helicopters", helicopters, self.helicopters), ("loads", loads, self.loads)):
+            if vs is not None and len(vs) != len(parts):
+                raise ValueError(f"set_wind: {len(vs)} {what}' air for the rig's {len(parts)}")
+        self._heli_air, self._load_air = world(helicopters), world(loads)
+
     def _apply_forces(self) -> None:
         d, ww = self.data, self._wind_world
+        ha, la = self._heli_air, self._load_air
         # each helicopter's rotation and angular velocity as its rotor's part read them, for its loads' part
-        kinematics = {id(h): h.apply_wrench(ww, self.aero) for h in self.helicopters}
+        kinematics = {id(h): h.apply_wrench(ww if ha is None else ha[i], self.aero)
+                      for i, h in enumerate(self.helicopters)}
         for s in self.suspensions:
             s.sling.apply(d)
-        for ld in self.loads:
-            wind = ww
+        for j, ld in enumerate(self.loads):
+            wind = ww if la is None else la[j]
             if ld.model.has_drag:  # every helicopter's slipstream there (wind.rotor_wake), as the Simulator's
                 for h in self.helicopters:
                     if h.wake is not None:

@@ -15,7 +15,8 @@ the summary gives the closest approach (``min_separation_m``) and each helicopte
 ``rotor_clearance`` of overlapping, a body reaches the ground, or the state stops being finite (``diverged``).
 
 Its video is drawn from the log (``slung-mj render``: both helicopters and both lines, the overlay giving
-the lead's numbers).  Not yet: gusts and turbulence, the hoist and mass changes (the single run's effects).
+the lead's numbers).  The configuration's gust and Dryden turbulence (``wind.*``) blow through one frozen field
+(:func:`formation_air`).  Not yet: a scenario's own gusts, the hoist and mass changes (the single run's effects).
 """
 from __future__ import annotations
 
@@ -46,7 +47,7 @@ if TYPE_CHECKING:
     from .runner import RunResult
     from .scenario import Scenario
 
-__all__ = ["sample_formation", "run_formation", "ROTOR_CLEARANCE"]
+__all__ = ["sample_formation", "run_formation", "formation_air", "ROTOR_CLEARANCE"]
 
 #: the closest two rotor discs may come [m] (between their tips, in plan) before the run ends: a rotor
 #: tip's clearance, as the single run's envelope ends at the ground
@@ -199,6 +200,7 @@ class _FormationRun(RunFiles):
         """The flight, its files closed; the summary."""
         rig, record = self.rig, self.record
         script = self.scenario.script
+        self.air = formation_air(rig, self.scenario.start.airspeed)
         ap = FormationAutopilot(rig, self.design, path=script.path, heading=script.heading)
         self._lows = {n: [math.inf] * 4 for n in self.trim.names}
         self._closest = math.inf
@@ -234,6 +236,9 @@ class _FormationRun(RunFiles):
                 self._sample(keys)
             if k == steps:
                 break
+            if self.air is not None:
+                self.air.advance(rig.time)
+                rig.set_wind([self.air.at(h.name) for h in rig.helicopters], [self.air.at("load")] * len(rig.loads))
             rig.step(1)
             ended = _end_of(rig, ROTOR_CLEARANCE)
             if ended is not None:
@@ -306,6 +311,27 @@ class _FormationRun(RunFiles):
 
 
 _CONTROLS = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
+
+
+def formation_air(rig: Rig, airspeed: float):
+    """The formation's :class:`~slung_mj.model.atmosphere.AirField` (its configuration's gust and turbulence;
+    None in steady air): one frozen field for the whole formation, carried past at ``airspeed`` [m/s] heading
+    north (the start's), each helicopter seeing it at its CG's place along the path (in trail the second
+    helicopter meets a gust ``separation / V`` later; abreast both at once), the load and a spreader bar in the
+    layer below the formation's middle."""
+    cfg = rig.spec.config
+    w = cfg.wind
+    if not (w.gust_amplitude > 0 or w.turbulence != "none"):
+        return None
+    from ..model.atmosphere import AirField
+
+    d = rig.data
+    middle = np.mean([d.xpos[h.bid] for h in rig.helicopters], axis=0)
+    # each CG's place from the middle, body FRD of a northbound formation (x north, y east): the field reads x
+    offsets = {h.name: (float(d.xpos[h.bid][0] - middle[0]), float(middle[1] - d.xpos[h.bid][1]), 0.0)
+               for h in rig.helicopters}
+    return AirField(cfg, rig.model.opt.timestep, height=float(middle[2]), airspeed=airspeed, heading=0.0,
+                    part_offsets=offsets, load_depth=float(middle[2] - d.xpos[rig.loads[0].model.bid][2]))
 
 
 def _power_and_control_margins(rig: Rig, record: Record, trim, lows: dict[str, list[float]]) -> dict:

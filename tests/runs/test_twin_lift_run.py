@@ -130,6 +130,54 @@ def test_closing_within_the_minimum_separation_ends_the_run_upset():
         run_scenario(sc, assignments=["rig.min_separation=20m"], duration=1.0, out=None, progress=False)
 
 
+GUST = ["wind.gust_amplitude=4", "wind.gust_direction=0,1,0", "wind.gust_start=5", "wind.gust_duration=2"]
+
+
+@pytest.mark.parametrize("formation", ["side", "trail"])
+def test_a_gust_blows_through_the_formation_as_one_frozen_field(formation):
+    """A 4 m/s, 2 s 1-cos gust from the west: in trail the second helicopter meets it separation / V later
+    (Taylor's frozen field, carried past at 5 m/s in hover: 4.0 s, within a physics step), abreast both at
+    once; flown, the formation rides it out (ends ok), each helicopter pushed sideways by 0.1-1 m."""
+    from slung_mj.model.atmosphere import MIN_SPEED
+    from slung_mj.model.rig import Rig, RigSpec
+    from slung_mj.runs.formation import formation_air
+    from slung_mj.runs.start import scenario_config
+
+    sc = get("twin-lift-hover")
+    cfg = scenario_config(sc, [f"rig.formation={formation}", *GUST])
+    rig = Rig(RigSpec.formation(cfg, altitude=50.0))
+    try:
+        air = formation_air(rig, 0.0)
+        dt = rig.model.opt.timestep
+        t = np.arange(0.0, 15.0, dt)
+        east = []
+        for tk in t:
+            air.advance(tk)
+            east.append([air.at(n)[1] for n in NAMES])
+    finally:
+        rig.close()
+    east = np.array(east)
+    lag = t[np.argmax(east[:, 1])] - t[np.argmax(east[:, 0])]
+    assert lag == pytest.approx(20.0 / MIN_SPEED if formation == "trail" else 0.0, abs=1.5 * dt)
+    r = run_scenario(sc, assignments=[f"rig.formation={formation}", *GUST], duration=15.0, out=None,
+                     progress=False)
+    assert r.status == "ok", r.reason
+    for n in NAMES:
+        y = r.arrays[f"{n}.y"]
+        assert 0.1 < np.max(np.abs(y - y[0])) < 1.0
+
+
+def test_turbulence_in_a_formation_is_seeded():
+    """Dryden turbulence through the formation: the same seed flies the same run to the bit, another seed
+    another run."""
+    runs = [run_scenario(get("twin-lift-hover"), assignments=["wind.turbulence=dryden", "wind.intensity=moderate",
+                                                              f"seed={seed}"], duration=4.0, out=None,
+                         progress=False) for seed in (1, 1, 2)]
+    assert all(r.status == "ok" for r in runs)
+    x = [r.arrays["helicopter_1.phi"] for r in runs]
+    assert np.array_equal(x[0], x[1]) and not np.array_equal(x[0], x[2])
+
+
 def test_what_a_formation_does_not_take_is_refused():
     """A video, and a controller of one's own, are refused with a ConfigError that says so."""
     sc = get("twin-lift-hover")
