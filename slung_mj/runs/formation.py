@@ -16,7 +16,8 @@ the summary gives the closest approach (``min_separation_m``) and each helicopte
 
 Its video is drawn from the log (``slung-mj render``: both helicopters and both lines, the overlay giving
 the lead's numbers).  The configuration's gust and Dryden turbulence (``wind.*``) blow through one frozen field
-(:func:`formation_air`).  Not yet: a scenario's own gusts, the hoist and mass changes (the single run's effects).
+(:func:`formation_air`), with a scenario's own gusts (its :class:`~slung_mj.runs.effects.Gusts`).  Not yet: the
+hoist, mass changes and an ALDS switch (the single run's other effects, refused by name).
 """
 from __future__ import annotations
 
@@ -134,6 +135,7 @@ def run_formation(scenario: Scenario, cfg: Config, *, duration: float, out: Path
     if start.heading != 0.0 or start.load_clearance is not None or start.ground_speed is not None:
         raise ConfigError(f"scenario {scenario.name}: a formation starts heading north at its altitude and "
                           "airspeed (heading, load_clearance and ground_speed are not taken)")
+    _scenario_gusts(scenario)  # a formation takes gusts only: refused before the trim
     t_wall = time.perf_counter()
     rig, trim = rig_trim_condition(cfg, airspeed=start.airspeed, altitude=start.altitude)
     run = None
@@ -200,7 +202,7 @@ class _FormationRun(RunFiles):
         """The flight, its files closed; the summary."""
         rig, record = self.rig, self.record
         script = self.scenario.script
-        self.air = formation_air(rig, self.scenario.start.airspeed)
+        self.air = formation_air(rig, self.scenario.start.airspeed, _scenario_gusts(self.scenario))
         ap = FormationAutopilot(rig, self.design, path=script.path, heading=script.heading)
         self._lows = {n: [math.inf] * 4 for n in self.trim.names}
         self._closest = math.inf
@@ -313,15 +315,30 @@ class _FormationRun(RunFiles):
 _CONTROLS = ("theta_0", "theta_1s", "theta_1c", "theta_0t")
 
 
-def formation_air(rig: Rig, airspeed: float):
-    """The formation's :class:`~slung_mj.model.atmosphere.AirField` (its configuration's gust and turbulence;
-    None in steady air): one frozen field for the whole formation, carried past at ``airspeed`` [m/s] heading
-    north (the start's), each helicopter seeing it at its CG's place along the path (in trail the second
-    helicopter meets a gust ``separation / V`` later; abreast both at once), the load and a spreader bar in the
-    layer below the formation's middle."""
+def _scenario_gusts(scenario: Scenario) -> list:
+    """The ``t -> NED`` functions of the scenario's :class:`~slung_mj.runs.effects.Gusts`.
+
+    Raises:
+        ConfigError: another effect (the hoist's, a mass change, an ALDS switch: a single helicopter's).
+    """
+    from .effects import Gusts
+
+    other = [type(e).__name__ for e in scenario.effects if not isinstance(e, Gusts)]
+    if other:
+        raise ConfigError(f"scenario {scenario.name}: a formation run takes gusts (Gusts) as its effects, not "
+                          f"{', '.join(other)}")
+    return [g.at for e in scenario.effects for g in e.gusts]
+
+
+def formation_air(rig: Rig, airspeed: float, gusts=()):
+    """The formation's :class:`~slung_mj.model.atmosphere.AirField` (its configuration's gust and turbulence, and
+    ``gusts``, a scenario's ``t -> NED`` gust functions; None in steady air): one frozen field for the whole
+    formation, carried past at ``airspeed`` [m/s] heading north (the start's), each helicopter seeing it at its
+    CG's place along the path (in trail the second helicopter meets a gust ``separation / V`` later; abreast both
+    at once), the load and a spreader bar in the layer below the formation's middle."""
     cfg = rig.spec.config
     w = cfg.wind
-    if not (w.gust_amplitude > 0 or w.turbulence != "none"):
+    if not (gusts or w.gust_amplitude > 0 or w.turbulence != "none"):
         return None
     from ..model.atmosphere import AirField
 
@@ -331,7 +348,8 @@ def formation_air(rig: Rig, airspeed: float):
     offsets = {h.name: (float(d.xpos[h.bid][0] - middle[0]), float(middle[1] - d.xpos[h.bid][1]), 0.0)
                for h in rig.helicopters}
     return AirField(cfg, rig.model.opt.timestep, height=float(middle[2]), airspeed=airspeed, heading=0.0,
-                    part_offsets=offsets, load_depth=float(middle[2] - d.xpos[rig.loads[0].model.bid][2]))
+                    part_offsets=offsets, gusts=list(gusts),
+                    load_depth=float(middle[2] - d.xpos[rig.loads[0].model.bid][2]))
 
 
 def _power_and_control_margins(rig: Rig, record: Record, trim, lows: dict[str, list[float]]) -> dict:

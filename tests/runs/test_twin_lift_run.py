@@ -167,6 +167,25 @@ def test_a_gust_blows_through_the_formation_as_one_frozen_field(formation):
         assert 0.1 < np.max(np.abs(y - y[0])) < 1.0
 
 
+def test_a_scenarios_own_gusts_blow_through_the_formation_and_other_effects_are_refused():
+    """A scenario's Gusts (as hover-hold-gust's) move the formation as the configuration's gust does; an effect a
+    formation does not take (a mass change) is refused by name before the trim."""
+    from dataclasses import replace
+
+    from slung_mj.model.atmosphere import Gust
+    from slung_mj.runs.effects import Gusts, LoadMassChanges
+
+    sc = get("twin-lift-hover")
+    gusty = replace(sc, effects=(Gusts(Gust(start=2.0, duration=2.0, amplitude=4.0, direction=(0.0, 1.0, 0.0))),))
+    r = run_scenario(gusty, duration=8.0, out=None, progress=False)
+    assert r.status == "ok", r.reason
+    y = r.arrays["helicopter_1.y"]
+    assert 0.1 < np.max(np.abs(y - y[0])) < 1.0
+    with pytest.raises(ConfigError, match="not LoadMassChanges"):
+        run_scenario(replace(sc, effects=(LoadMassChanges((1.0, 100.0)),)), duration=1.0, out=None,
+                     progress=False)
+
+
 def test_turbulence_in_a_formation_is_seeded():
     """Dryden turbulence through the formation: the same seed flies the same run to the bit, another seed
     another run."""
