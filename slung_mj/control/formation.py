@@ -218,13 +218,15 @@ class FormationAutopilot:
                 q[i:i + 4] = out
         return q
 
-    def velocity_reference(self, t: float) -> np.ndarray:
+    def velocity_reference(self, t: float, q: np.ndarray | None = None) -> np.ndarray:
         """The reference qvel at sim time ``t`` [s]: the trim's, plus the path's rate on every body and, turning,
-        each body's velocity about the middle and each helicopter's rate of turn (in its axes)."""
+        each body's velocity about the middle and each body's rate of turn (in its axes).  ``q``: the reference
+        qpos at ``t`` where the caller has it (None: :meth:`reference`)."""
         v = self.design.v_trim.copy()
         rate = self._path(t)[1]
         angle, omega = self._turn(t)
-        q = self.reference(t) if omega else None
+        if omega and q is None:
+            q = self.reference(t)
         for a in range(0, len(self._moving_dofs), 3):
             i, j = self._moving_dofs[a], self._moving[a]
             v[i:i + 3] += rate
@@ -256,8 +258,9 @@ class FormationAutopilot:
         rig, des = self.rig, self.design
         m, d = rig.model, rig.data
         t = rig.time
-        mujoco.mj_differentiatePos(m, self._dq, 1.0, self.reference(t), d.qpos)
-        dv = d.qvel - (des.v_trim if self.path is None and self.heading is None else self.velocity_reference(t))
+        q_ref = self.reference(t)
+        mujoco.mj_differentiatePos(m, self._dq, 1.0, q_ref, d.qpos)
+        dv = d.qvel - (des.v_trim if self.path is None and self.heading is None else self.velocity_reference(t, q_ref))
         self._design_axes(t, self._dq, dv)
         nv = m.nv
         z = np.zeros(des.gain.shape[1])

@@ -341,6 +341,11 @@ def compose(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjSpec:
         _orient(spec, "", h.euler)
     else:
         _add_helicopters(spec, rig)
+    # each load's names: its own prefix, and its first suspension's helicopter (a box's swivel ties it to that one)
+    for j in range(len(rig.loads)):
+        first = rig.holders(j)[0]
+        slings[first].load.prefixes = names.Prefixes(rig.prefix("helicopter", rig.top_helicopter(first)), "",
+                                                     rig.prefix("load", j))
     for k, (s, sling) in enumerate(zip(rig.suspensions, slings, strict=True)):
         hp, lp = rig.prefix("helicopter", rig.top_helicopter(k)), rig.prefix("load", s.load)
         sling.prefixes = names.Prefixes(hp, rig.prefix("suspension", k), lp)
@@ -351,8 +356,6 @@ def compose(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjSpec:
                 raise ValueError(f"suspension {k}: a {sling.kind} sling cannot share its load")
             sling.add_rope(spec)
             continue
-        # the load's swivel (a box's) ties it to the helicopter of its first suspension
-        sling.load.prefixes = names.Prefixes(hp, "", lp)
         if s.above is not None:  # under a spreader bar: its lower lug, the bar level as compose placed it
             bar = slings[rig.holders(s.above)[0]].load
             sling.add_to_spec(spec, np.array(spec.body(bar.prefixes.load + names.LOAD).pos)
@@ -374,10 +377,8 @@ def _set_ends(rig: RigSpec, k: int, sling: SlingBase, slings: Sequence[SlingBase
     body, upper, lower = sling.end_names()
     if s.above is not None:
         bar = slings[rig.holders(s.above)[0]].load
-        bar.prefixes = names.Prefixes("", "", rig.prefix("load", s.above))
         body, upper = bar.prefixes.load + names.LOAD, bar.lower_lug_site
     if s.lug is not None:
-        sling.load.prefixes = names.Prefixes(sling.prefixes.helicopter, "", sling.prefixes.load)
         lower = sling.load.lug_site(s.lug)
     if s.above is not None or s.lug is not None:
         sling.ends = (body, upper, lower)
@@ -440,6 +441,8 @@ class Rig(CallbackOwner):
     Attributes:
         spec, model, data: the parts, the compiled model (started at its ``hover`` keyframe) and its data.
         helicopters, suspensions, loads: the built parts (:func:`make_parts`), their readers on them.
+        ropes: each helicopter's rope, the suspension from its hook, in the helicopters' order.
+        bar: the spreader bar's :class:`~slung_mj.model.parts.LoadPart`, or None.
         wind: the rig's steady wind, earth NED [m/s] (``spec.config.wind.velocity``).
     """
 
@@ -452,6 +455,10 @@ class Rig(CallbackOwner):
         self.data = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.KEY_HOVER).id)
         self.helicopters, self.suspensions, self.loads = make_parts(spec, self.model, self.data, slings)
+        # the first suspension from each helicopter's hook (a formation's one rope each; a spreader bar's line to
+        # the load is no helicopter's), and the spreader bar's part
+        self.ropes = tuple(next(s for s in self.suspensions if s.helicopter is h) for h in self.helicopters)
+        self.bar = next((ld for ld, ls in zip(self.loads, spec.loads, strict=True) if ls.bar), None)
         self.wind = tuple(float(x) for x in spec.config.wind.velocity)
         self._wind_world = (self.wind[0], -self.wind[1], -self.wind[2])  # NED -> MuJoCo world (NWU)
         # the air at each helicopter and each load, MuJoCo world, where a gust or turbulence moves it (set_wind)
@@ -502,17 +509,6 @@ class Rig(CallbackOwner):
 
     #: what the compiled callback calls back in its Python mode (slung_mj.model.hotpath._python_rest)
     _python_part = _apply_forces
-
-    @property
-    def ropes(self) -> tuple:
-        """Each helicopter's rope, the suspension from its hook, in the helicopters' order (a formation's helicopter
-        has one hook and one rope; a spreader bar's line to the load is no helicopter's)."""
-        return tuple(next(s for s in self.suspensions if s.helicopter is h) for h in self.helicopters)
-
-    @property
-    def bar(self):
-        """The spreader bar's part (a :class:`~slung_mj.model.parts.LoadPart`), or None."""
-        return next((ld for ld, spec in zip(self.loads, self.spec.loads, strict=True) if spec.bar), None)
 
     def flight_states(self) -> list[FlightState]:
         """Each helicopter's flight state, in the rig's order."""
