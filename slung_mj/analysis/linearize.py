@@ -11,6 +11,10 @@ Three state sets (``model=``):
 * ``full``: the whole MuJoCo state ``[dq (nv), v (nv)]`` (``dq`` in MuJoCo's tangent space about the
   trim, ``v`` = qvel), for any sling: it adds the bounce and, for the chain, the sling's own modes.
 
+With ``airframe.main_rotor.dynamic_inflow`` each set ends with the rotor's three inflow states
+(:data:`INFLOW_STATES`, ``MjData.act``; their rates the actuators' ``act_dot``); :meth:`LinearModel.quasi_steady`
+eliminates them.
+
 Method: a state set is a pair of maps, x -> MuJoCo state (``put``) and MuJoCo state -> x (``get``).
 The time derivative of x is the derivative of ``get`` along the MuJoCo flow, by a central difference
 in time of the kinematic flow (positions advanced by the velocities with ``mj_integratePos``,
@@ -49,9 +53,13 @@ if TYPE_CHECKING:
 
 STATES = ("u", "w", "q", "theta", "v", "p", "phi", "r", "psi")
 SLUNG_STATES = STATES + ("theta_c", "phi_c", "theta_c_dot", "phi_c_dot")
+#: the main rotor's dynamic-inflow states (airframe.main_rotor.dynamic_inflow), after any state set's own:
+#: Pitt and Peters' lambda_0, lambda_1c, lambda_1s [-], shaft axes (MjData.act)
+INFLOW_STATES = ("lambda_0", "lambda_1c", "lambda_1s")
 CONTROLS = CONTROL_NAMES
 UNITS = {"u": "m/s", "w": "m/s", "v": "m/s", "q": "rad/s", "p": "rad/s", "r": "rad/s", "theta": "rad", "phi": "rad",
-         "psi": "rad", "theta_c": "rad", "phi_c": "rad", "theta_c_dot": "rad/s", "phi_c_dot": "rad/s"}
+         "psi": "rad", "theta_c": "rad", "phi_c": "rad", "theta_c_dot": "rad/s", "phi_c_dot": "rad/s",
+         **{s: "-" for s in INFLOW_STATES}}
 MODELS = ("helicopter", "slung", "full")
 
 
@@ -75,10 +83,41 @@ class LinearModel:
         return np.linalg.eigvals(self.A)
 
     def sub(self, names: Sequence[str]) -> LinearModel:
-        """The model restricted to the states ``names`` (e.g. Padfield's 8 without psi)."""
+        """The model restricted to the states ``names`` (e.g. Padfield's 8 without psi).
+
+        Raises:
+            ValueError: ``names`` leaves out a dynamic-inflow state (:data:`INFLOW_STATES`): that would hold
+                the inflow at its trim value; take :meth:`quasi_steady` first.
+        """
+        dropped = [n for n in INFLOW_STATES if n in self.states and n not in names]
+        if dropped:
+            raise ValueError(f"LinearModel.sub: the states leave out the inflow's {', '.join(dropped)}, which would "
+                             "hold it at its trim value; use .quasi_steady() to eliminate them first")
         idx = [self.states.index(n) for n in names]
         return LinearModel(self.A[np.ix_(idx, idx)], self.B[idx, :], tuple(names), self.controls, self.kind, self.trim,
                            self.x0[idx] if len(self.x0) else self.x0, self.u0, {}, self.pendulum_frequency)
+
+    @property
+    def inflow_states(self) -> tuple[str, ...]:
+        """Its dynamic-inflow states (:data:`INFLOW_STATES`; none with the quasi-steady inflow)."""
+        return tuple(n for n in self.states if n in INFLOW_STATES)
+
+    def quasi_steady(self) -> LinearModel:
+        """The model with its dynamic-inflow states eliminated by residualisation (their rates set to zero:
+        ``A_r = A_11 - A_12 A_22^-1 A_21``, ``B_r = B_1 - A_12 A_22^-1 B_2``): the quasi-steady inflow's model
+        about the same trim, exact at zero frequency; itself without them."""
+        fast = [self.states.index(n) for n in self.inflow_states]
+        if not fast:
+            return self
+        slow = [i for i in range(len(self.states)) if i not in fast]
+        a11, a12 = self.A[np.ix_(slow, slow)], self.A[np.ix_(slow, fast)]
+        a21, a22 = self.A[np.ix_(fast, slow)], self.A[np.ix_(fast, fast)]
+        x = np.linalg.solve(a22, np.hstack([a21, self.B[fast, :]]))
+        n = len(slow)
+        groups = {k: self.groups[i] for k, i in enumerate(slow) if i in self.groups}
+        return LinearModel(a11 - a12 @ x[:, :n], self.B[slow, :] - a12 @ x[:, n:], tuple(self.states[i] for i in slow),
+                           self.controls, self.kind, self.trim, self.x0[slow] if len(self.x0) else self.x0, self.u0,
+                           groups, self.pendulum_frequency)
 
     def modes(self) -> list[Mode]:
         """Every mode, named from its eigenvector, sorted by frequency (:func:`~slung_mj.analysis.modes.analyse`)."""
@@ -149,6 +188,8 @@ class _Maps:
         self._steady(tp)
         self.q0 = self.d.qpos.copy()
         self.v0 = self.d.qvel.copy()
+        #: the dynamic-inflow states' slots in MjData.act (None: quasi-steady inflow), after the state set's own
+        self.act = sim.helicopters[0].inflow_act
         sling = sim.sling
         if kind == "helicopter":
             if sling is not None and not freeze_load:
@@ -187,11 +228,15 @@ class _Maps:
 
     # -- x0
     def x0(self) -> np.ndarray:
-        return self.get(self.d.qpos.copy(), self.d.qvel.copy())
+        x = self.get(self.d.qpos.copy(), self.d.qvel.copy())
+        return x if self.act is None else np.concatenate([x, self.d.act[self.act]])
 
     # -- put / get
     def put(self, x) -> None:
         d, m = self.d, self.m
+        if self.act is not None:
+            d.act[self.act] = x[-len(INFLOW_STATES):]
+            x = x[:-len(INFLOW_STATES)]
         if self.kind == "full":
             put_full_state(m, d, self.q0, x)
             return
@@ -227,7 +272,9 @@ class _Maps:
     def xdot(self, x, u) -> np.ndarray:
         self.sim.set_controls(u, check=False)
         self.put(x)
-        return flow_rate(self.m, self.d, self.get)
+        rate = flow_rate(self.m, self.d, self.get)
+        # the inflow states' rates: their actuators' act_dot, as mj_forward in flow_rate left it
+        return rate if self.act is None else np.concatenate([rate, self.d.act_dot[self.act]])
 
 
 def put_full_state(m: mujoco.MjModel, d: mujoco.MjData, q0: np.ndarray, x: np.ndarray) -> None:
@@ -302,6 +349,9 @@ def linearize(sim: Simulator, tp: TrimPoint, *, model: str = "helicopter", freez
     else:
         states = STATES if model == "helicopter" else SLUNG_STATES
         groups = {}
+    if maps.act is not None:
+        groups |= {len(states) + k: n for k, n in enumerate(INFLOW_STATES)} if model == "full" else {}
+        states = states + INFLOW_STATES
     cfg = sim.config
     pend = None
     if sim.load is not None:

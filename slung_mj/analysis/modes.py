@@ -9,7 +9,9 @@ lateral (v p phi r psi), cable angles (longitudinal, lateral), sling stretch.  R
 * cable angles (or the load's swing, or the chain's bending near the pendulum frequency) dominant:
   ``longitudinal pendulum`` / ``lateral pendulum``; the box's yaw on its swivel: ``load yaw``; a box rocking
   in pitch or roll on its bridle's legs: ``load pitch`` / ``load roll``;
-* otherwise the helicopter's modes: longitudinal oscillatory ``phugoid``, lateral oscillatory
+* the rotor's dynamic-inflow states (``lambda_*``) dominant: ``inflow (uniform)`` or ``inflow (first harmonic)``;
+* otherwise the helicopter's modes: longitudinal oscillatory ``phugoid`` (``pitch oscillation`` when fast and
+  pitch-dominated: the pitch subsidence coupled with a dynamic inflow), lateral oscillatory
   ``dutch roll``, a fast oscillation of roll and pitch together ``pitch-roll oscillation`` (the Puma's
   coupled subsidences); real: ``heave`` (w), ``pitch subsidence`` (q, theta), ``roll subsidence``
   (p, phi, fast), ``spiral`` (other real lateral), ``surge`` (u); zero eigenvalues: ``heading`` /
@@ -63,7 +65,7 @@ def _roles(model) -> list[str]:
 
 def _groups(roles, part):
     g = {"long": 0.0, "lat": 0.0, "load_long": 0.0, "load_lat": 0.0, "bounce": 0.0, "bend": 0.0, "twist": 0.0,
-         "load_yaw": 0.0, "load_pitch": 0.0, "load_roll": 0.0}
+         "load_yaw": 0.0, "load_pitch": 0.0, "load_roll": 0.0, "inflow": 0.0}
     top = {}
     for role, p in zip(roles, part, strict=True):
         top[role] = top.get(role, 0.0) + p
@@ -87,6 +89,8 @@ def _groups(roles, part):
             g["load_pitch"] += p
         elif role == "bridle_roll":
             g["load_roll"] += p
+        elif role.startswith("lambda_"):  # the rotor's dynamic inflow
+            g["inflow"] += p
     return g, top
 
 
@@ -146,12 +150,14 @@ def _dominant(top: dict, states: tuple[str, ...]) -> str:
     return max(((k, top.get(k, 0.0)) for k in states), key=lambda kv: kv[1])[0]
 
 
-def _longitudinal_name(top: dict, osc: bool) -> str:
-    """A helicopter mode that is mostly longitudinal: ``phugoid`` if oscillatory, otherwise named by its
-    dominant state: ``heave`` (w, z), ``pitch subsidence`` (q, theta, pitch), ``surge`` (u, x)."""
-    if osc:
-        return "phugoid"
+def _longitudinal_name(lam: complex, top: dict, osc: bool) -> str:
+    """A helicopter mode that is mostly longitudinal: ``phugoid`` if oscillatory (``pitch oscillation`` when
+    fast, above 1 rad/s, and dominated by pitch: the pitch subsidence coupled with the rotor's dynamic inflow),
+    otherwise named by its dominant state: ``heave`` (w, z), ``pitch subsidence`` (q, theta, pitch), ``surge``
+    (u, x)."""
     heli_top = _dominant(top, HELI_LONG)
+    if osc:
+        return "pitch oscillation" if abs(lam) > 1.0 and heli_top in ("q", "theta", "pitch") else "phugoid"
     if heli_top in ("w", "z"):
         return "heave"
     if heli_top in ("q", "theta", "pitch"):
@@ -175,6 +181,8 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
     osc = _is_oscillatory(lam)
     if abs(lam) < 1e-4:
         return _zero_mode_name(top)
+    if g["inflow"] > 0.5:  # the rotor's dynamic inflow: its uniform (heave) or first-harmonic states
+        return "inflow (uniform)" if top.get("lambda_0", 0.0) >= 0.5 * g["inflow"] else "inflow (first harmonic)"
     load_name = _sling_load_name(lam, g, top, pend_freq, osc)
     if load_name is not None:
         return load_name
@@ -182,7 +190,7 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
         # articulated rotors (the Puma) couple their pitch and roll subsidences into one oscillation
         return "pitch-roll oscillation"
     if g["long"] >= g["lat"]:
-        return _longitudinal_name(top, osc)
+        return _longitudinal_name(lam, top, osc)
     return _lateral_name(lam, top, osc)
 
 

@@ -89,7 +89,8 @@ def set_rig_state(rig: Rig, x: np.ndarray, velocity_ned: np.ndarray, positions_n
                   psi: float = 0.0) -> None:
     """Put ``rig`` in the steady state ``x`` (the trim's unknowns, see the module docstring) moving at
     ``velocity_ned`` (earth NED [m/s], every body), each helicopter's CG at ``positions_ned[i]`` (NED [m]) and
-    heading ``psi`` [rad] (a spreader bar's attitude turned with it); then ``mj_forward``."""
+    heading ``psi`` [rad] (a spreader bar's attitude turned with it); then ``mj_forward`` (a dynamic inflow at its
+    equilibrium)."""
     m, d = rig.model, rig.data
     v_w = frames.ned_to_world(velocity_ned)
     for i, h in enumerate(rig.helicopters):
@@ -117,7 +118,7 @@ def set_rig_state(rig: Rig, x: np.ndarray, velocity_ned: np.ndarray, positions_n
             d.qpos[sl.qadr:sl.qadr + 3] = pos - m.body_pos[sl.load.bid]
         d.qvel[sl.vadr:sl.vadr + 3] = v_w
         i += n
-    mujoco.mj_forward(m, d)
+    rig.forward_steady_inflow()
 
 
 def _axis_angle(rotvec: np.ndarray) -> tuple[np.ndarray, float]:

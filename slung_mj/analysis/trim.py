@@ -25,7 +25,6 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-import mujoco
 import numpy as np
 
 from .. import frames
@@ -162,7 +161,8 @@ def _body_derivatives(sim: Simulator, v_b, rates) -> np.ndarray:
 def set_steady_state(sim: Simulator, controls: Sequence[float] | np.ndarray, phi: float, theta: float, *, psi: float,
                      airspeed: float, climb_rate: float, sideslip: float, turn_rate: float, position: Sequence[float],
                      sling_x: np.ndarray, sling_reference: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Put ``sim`` in the steady condition (helicopter, then sling/load) and run mj_forward.
+    """Put ``sim`` in the steady condition (helicopter, then sling/load, a dynamic inflow at its equilibrium) and
+    run mj_forward.
 
     Args:
         sling_x, sling_reference: the sling's trim unknowns and the reference cable direction (NED) they
@@ -179,7 +179,7 @@ def set_steady_state(sim: Simulator, controls: Sequence[float] | np.ndarray, phi
                   hang_load=False, forward=False)
     if sim.sling is not None:
         sim.sling.trim_apply(sim.data, np.asarray(sling_x, float), sling_reference, v_e_ground, turn_rate, r_fe)
-    mujoco.mj_forward(sim.model, sim.data)
+    sim.forward_steady_inflow()
     return v_b, rates
 
 

@@ -42,8 +42,14 @@ class MainRotor:
                                          "theory without radial flow (Helisim), 4.65 adds the radial and reversed "
                                          "flow (Stepniewski and Keys)")
     inflow_gradient: str = _f(choices=("coleman", "pitt-peters", "none"), default="coleman",
-                              doc="first-harmonic inflow lambda_1c = k_x lambda_0: coleman k_x = tan(chi/2) "
-                                  "(Helisim), pitt-peters k_x = 15 pi/32 tan(chi/2), none k_x = 0")
+                              doc="first-harmonic inflow lambda_1c = k_x lambda_0 of the quasi-steady inflow: "
+                                  "coleman k_x = tan(chi/2) (Helisim), pitt-peters k_x = 15 pi/32 tan(chi/2), none "
+                                  "k_x = 0 (with dynamic_inflow, Pitt and Peters' own gains)")
+    dynamic_inflow: bool = _f(default=False,
+                              doc="Pitt and Peters' dynamic inflow: the uniform and first-harmonic inflow are three "
+                                  "states with their own time constants (about 0.85 / (4 lambda_0 Omega) for the "
+                                  "uniform one in hover), driven by the thrust and the aerodynamic hub moments; "
+                                  "false: solved to equilibrium at every step (quasi-steady, Helisim)")
     compressibility: bool = _f(default=True,
                                doc="profile-drag rise with blade Mach number (Lock's fourth-power law above "
                                    "drag_divergence_mach); Helisim has none")

@@ -72,6 +72,23 @@ class CallbackOwner:
             h = self.helicopters[0].helicopter
             self._fast.lam, self._fast.lam_t = h.rotor.lam, h.tail.lam
 
+    def forward_steady_inflow(self) -> None:
+        """``mj_forward`` with every dynamic-inflow rotor's states (``MjData.act``, ``names.INFLOW_ACTUATORS``)
+        first put at their equilibrium for the state and controls: a steady flight condition's inflow (a trim's,
+        and where a run starts from it).  With the quasi-steady inflow, :meth:`forward`.
+
+        Raises:
+            SimulatorClosedError: after :meth:`close`; or what the force callback raised.
+        """
+        rotors = [part.helicopter.rotor for part in self.helicopters if part.inflow_act is not None]
+        for rotor in rotors:
+            rotor.hold_steady = True
+        try:
+            self.forward()
+        finally:
+            for rotor in rotors:
+                rotor.hold_steady = False
+
     def close(self) -> None:
         """Unregister from the callback dispatcher (idempotent).  The state stays readable; stepping and
         ``mj_forward`` raise :class:`SimulatorClosedError` from now on."""

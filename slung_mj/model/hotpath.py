@@ -482,7 +482,7 @@ def attach(sim) -> SlungSim | None:
     hub = sim.helicopters[0].hub_sid  # the rotor's height above the ground, for its ground effect
     s.hub_xpos, s.hub_xmat = _address(d.site_xpos, 3 * hub), _address(d.site_xmat, 9 * hub)
     _point_at_sling_load(s, sim, rest)
-    if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS:
+    if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS or mr.dynamic:
         s.mode = MODE_PYTHON
     else:
         for k, row in enumerate(af.surfaces):

@@ -86,6 +86,10 @@ CTRL_TAIL_ROTOR = slice(6, 8)  #: tail-rotor thrust (+ starboard) and torque [N,
 CTRL_AIRFRAME = slice(8, 14)  #: fuselage + empennage force and moment at the CG, FRD [N, N m]
 CTRL_HELICOPTER = slice(0, 14)  #: all of the above
 CTRL_SLING = 14  #: the elastic sling's tension [N] (only when that actuator exists)
+#: the main rotor's dynamic-inflow states (airframe.main_rotor.dynamic_inflow): integrator actuators with no force,
+#: their activations lambda_0, lambda_1c, lambda_1s [-] and their ctrl the states' rates [1/s]; after every other
+#: actuator of the model
+INFLOW_ACTUATORS = ("inflow_0", "inflow_1c", "inflow_1s")
 
 # ----------------------------------------------------------------------------- contact bits
 

@@ -64,6 +64,13 @@ class HelicopterPart:
             self.qadr, self.vadr = int(model.jnt_qposadr[jnt]), int(model.jnt_dofadr[jnt])
         self.controls = PilotControls()
         self.hub_sid = model.site(prefix + names.MAIN_HUB).id
+        #: its main rotor's dynamic-inflow states (``names.INFLOW_ACTUATORS``): their ctrl slots (the rates) and
+        #: their act slots (the states), or None with the quasi-steady inflow
+        self.inflow_ctrl = self.inflow_act = None
+        if spec.config.airframe.main_rotor.dynamic_inflow:
+            i = model.actuator(prefix + names.INFLOW_ACTUATORS[0]).id
+            a = int(model.actuator_actadr[i])
+            self.inflow_ctrl, self.inflow_act = slice(i, i + 3), slice(a, a + 3)
         #: its main rotor's slipstream (wind.rotor_wake), or None
         self.wake = RotorWake(self.helicopter.rotor.R) if spec.config.wind.rotor_wake else None
 
@@ -122,6 +129,7 @@ class HelicopterPart:
         d = self.data
         if not aero:
             d.ctrl[self.ctrl] = 0.0
+            self.hold_inflow()
             return None
         xm = d.xmat[self.bid].tolist()
         vw0, vw1, vw2, o0, o1, o2 = self.velocity()
@@ -136,10 +144,23 @@ class HelicopterPart:
             # NED -> world NWU -> body FLU (R^T) -> FRD
             local = [(xm[0] * dn - xm[3] * de - xm[6] * dd, -(xm[1] * dn - xm[4] * de - xm[7] * dd),
                       -(xm[2] * dn - xm[5] * de - xm[8] * dd)) for dn, de, dd in part_air]
+        rotor = self.helicopter.rotor
+        if self.inflow_act is not None:
+            rotor.inflow_state = d.act[self.inflow_act].tolist()
         # the hub's height above the ground plane (MuJoCo world z up; the scene's ground is the plane z = 0)
         d.ctrl[self.ctrl] = self.helicopter.wrench(u, v, w, o0, -o1, -o2, self.controls.as_tuple(), local,
                                                    float(d.site_xpos[self.hub_sid, 2]))
+        if self.inflow_act is not None:
+            d.ctrl[self.inflow_ctrl] = rotor.inflow_rate
+            if rotor.hold_steady:  # the states at their equilibrium for this state of the aircraft (a trim)
+                d.act[self.inflow_act] = rotor.inflow_state
         return xm, (o0, o1, o2)
+
+    def hold_inflow(self) -> None:
+        """Hold its rotor's dynamic-inflow states where they are (their rates zero: the rotor's loads are off
+        or frozen); nothing with the quasi-steady inflow."""
+        if self.inflow_ctrl is not None:
+            self.data.ctrl[self.inflow_ctrl] = 0.0
 
     def flight_state(self, wind_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> FlightState:
         """Its flight-mechanics state from ``qpos``/``qvel`` (current after a step); ``wind_ned``: the air's

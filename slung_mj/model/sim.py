@@ -235,7 +235,7 @@ class Simulator(CallbackOwner):
     @property
     def rotor(self) -> MainRotorModel:
         """The main-rotor model (its last evaluation)."""
-        if self._fast is not None:
+        if self.compiled_callback:  # the C code evaluated it (not one it hands to Python whole)
             hotpath.sync(self._fast, self.helicopter)
         return self.helicopter.rotor
 
@@ -354,6 +354,7 @@ class Simulator(CallbackOwner):
         # lam: the slipstream blows with the rotor's last inflow, unless its loads are off (then it blows nothing)
         if self._frozen_aero is not None:
             ctrl[names.CTRL_HELICOPTER] = self._frozen_aero
+            self.helicopters[0].hold_inflow()
             lam = self.helicopter.rotor.lam
         elif self._aero:
             kinematics = self.helicopters[0].apply_wrench(self._wind_world, part_air=self._part_air)
@@ -362,6 +363,7 @@ class Simulator(CallbackOwner):
             ctrl[names.CTRL_MAIN_ROTOR] = 0.0
             ctrl[names.CTRL_TAIL_ROTOR] = 0.0
             ctrl[names.CTRL_AIRFRAME] = self._applied_wrench
+            self.helicopters[0].hold_inflow()
             if self._quiet:  # aerodynamics off, and no sling or load force from Python
                 return
             lam = 0.0
@@ -544,7 +546,7 @@ class Simulator(CallbackOwner):
 
     def rotor_state(self) -> RotorState:
         """Main- and tail-rotor quantities from the last force evaluation."""
-        if self._fast is not None:
+        if self.compiled_callback:
             hotpath.sync(self._fast, self.helicopter)
         return self.helicopter.rotor_state()
 

@@ -85,6 +85,9 @@ from ...config import MainRotor, TailRotor
 
 #: Pitt and Peters' static inflow gradient relative to Coleman's tan(chi/2)
 PITT_PETERS_KX = 15.0 * math.pi / 32.0
+#: Pitt and Peters' apparent-mass matrix: the uniform state's 8/(3 pi) and the first harmonics' 16/(45 pi)
+#: (Peters and HaQuang 1988)
+PITT_PETERS_M = (8.0 / (3.0 * math.pi), 16.0 / (45.0 * math.pi))
 _INFLOW_KX = {"coleman": 1.0, "pitt-peters": PITT_PETERS_KX, "none": 0.0}
 #: the least height of the hub above the ground [in rotor radii] that the ground effect takes (see module docstring)
 GROUND_EFFECT_MIN_HEIGHT = 0.3
@@ -135,21 +138,28 @@ def _newton_inflow(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float)
     return lam
 
 
+def _vortex_ring_blend(ct: float, mu: float, muz: float) -> tuple[float, float, float]:
+    """The vortex-ring state's blend: (the empirical curve's weight, its v_i / v_h, lambda_h) for C_T ``ct`` at
+    advance ratio ``mu`` and descent ``muz``: the weight rises smoothly from 0 at a descent rate of 0.25 v_h to 1
+    at 0.75 v_h and falls with mu / lambda_h (it is an axial-flow curve)."""
+    lam_h = math.sqrt(max(0.5 * ct, 1e-10))
+    x = max(-2.0, min(0.0, -muz / lam_h))
+    ramp = min(1.0, max(0.0, (-x - 0.25) / 0.5))
+    wgt = ramp * ramp * (3.0 - 2.0 * ramp) * max(0.0, 1.0 - (mu / lam_h) ** 2)
+    ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
+    return wgt, ratio, lam_h
+
+
 def _vortex_ring_inflow(ct0: float, kl: float, lam: float, ct: float, mu: float, muz: float) -> tuple[float, float]:
     """Induced inflow ratio lambda_0 [-] and C_T [-] in the vortex-ring state, blending Leishman's empirical
     axial-descent curve (``_VRS_K``) into the momentum solution ``lam`` (with its ``ct``).
 
     A relaxed fixed point on (lambda_0, C_T = ct0 - kl lambda_0), 12 steps, kept inside [0, 3 lambda_h]
-    (lambda_h the hover inflow of the current C_T) so that it cannot run away.  The empirical curve's weight
-    rises smoothly from 0 at a descent rate of 0.25 v_h to 1 at 0.75 v_h and falls with mu / lambda_h (it is
-    an axial-flow curve)."""
+    (lambda_h the hover inflow of the current C_T) so that it cannot run away; the blend of
+    :func:`_vortex_ring_blend`."""
     lam_b = lam
     for _ in range(12):
-        lam_h = math.sqrt(max(0.5 * ct, 1e-10))
-        x = max(-2.0, min(0.0, -muz / lam_h))
-        ramp = min(1.0, max(0.0, (-x - 0.25) / 0.5))
-        wgt = ramp * ramp * (3.0 - 2.0 * ramp) * max(0.0, 1.0 - (mu / lam_h) ** 2)
-        ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
+        wgt, ratio, lam_h = _vortex_ring_blend(ct, mu, muz)
         target = wgt * ratio * lam_h + (1.0 - wgt) * lam
         lam_b = min(3.0 * lam_h, max(0.0, 0.5 * (lam_b + target)))
         ct = ct0 - kl * lam_b
@@ -242,6 +252,17 @@ class MainRotorModel:
             self._dcp = _compressibility_table(self.sigma, self.tip_mach, r.drag_divergence_mach)
         self.compressibility_power = 0.0  # [W], of the last call
         self.lam = self.INITIAL_INFLOW  # warm start for the inflow
+        # Pitt and Peters' dynamic inflow (dynamic_inflow): the states, their rates and the steady solve
+        self.dynamic = r.dynamic_inflow
+        #: (lambda_0, lambda_1c, lambda_1s) [-], shaft axes of the rotor's own sense (mirrored for a clockwise one):
+        #: set from MjData.act before each call (lambda_0 the rotor's own, before the ground's k_G)
+        self.inflow_state = [self.INITIAL_INFLOW, 0.0, 0.0]
+        #: their time derivatives [1/s] at the last call (the inflow actuators' ctrl)
+        self.inflow_rate = (0.0, 0.0, 0.0)
+        #: solve the states' equilibrium at each call instead of taking them as given (a trim)
+        self.hold_steady = False
+        self.inflow_1c = 0.0  # lambda_1c, lambda_1s of the last call [-], shaft axes (zero lateral when quasi-steady)
+        self.inflow_1s = 0.0
         # outputs of the last call (SI unless noted)
         self.thrust = 0.0
         self.ct = 0.0
@@ -309,39 +330,166 @@ class MainRotorModel:
         self.lam = lam
         return lam, ct
 
+    def _dynamic(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, mu: float, mu2: float,
+                 muz: float, cx: float, sx: float, height: float) -> tuple[float, float, float, float, float]:
+        """The rotor with Pitt and Peters' three inflow states: (lambda_0 at the disc, C_T, beta_0, beta_1c,
+        beta_1s) from :attr:`inflow_state` (or from its equilibrium, :attr:`hold_steady`, which it then keeps),
+        setting :attr:`inflow_rate`."""
+        args = (theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height)
+        if self.hold_steady:
+            self.inflow_state = self._steady_state(args)
+        l0, l1c, l1s = self.inflow_state
+        out = self._dynamic_rates(l0, l1c, l1s, *args)
+        self.inflow_rate = out[0]
+        self.inflow_1c, self.inflow_1s = l1c, l1s
+        self.lam = out[1]
+        return out[1:6]
+
+    def _dynamic_rates(self, l0: float, l1c: float, l1s: float, theta_0: float, t1sw: float, t1cw: float,
+                       pw: float, qw: float, mu: float, mu2: float, muz: float, cx: float, sx: float,
+                       height: float) -> tuple:
+        """Pitt and Peters' dynamic inflow (Pitt and Peters, "Theoretical prediction of dynamic-inflow
+        derivatives", Vertica 5, 1981; in Peters and HaQuang's form, "Dynamic inflow for practical applications",
+        J. AHS 33(4), 1988), hub-wind axes, time in rotor revolutions psi = Omega t::
+
+            M d/dpsi [lambda_0 lambda_1c lambda_1s] + V L^-1 [lambda_0 lambda_1c lambda_1s] = [C_T C_1c C_1s]
+
+        ``M = diag(8/(3 pi), 16/(45 pi), 16/(45 pi))`` (an impermeable disc's apparent mass), ``V = diag(V_T,
+        V_m, V_m)`` with ``V_T = sqrt(mu^2 + lambda^2)`` and the mass-flow parameter ``V_m = (mu^2 + lambda
+        (lambda + lambda_0)) / V_T`` (lambda = lambda_0 - mu_z the flow through the disc), and, with
+        ``X = tan(chi/2)`` of the wake skew chi::
+
+            L = [[1/2, -15 pi X/64, 0], [15 pi X/64, 2 (1 - X^2), 0], [0, 0, 2 (1 + X^2)]]
+
+        (rows lambda_0, lambda_1c, lambda_1s).  C_1c, C_1s are the first harmonics (cos psi_w, sin psi_w) of the
+        rotor's aerodynamic hub moment, ``(a_0 s / 16)`` times the normalised flap moments of :meth:`_flapping`:
+        positive where they put lift, and so downwash, at psi_w = 0 and 90 deg.  Steady, L reproduces Glauert's
+        lambda_0 = C_T / (2 V_T) and the gradient lambda_1c = (15 pi/32) X lambda_0 with no hub moment.  The
+        states are the rotor's own inflow: in ground effect the disc sees k_G lambda_0 (k_G of the state
+        lambda_0, as :meth:`_inflow`); in the vortex-ring region of :meth:`_inflow` the uniform row is blended
+        with ``2 lambda_h (lambda_emp - lambda_0)`` towards Leishman's empirical curve (the same weight).
+
+        Returns ((dlambda_0/dt, dlambda_1c/dt, dlambda_1s/dt) [1/s] in shaft axes, lambda_0 at the disc, C_T,
+        beta_0, beta_1c, beta_1s, the vortex-ring flag, k_G).
+        """
+        # the harmonics to hub-wind axes (psi_w = psi + chi, as the cyclic in _hub_wind)
+        l1cw = l1c * cx - l1s * sx
+        l1sw = l1c * sx + l1s * cx
+        kg = 1.0
+        if self.ground_effect:
+            z = height if height > self.ground_min else self.ground_min
+            g = self.R / (4.0 * z)
+            g = g * g
+            if g > self.ground_negligible:
+                l2 = l0 * l0 + 1e-12
+                kg = 1.0 - g * l2 / (l2 + mu2)
+        lam = kg * l0
+        k = self.k_ct
+        tw = self.twist
+        a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * l1sw)
+                  + 0.25 * (1.0 + mu2) * tw + 0.5 * muz)
+        ct = k * a_part - 0.5 * k * lam
+        beta0, b1c, b1s, a_c, a_s = self._flapping(theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx,
+                                                   l1cw, l1sw)
+        lt = l0 - muz
+        vt = math.sqrt(mu2 + lt * lt) + 1e-12
+        vm = (mu2 + lt * (lt + l0)) / vt
+        x = mu / (vt + abs(lt))  # tan(chi/2), chi = atan2(mu, |lambda|)
+        a = PITT_PETERS_KX * 0.5 * x  # 15 pi X / 64
+        c = 2.0 * (1.0 - x * x)
+        det = 0.5 * c + a * a
+        km = 0.125 * k  # a_0 s / 16
+        r0 = ct - vt * (c * l0 + a * l1cw) / det
+        rc = km * a_c - vm * (0.5 * l1cw - a * l0) / det
+        rs = km * a_s - vm * l1sw / (2.0 * (1.0 + x * x))
+        vortex_ring = False
+        if ct > 0.0 and muz > 0.0:
+            lam_h = math.sqrt(0.5 * ct)
+            if muz > 0.25 * lam_h and muz < 2.0 * lam_h and mu < lam_h:
+                wgt, ratio, lam_h = _vortex_ring_blend(ct, mu, muz)
+                r0 = (1.0 - wgt) * r0 + wgt * 2.0 * lam_h * (ratio * lam_h - l0)
+                vortex_ring = True
+        w = self.omega
+        d0 = w * r0 / PITT_PETERS_M[0]
+        dc = w * rc / PITT_PETERS_M[1]
+        ds = w * rs / PITT_PETERS_M[1]
+        self.vortex_ring = vortex_ring
+        self.ground_factor = kg
+        return ((d0, dc * cx + ds * sx, -dc * sx + ds * cx), lam, ct, beta0, b1c, b1s)
+
+    def _steady_state(self, args: tuple) -> list[float]:
+        """The inflow states' equilibrium (:meth:`_dynamic_rates` zero) for the inputs ``args``: Newton's method
+        with a forward-difference Jacobian, from the quasi-steady solution (Glauert's lambda_0, Pitt and
+        Peters' static gradient without hub moments)."""
+        theta_0, t1sw, _, pw, _, mu, mu2, muz, cx, sx, _ = args
+        k = self.k_ct
+        ct0 = k * (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw)
+                   + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
+        l0 = self.inflow_state[0]
+        l0 = _glauert(ct0, 0.5 * k, mu, muz, l0 if math.isfinite(l0) else 0.05, restart=0.05)
+        l1cw = PITT_PETERS_KX * l0 * mu / (math.hypot(mu, l0 - muz) + abs(l0 - muz) + 1e-12)
+        x = np.array([l0, l1cw * cx, -l1cw * sx])
+        for _ in range(30):
+            f = np.array(self._dynamic_rates(*x, *args)[0])
+            jac = np.empty((3, 3))
+            for j in range(3):
+                xj = x.copy()
+                xj[j] += 1e-7
+                jac[:, j] = (np.array(self._dynamic_rates(*xj, *args)[0]) - f) / 1e-7
+            try:
+                dx = np.linalg.solve(jac, f)
+            except np.linalg.LinAlgError:
+                break
+            x = x - np.clip(dx, -0.05, 0.05)
+            if not np.all(np.isfinite(x)) or float(np.max(np.abs(dx))) < 1e-13:
+                break
+        return [float(v) for v in x]
+
+    def _skew_gradient(self, lam: float, mu: float, muz: float) -> float:
+        """The quasi-steady first-harmonic inflow lambda_1cw [-] of the skewed wake, hub-wind axes:
+        ``k_x lambda_0 tan(chi/2)`` (Glauert/Coleman), chi the wake skew angle from the disc normal (Padfield
+        2007, sec. 3.2.1); more downwash at the rear of the disc."""
+        chi = math.atan2(mu, abs(lam - muz))
+        return self.kx * lam * math.tan(0.5 * chi)
+
     def _flapping(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, lam: float, mu: float,
-                  mu2: float, muz: float, cx: float, sx: float) -> tuple[float, float, float]:
+                  mu2: float, muz: float, cx: float, sx: float, lam1c: float,
+                  lam1s: float) -> tuple[float, float, float, float, float]:
         """Quasi-steady flapping [rad]: coning beta_0 and the disc tilts beta_1c, beta_1s in shaft axes (each
         held within the flap stops, 0.35 rad), from the harmonic balance of the flap equation in hub-wind
-        axes (see the module docstring) with the skewed wake's first-harmonic inflow."""
+        axes (see the module docstring) with the first-harmonic inflow ``lam1c``, ``lam1s`` (hub-wind axes;
+        U_P = ... - r (lambda_1c cos psi_w + lambda_1s sin psi_w)).  Also returns the aerodynamic flap moment's
+        first harmonics (cos psi_w, sin psi_w) per blade, in units of I_beta Omega^2 gamma / 8: the balance's
+        aerodynamic part, without the hub spring and the gyroscopic terms (Pitt and Peters' loads, see
+        :meth:`_dynamic`)."""
         tw = self.twist
         lam_up = muz - lam  # U_P constant part (upflow positive)
-        # first-harmonic inflow from the skewed wake (Glauert/Coleman): lambda_1cw = lambda_0 tan(chi/2),
-        # chi = wake skew angle from the disc normal (Padfield 2007, sec. 3.2.1); more downwash at the rear
-        chi = math.atan2(mu, abs(lam - muz))
-        lam1c = self.kx * lam * math.tan(0.5 * chi)
         # quasi-steady flapping, harmonic balance (see module docstring)
         g8 = self.gamma / 8.0
         beta0 = g8 / self.lb2 * (4.0 / 3.0 * lam_up + 2.0 / 3.0 * mu * pw + 4.0 / 3.0 * mu * t1sw
-                                  + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8))
+                                  + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8) - 2.0 / 3.0 * mu * lam1s)
         s_b = self.s_beta
         g16 = 16.0 / self.gamma
         r1 = qw - lam1c + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0
         r2 = (2.0 * lam_up * mu + 8.0 / 3.0 * mu * theta_0 + 2.0 * mu * tw + pw
-              + t1sw * (1.0 + 1.5 * mu2) - g16 * qw)
+              + t1sw * (1.0 + 1.5 * mu2) - g16 * qw) - lam1s
         mu2f = mu2 if mu2 < 1.0 else 1.0  # the first-harmonic flap solution is not valid beyond mu ~ 1
         c12 = 1.0 + 0.5 * mu2f
         c21 = 0.5 * mu2f - 1.0
         det = s_b * s_b - c12 * c21
         b1cw = (s_b * r1 - c12 * r2) / det
         b1sw = (s_b * r2 - c21 * r1) / det
+        # the aerodynamic parts of the cos and sin rows: r less the gyroscopic term, less the flapping's own
+        # aerodynamic damping and coupling (= s_beta b1 less the gyroscopic term, in the quasi-steady balance)
+        a_c = r1 - g16 * pw - c12 * b1sw
+        a_s = r2 + g16 * qw - c21 * b1cw
         # back to shaft axes
         b1c = b1cw * cx + b1sw * sx
         b1s = -b1cw * sx + b1sw * cx
         # the blades reach their flap stops near 0.35 rad: beyond that the quasi-steady solution is meaningless
         b1c = max(-0.35, min(0.35, b1c))
         b1s = max(-0.35, min(0.35, b1s))
-        return beta0, b1c, b1s
+        return beta0, b1c, b1s, a_c, a_s
 
     def _compressibility_power(self, mu: float) -> float:
         """The compressibility share of the profile power [W] at advance ratio ``mu``: Delta C_P interpolated
@@ -375,8 +523,12 @@ class MainRotorModel:
         else:
             cx, sx = 1.0, 0.0
         pw, qw, t1sw, t1cw = self._hub_wind(p, q, theta_1s, theta_1c, cx, sx)
-        lam, ct = self._inflow(theta_0, t1sw, pw, mu, mu2, muz, height)
-        beta0, b1c, b1s = self._flapping(theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx)
+        if self.dynamic:
+            lam, ct, beta0, b1c, b1s = self._dynamic(theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height)
+        else:
+            lam, ct = self._inflow(theta_0, t1sw, pw, mu, mu2, muz, height)
+            beta0, b1c, b1s, _, _ = self._flapping(theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx,
+                                                   self._skew_gradient(lam, mu, muz), 0.0)
         thrust = ct * self.force_scale
         # thrust normal to the tip-path plane
         nx, ny = b1c, -b1s
