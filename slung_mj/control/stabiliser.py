@@ -31,10 +31,13 @@ def control_sensitivity(sim: Simulator, delta: float = 1e-4) -> np.ndarray:
     """d[a_down, pdot, qdot, rdot]/d[theta_0, theta_1s, theta_1c, theta_0t] at the current state, shape (4, 4).
 
     Central differences of the full model; a_down [m/s^2] in earth axes, angular
-    accelerations [rad/s^2] in body FRD.  Leaves the state and controls as found.
+    accelerations [rad/s^2] in body FRD.  A dynamic inflow is put at its equilibrium for each control (the
+    sensitivity a quasi-steady inflow has: the inversion asks for responses far slower than the inflow's).
+    Leaves the state and controls as found.
     """
     m, d = sim.model, sim.data
     base = sim.controls.as_tuple()
+    act = d.act.copy()
     out = np.zeros((4, 4))
     for j in range(4):
         acc = []
@@ -42,11 +45,12 @@ def control_sensitivity(sim: Simulator, delta: float = 1e-4) -> np.ndarray:
             c = list(base)
             c[j] += sgn * delta
             sim.set_controls(c, check=False)
-            mujoco.mj_forward(m, d)
+            sim.forward_steady_inflow()
             a_e, pqr_dot = sim.body_accelerations()  # NED, body FRD
             acc.append(np.array([a_e[2], *pqr_dot]))
         out[:, j] = (acc[0] - acc[1]) / (2 * delta)
     sim.set_controls(base, check=False)
+    d.act[:] = act
     mujoco.mj_forward(m, d)
     return out
 

@@ -139,6 +139,114 @@ static double (*volatile libm_pow)(double, double) = pow;
 
 static const double VRS_K[5] = {1.0, -1.125, -1.372, -1.718, -0.655};
 
+/* rotor.py _vortex_ring_blend: the empirical curve's weight, its v_i / v_h and lambda_h */
+static void vortex_ring_blend(double ct, double mu, double muz, double *wgt, double *ratio, double *lam_h) {
+    double lh = sqrt(pmax(0.5 * ct, 1e-10));
+    double x = pmax(-2.0, pmin(0.0, -muz / lh));
+    double ramp = pmin(1.0, pmax(0.0, (-x - 0.25) / 0.5));
+    *wgt = ramp * ramp * (3.0 - 2.0 * ramp) * pmax(0.0, 1.0 - libm_pow(mu / lh, 2.0));
+    *ratio = VRS_K[0] + x * (VRS_K[1] + x * (VRS_K[2] + x * (VRS_K[3] + x * VRS_K[4])));
+    *lam_h = lh;
+}
+
+/* MainRotorModel._ground_factor: Cheeseman and Bennett's k_G into *kg; returns 0 (kg untouched) where the ground
+   effect is off or negligible */
+static int ground_factor(const SlungSim *s, double lam, double mu2, double height, double *kg) {
+    if (!s->mr_ground_effect) return 0;
+    double z = height > s->mr_ground_min ? height : s->mr_ground_min;
+    double g = s->mr_R / (4.0 * z);
+    g = g * g;
+    if (g > s->mr_ground_negligible) {
+        double l2 = lam * lam + 1e-12;
+        *kg = 1.0 - g * l2 / (l2 + mu2);
+        return 1;
+    }
+    return 0;
+}
+
+/* MainRotorModel._flapping: out = beta_0, beta_1c, beta_1s (shaft axes, within the stops), a_c, a_s */
+static void flapping(const SlungSim *s, double theta_0, double t1sw, double t1cw, double pw, double qw, double lam,
+                     double mu, double mu2, double muz, double cx, double sx, double lam1c, double lam1s,
+                     double out[5]) {
+    double tw = s->mr_twist;
+    double lam_up = muz - lam;
+    double g8 = s->mr_gamma / 8.0;
+    double beta0 = g8 / s->mr_lb2 * (4.0 / 3.0 * lam_up + 2.0 / 3.0 * mu * pw + 4.0 / 3.0 * mu * t1sw
+                                     + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8) - 2.0 / 3.0 * mu * lam1s);
+    double s_b = s->mr_s_beta;
+    double g16 = 16.0 / s->mr_gamma;
+    double r1 = qw - lam1c + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0;
+    double r2 = (2.0 * lam_up * mu + 8.0 / 3.0 * mu * theta_0 + 2.0 * mu * tw + pw
+                 + t1sw * (1.0 + 1.5 * mu2) - g16 * qw) - lam1s;
+    double mu2f = mu2 < 1.0 ? mu2 : 1.0;
+    double c12 = 1.0 + 0.5 * mu2f;
+    double c21 = 0.5 * mu2f - 1.0;
+    double det = s_b * s_b - c12 * c21;
+    double b1cw = (s_b * r1 - c12 * r2) / det;
+    double b1sw = (s_b * r2 - c21 * r1) / det;
+    out[3] = r1 - g16 * pw - c12 * b1sw;
+    out[4] = r2 + g16 * qw - c21 * b1cw;
+    double b1c = b1cw * cx + b1sw * sx;
+    double b1s = -b1cw * sx + b1sw * cx;
+    out[0] = beta0;
+    out[1] = pmax(-0.35, pmin(0.35, b1c));
+    out[2] = pmax(-0.35, pmin(0.35, b1s));
+}
+
+#define PITT_PETERS_KX (15.0 * M_PI / 32.0)
+#define PITT_PETERS_M0 (8.0 / (3.0 * M_PI))
+#define PITT_PETERS_M1 (16.0 / (45.0 * M_PI))
+
+/* MainRotorModel._dynamic_rates: the states' rates (shaft axes, [1/s]), C_T and the flapping (fl as flapping's);
+   returns lambda_0 at the disc */
+static double dynamic_rates(SlungSim *s, double l0, double l1c, double l1s, double theta_0, double t1sw,
+                            double t1cw, double pw, double qw, double mu, double mu2, double muz, double cx,
+                            double sx, double height, double rate[3], double *ct_out, double fl[5]) {
+    double l1cw = l1c * cx - l1s * sx;
+    double l1sw = l1c * sx + l1s * cx;
+    double kg = 1.0;
+    ground_factor(s, l0, mu2, height, &kg);
+    double lam = kg * l0;
+    double k = s->mr_k_ct;
+    double tw = s->mr_twist;
+    double a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * l1sw)
+                     + 0.25 * (1.0 + mu2) * tw + 0.5 * muz);
+    double ct = k * a_part - 0.5 * k * lam;
+    flapping(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx, l1cw, l1sw, fl);
+    double lt = l0 - muz;
+    double vt = sqrt(mu2 + lt * lt) + 1e-12;
+    double vm = (mu2 + lt * (lt + l0)) / vt;
+    double x = mu / (vt + fabs(lt));
+    double a = PITT_PETERS_KX * 0.5 * x;
+    double c = 2.0 * (1.0 - x * x);
+    double det = 0.5 * c + a * a;
+    double km = 0.125 * k;
+    double r0 = ct - vt * (c * l0 + a * l1cw) / det;
+    double rc = km * fl[3] - vm * (0.5 * l1cw - a * l0) / det;
+    double rs = km * fl[4] - vm * l1sw / (2.0 * (1.0 + x * x));
+    int vortex_ring = 0;
+    if (ct > 0.0 && muz > 0.0) {
+        double lam_h = sqrt(0.5 * ct);
+        if (muz > 0.25 * lam_h && muz < 2.0 * lam_h && mu < lam_h) {
+            double wgt, ratio;
+            vortex_ring_blend(ct, mu, muz, &wgt, &ratio, &lam_h);
+            r0 = (1.0 - wgt) * r0 + wgt * 2.0 * lam_h * (ratio * lam_h - l0);
+            vortex_ring = 1;
+        }
+    }
+    double w = s->mr_omega;
+    double d0 = w * r0 / PITT_PETERS_M0;
+    double dc = w * rc / PITT_PETERS_M1;
+    double ds = w * rs / PITT_PETERS_M1;
+    s->vortex_ring = vortex_ring;
+    s->ground_factor = kg;
+    rate[0] = d0;
+    rate[1] = dc * cx + ds * sx;
+    rate[2] = -dc * sx + ds * cx;
+    *ct_out = ct;
+    return lam;
+}
+
 /* MainRotorModel.compute: (u, v, w) [m/s], (p, q) [rad/s] in shaft axes; out: Fx Fy Fz Mx My Mz */
 static void main_rotor(SlungSim *s, double u, double v, double w, double p, double q,
                        double theta_0, double theta_1s, double theta_1c, double height, double out[6]) {
@@ -158,67 +266,49 @@ static void main_rotor(SlungSim *s, double u, double v, double w, double p, doub
     double qw = -pb * sx + qb * cx;
     double t1sw = theta_1c * sx + theta_1s * cx;
     double t1cw = theta_1c * cx - theta_1s * sx;
-    double tw = s->mr_twist;
-    double k = s->mr_k_ct;
-    double a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw
-                    + 0.5 * muz;
-    double ct0 = k * a_part;
-    double kl = 0.5 * k;
-    double lam = glauert(ct0, kl, mu, muz, s->lam, 0.05);
-    double kg = 1.0;
-    if (s->mr_ground_effect) {  /* MainRotorModel._inflow: Cheeseman and Bennett's ground effect */
-        double z = height > s->mr_ground_min ? height : s->mr_ground_min;
-        double g = s->mr_R / (4.0 * z);
-        g = g * g;
-        if (g > s->mr_ground_negligible) {
-            double l2 = lam * lam + 1e-12;
-            kg = 1.0 - g * l2 / (l2 + mu2);
+    double lam, ct, fl[5];
+    if (s->mr_dynamic_inflow) {  /* MainRotorModel._dynamic, from the states in MjData.act */
+        double l0 = s->act[0], l1c = s->act[1], l1s = s->act[2], rate[3];
+        lam = dynamic_rates(s, l0, l1c, l1s, theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height, rate, &ct,
+                            fl);
+        for (int i = 0; i < 3; i++) s->inflow_rate[i] = rate[i];
+        s->inflow_1c = l1c;
+        s->inflow_1s = l1s;
+        s->lam = lam;
+    } else {
+        double tw = s->mr_twist;
+        double k = s->mr_k_ct;
+        double a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw
+                        + 0.5 * muz;
+        double ct0 = k * a_part;
+        double kl = 0.5 * k;
+        lam = glauert(ct0, kl, mu, muz, s->lam, 0.05);
+        double kg = 1.0;
+        if (ground_factor(s, lam, mu2, height, &kg))  /* MainRotorModel._inflow */
             lam = kg * glauert(ct0, kl * kg, mu, muz, lam, 0.05);
-        }
-    }
-    s->ground_factor = kg;
-    double ct = ct0 - kl * lam;
-    s->vortex_ring = 0;
-    if (ct > 0.0 && muz > 0.0) {
-        double lam_h = sqrt(0.5 * ct);
-        if (muz > 0.25 * lam_h && muz < 2.0 * lam_h && mu < lam_h) {
-            double lam_b = lam;
-            for (int it = 0; it < 12; it++) {
-                lam_h = sqrt(pmax(0.5 * ct, 1e-10));
-                double x = pmax(-2.0, pmin(0.0, -muz / lam_h));
-                double ramp = pmin(1.0, pmax(0.0, (-x - 0.25) / 0.5));
-                double wgt = ramp * ramp * (3.0 - 2.0 * ramp) * pmax(0.0, 1.0 - libm_pow(mu / lam_h, 2.0));
-                double ratio = VRS_K[0] + x * (VRS_K[1] + x * (VRS_K[2] + x * (VRS_K[3] + x * VRS_K[4])));
-                double target = wgt * ratio * lam_h + (1.0 - wgt) * lam;
-                lam_b = pmin(3.0 * lam_h, pmax(0.0, 0.5 * (lam_b + target)));
-                ct = ct0 - kl * lam_b;
+        s->ground_factor = kg;
+        ct = ct0 - kl * lam;
+        s->vortex_ring = 0;
+        if (ct > 0.0 && muz > 0.0) {
+            double lam_h = sqrt(0.5 * ct);
+            if (muz > 0.25 * lam_h && muz < 2.0 * lam_h && mu < lam_h) {
+                double lam_b = lam;
+                for (int it = 0; it < 12; it++) {
+                    double wgt, ratio;
+                    vortex_ring_blend(ct, mu, muz, &wgt, &ratio, &lam_h);
+                    double target = wgt * ratio * lam_h + (1.0 - wgt) * lam;
+                    lam_b = pmin(3.0 * lam_h, pmax(0.0, 0.5 * (lam_b + target)));
+                    ct = ct0 - kl * lam_b;
+                }
+                lam = lam_b;
+                s->vortex_ring = 1;
             }
-            lam = lam_b;
-            s->vortex_ring = 1;
         }
+        s->lam = lam;
+        double chi = atan2(mu, fabs(lam - muz));  /* MainRotorModel._skew_gradient */
+        flapping(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx, s->mr_kx * lam * tan(0.5 * chi), 0.0, fl);
     }
-    s->lam = lam;
-    double lam_up = muz - lam;
-    double chi = atan2(mu, fabs(lam - muz));
-    double lam1c = s->mr_kx * lam * tan(0.5 * chi);
-    double g8 = s->mr_gamma / 8.0;
-    double beta0 = g8 / s->mr_lb2 * (4.0 / 3.0 * lam_up + 2.0 / 3.0 * mu * pw + 4.0 / 3.0 * mu * t1sw
-                                     + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8));
-    double s_b = s->mr_s_beta;
-    double g16 = 16.0 / s->mr_gamma;
-    double r1 = qw - lam1c + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0;
-    double r2 = (2.0 * lam_up * mu + 8.0 / 3.0 * mu * theta_0 + 2.0 * mu * tw + pw
-                 + t1sw * (1.0 + 1.5 * mu2) - g16 * qw);
-    double mu2f = mu2 < 1.0 ? mu2 : 1.0;
-    double c12 = 1.0 + 0.5 * mu2f;
-    double c21 = 0.5 * mu2f - 1.0;
-    double det = s_b * s_b - c12 * c21;
-    double b1cw = (s_b * r1 - c12 * r2) / det;
-    double b1sw = (s_b * r2 - c21 * r1) / det;
-    double b1c = b1cw * cx + b1sw * sx;
-    double b1s = -b1cw * sx + b1sw * cx;
-    b1c = pmax(-0.35, pmin(0.35, b1c));
-    b1s = pmax(-0.35, pmin(0.35, b1s));
+    double beta0 = fl[0], b1c = fl[1], b1s = fl[2];
     double thrust = ct * s->mr_force_scale;
     double nx = b1c, ny = -b1s;
     double inv = 1.0 / sqrt(1.0 + nx * nx + ny * ny);
@@ -532,6 +622,8 @@ static void apply_forces(SlungSim *s, const void *m) {
     if (s->mode == MODE_QUIET) {
         for (int i = 0; i < 8; i++) ctrl[i] = 0.0;
         for (int i = 0; i < 6; i++) ctrl[8 + i] = s->applied[i];
+        if (s->mr_dynamic_inflow)  /* HelicopterPart.hold_inflow */
+            for (int i = 0; i < 3; i++) ctrl[s->inflow_ctrl + i] = 0.0;
         return;
     }
     const double *xm = s->xmat;
@@ -566,6 +658,8 @@ static void apply_forces(SlungSim *s, const void *m) {
         for (int i = 0; i < 8; i++) ctrl[i] = 0.0;
         for (int i = 0; i < 6; i++) ctrl[8 + i] = s->applied[i];
     }
+    if (s->mr_dynamic_inflow)  /* the inflow states' rates (HelicopterPart.apply_wrench), held without the rotor */
+        for (int i = 0; i < 3; i++) ctrl[s->inflow_ctrl + i] = s->mode == MODE_AERO ? s->inflow_rate[i] : 0.0;
     if (s->rest & REST_PYTHON) {
         s->python_rest(s->d);
         return;

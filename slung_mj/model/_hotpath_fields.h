@@ -81,6 +81,14 @@
     X(double, mr_ground_negligible) \
     X(int, mr_ground_effect) \
     X(int, pad_ground) \
+    /* Pitt and Peters' dynamic inflow (on/off): the states' MjData.act slots (act, 3) and their actuators' \
+       ctrl slot (the rates, 3); the rates and the first harmonics of the last call */ \
+    X(int, mr_dynamic_inflow) \
+    X(int, inflow_ctrl) \
+    X(dptr, act) \
+    X1(double, inflow_rate, 3) \
+    X(double, inflow_1c) \
+    X(double, inflow_1s) \
     /* compressibility Delta C_P on the mu grid (NULL: off); NaN = not yet computed */ \
     X(dptr, mr_dcp) \
     X(int, mr_dcp_n) \

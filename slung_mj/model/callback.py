@@ -81,6 +81,20 @@ class CallbackOwner:
             SimulatorClosedError: after :meth:`close`; or what the force callback raised.
         """
         rotors = [part.helicopter.rotor for part in self.helicopters if part.inflow_act is not None]
+        if rotors:
+            self._forward_holding(rotors)
+        # then the state's evaluation as any other (the rates zero to round-off), whichever callback held them
+        self.forward()
+
+    def _forward_holding(self, rotors) -> None:
+        """``mj_forward`` with ``rotors`` solving their inflow states' equilibrium (and writing it to act).  The
+        solve is Python's (MainRotorModel._steady_state): a compiled callback hands the evaluation back whole,
+        from its warm starts, which then take the Python models'."""
+        f = self._fast
+        compiled = f is not None and f.mode != hotpath.MODE_PYTHON
+        if compiled:
+            mode, f.mode = f.mode, hotpath.MODE_PYTHON
+            hotpath.sync(f, self.helicopters[0].helicopter)
         for rotor in rotors:
             rotor.hold_steady = True
         try:
@@ -88,6 +102,9 @@ class CallbackOwner:
         finally:
             for rotor in rotors:
                 rotor.hold_steady = False
+            if compiled:
+                h = self.helicopters[0].helicopter
+                f.mode, f.lam, f.lam_t = mode, h.rotor.lam, h.tail.lam
 
     def close(self) -> None:
         """Unregister from the callback dispatcher (idempotent).  The state stays readable; stepping and

@@ -26,11 +26,11 @@ size is compared, by name, with the library's own table (:func:`layout_mismatche
 The Python models stay the reference and the owners of every parameter: :func:`attach` copies their
 attributes into the C structure (each field named with a model's prefix, :func:`_models`), and :func:`sync`
 copies the C results (the last evaluation's diagnostics and the inflow warm starts) back, so
-``Simulator.rotor_state()`` reads the same either way.  The copy is made
-when the simulator is built: a parameter is changed through the configuration (a new simulator), not by
-assigning to a model's attribute afterwards.  What changes during a run reaches the C code as it changes: the
-controls, the air, the held loads and applied wrench (the Simulator's setters), the hoist's rope (the elastic
-sling's ``_rope`` array, which it reads in place).
+``Simulator.rotor_state()`` reads the same either way.  The copy is made when the simulator is built: a parameter
+is changed through the configuration (a new simulator), not by assigning to a model's attribute afterwards.  What
+changes during a run reaches the C code as it changes: the controls, the air, the held loads and applied wrench
+(the Simulator's setters), the hoist's rope (the elastic sling's ``_rope`` array), a dynamic inflow's states
+(``MjData.act``), both read in place.
 
 Non-finite states
 -----------------
@@ -50,12 +50,10 @@ Read when the first simulator of a process is built, each checked (a bad value r
 """
 from __future__ import annotations
 
-import ast
 import ctypes
 import importlib.machinery
 import logging
 import os
-import re
 import weakref
 from pathlib import Path
 
@@ -63,6 +61,8 @@ import numpy as np
 
 from ..config import ConfigError
 from .aero.rope import ROPE_POINTS
+from .hotpath_header import HeaderError as HeaderError  # re-exported: the layout tests use it by this name
+from .hotpath_header import parse_header, structure
 
 _log = logging.getLogger("slung_mj.hotpath")
 
@@ -78,79 +78,6 @@ HEADER = Path(__file__).with_name("_hotpath_fields.h")
 #: the header's field types -> ctypes (``Table`` is the header's own structure)
 FIELD_TYPES = {"double": ctypes.c_double, "int": ctypes.c_int, "dptr": _P, "vptr": ctypes.c_void_p,
                "python_cb": PYTHON_CB, "table_cb": TABLE_CB}
-_ENTRY = re.compile(r"\b(X|X1|X2)\(([^()]*)\)")
-_NAME = re.compile(r"[A-Za-z_]\w*")
-
-
-class HeaderError(ValueError):
-    """``_hotpath_fields.h`` holds something its Python parser does not read."""
-
-
-def _integer(text: str, constants: dict[str, int], where: str) -> int:
-    """An integer, or a sum or product of integers and constants (the header's dimensions and #defines)."""
-    def value(node: ast.AST) -> int:
-        if isinstance(node, ast.Constant) and type(node.value) is int:
-            return node.value
-        if isinstance(node, ast.Name) and node.id in constants:
-            return constants[node.id]
-        if isinstance(node, ast.BinOp) and isinstance(node.op, (ast.Add, ast.Mult)):
-            return value(node.left) + value(node.right) if isinstance(node.op, ast.Add) \
-                else value(node.left) * value(node.right)
-        raise HeaderError(f"{where}: {text.strip()!r} is not an integer, a constant defined above, or their sum "
-                          "or product")
-    try:
-        return value(ast.parse(text.strip(), mode="eval").body)
-    except SyntaxError:
-        raise HeaderError(f"{where}: {text.strip()!r} is not an integer expression") from None
-
-
-def parse_header(text: str) -> tuple[dict[str, int], dict[str, list[tuple[str, str, tuple[int, ...]]]]]:
-    """``_hotpath_fields.h`` read: (its integer constants by name, its field lists by macro name, each a list
-    of (type, name, dimensions), dimensions () for a scalar).  Raises HeaderError for what it does not read."""
-    text = re.sub(r"/\*.*?\*/", " ", text.replace("\\\n", " "), flags=re.S)
-    constants: dict[str, int] = {}
-    lists: dict[str, list[tuple[str, str, tuple[int, ...]]]] = {}
-    for line in text.splitlines():
-        line = line.strip()
-        if not line.startswith("#define"):
-            continue
-        m = re.fullmatch(r"#define\s+(\w+)\(X, X1, X2\)\s+(.*)", line)
-        if m:
-            entries, names = [], set()
-            body = m.group(2)
-            for kind, args in _ENTRY.findall(body):
-                parts = [a.strip() for a in args.split(",")]
-                if len(parts) != {"X": 2, "X1": 3, "X2": 4}[kind]:
-                    raise HeaderError(f"{m.group(1)}: {kind}({args}) has {len(parts)} arguments")
-                type_, name, *dims = parts
-                if not _NAME.fullmatch(name) or name in names:
-                    raise HeaderError(f"{m.group(1)}: field name {name!r} is not a C name, or repeated")
-                names.add(name)
-                entries.append((type_, name, tuple(_integer(d, constants, f"{m.group(1)}.{name}") for d in dims)))
-            if _ENTRY.sub("", body).strip():
-                raise HeaderError(f"{m.group(1)}: {(_ENTRY.sub('', body).strip())[:60]!r} is no X, X1 or X2 entry")
-            lists[m.group(1)] = entries
-            continue
-        m = re.fullmatch(r"#define\s+(\w+)\s+(.+)", line)
-        if m:
-            constants[m.group(1)] = _integer(m.group(2), constants, m.group(1))
-    return constants, lists
-
-
-def structure(name: str, entries, types: dict[str, type]) -> type[ctypes.Structure]:
-    """A ctypes Structure of the header's ``entries`` (from :func:`parse_header`), ``types`` the ctypes of the
-    header's type names."""
-    fields = []
-    for type_, field, dims in entries:
-        if type_ not in types:
-            raise HeaderError(f"{name}.{field}: type {type_!r} is none of {', '.join(types)}")
-        t = types[type_]
-        for n in reversed(dims):  # double x[n][m] is (c_double * m) * n
-            t = t * n
-        fields.append((field, t))
-    return type(name, (ctypes.Structure,), {"_fields_": fields, "__doc__": f"``{name}`` of ``_hotpath_fields.h``."})
-
-
 _CONSTANTS, _LISTS = parse_header(HEADER.read_text())
 MAX_SURFACES, MAX_PARTS, MAX_TABLE = (_CONSTANTS[k] for k in ("MAX_SURFACES", "MAX_PARTS", "MAX_TABLE"))
 MODE_AERO, MODE_FROZEN, MODE_APPLIED, MODE_QUIET, MODE_PYTHON = (
@@ -482,7 +409,9 @@ def attach(sim) -> SlungSim | None:
     hub = sim.helicopters[0].hub_sid  # the rotor's height above the ground, for its ground effect
     s.hub_xpos, s.hub_xmat = _address(d.site_xpos, 3 * hub), _address(d.site_xmat, 9 * hub)
     _point_at_sling_load(s, sim, rest)
-    if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS or mr.dynamic:
+    if (part := sim.helicopters[0]).inflow_act is not None:  # a dynamic inflow's states and their rates' slots
+        s.act, s.inflow_ctrl = _address(d.act, part.inflow_act.start), part.inflow_ctrl.start
+    if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS:
         s.mode = MODE_PYTHON
     else:
         for k, row in enumerate(af.surfaces):
@@ -579,8 +508,11 @@ def sync(s: SlungSim, helicopter) -> None:
     mr.lam, tr.lam = s.lam, s.lam_t
     mr.thrust, mr.ct, mr.inflow, mr.induced_velocity = s.thrust, s.ct, s.inflow, s.induced_velocity
     mr.beta_0, mr.beta_1c, mr.beta_1s, mr.power = s.beta_0, s.beta_1c, s.beta_1s, s.power
-    mr.induced_power, mr.profile_power, mr.torque = s.induced_power, s.profile_power, s.torque
-    mr.ground_factor = s.ground_factor
+    mr.induced_power, mr.profile_power, mr.torque, mr.ground_factor = (s.induced_power, s.profile_power, s.torque,
+                                                                       s.ground_factor)
+    if mr.dynamic_inflow:
+        mr.inflow_state, mr.inflow_rate, mr.inflow_1c, mr.inflow_1s = ([s.act[i] for i in range(3)],
+                                                                       tuple(s.inflow_rate), s.inflow_1c, s.inflow_1s)
     mr.advance_ratio, mr.compressibility_power, mr.vortex_ring = s.advance_ratio, s.compressibility_power, \
         bool(s.vortex_ring)
     tr.thrust, tr.rotor_thrust, tr.ct, tr.inflow = s.t_thrust, s.t_rotor_thrust, s.t_ct, s.t_inflow

@@ -115,3 +115,33 @@ def test_quasi_steady_reduction_keeps_the_slow_modes_and_sub_refuses_to_drop_inf
     np.testing.assert_allclose(slow, slow_qs, atol=0.03)
     with pytest.raises(ValueError, match="quasi_steady"):
         lm.sub(("u", "w", "q", "theta"))
+
+
+def test_a_trimmed_aircraft_with_dynamic_inflow_stays_trimmed():
+    # the trim puts the inflow states at their equilibrium: a free second from it moves nothing
+    cfg = override(make_config("bo105"), DYNAMIC)
+    sim, tp = trim_condition(cfg, airspeed=30.0)
+    act0, fs0 = sim.data.act.copy(), sim.flight_state()
+    sim.step(500)
+    fs = sim.flight_state()
+    assert np.max(np.abs(sim.data.act - act0)) < 1e-6
+    assert np.max(np.abs(np.subtract(fs.velocity_body, fs0.velocity_body))) < 2e-3
+    assert np.max(np.abs(np.subtract(fs.rates, fs0.rates))) < 1e-3
+    sim.close()
+
+
+def test_the_autopilot_designed_with_dynamic_inflow_keeps_its_margins():
+    from slung_mj.control.autopilot.design import design_point
+
+    cfg = override(make_config("bo105"), ["airframe.main_rotor.dynamic_inflow=true", "controller=autopilot"])
+    point = design_point(cfg, 0.0)
+    assert set(INFLOW_STATES) <= set(point.states)  # the analysis plant carries them; the gains are zero on them
+    a = point.analysis["position"]
+    assert a["stable"]
+    quasi = {m["loop"]: m for m in a["margins_quasi_steady"]}
+    for m in a["margins"]:
+        assert m["gain_margin_db"] > 6.0 and m["phase_margin_deg"] > 45.0
+        # the inflow's lag costs a few degrees at this autopilot's low crossovers, not tens
+        assert abs(quasi[m["loop"]]["phase_margin_deg"] - m["phase_margin_deg"]) < 10.0
+    k = point.gains["position"]
+    assert np.all(k[:, [point.states.index(s) for s in INFLOW_STATES]] == 0.0)

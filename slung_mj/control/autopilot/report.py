@@ -16,7 +16,9 @@ from .schedule import Schedule
 
 def report(schedule: Schedule, variant: str) -> dict:
     """``{"variant", "key", "speeds": [{"speed", "eigenvalues", "modes", "min_damping", "pendulum_damping",
-    "pendulum_damping_without_alds", "stable", "margins"}]}`` (SI; the closed loop with the load)."""
+    "pendulum_damping_without_alds", "stable", "margins"}]}`` (SI; the closed loop with the load); with a dynamic
+    inflow also ``margins_quasi_steady``, each loop's margins with the inflow's states eliminated (the
+    difference is what their lag costs)."""
     out = []
     noalds = variant if variant.endswith("-noalds") or variant == "load" else f"{variant}-noalds"
     for k, speed in enumerate(schedule.speeds):
@@ -24,6 +26,8 @@ def report(schedule: Schedule, variant: str) -> dict:
         entry = {"speed": float(speed), "eigenvalues": a["eigenvalues"], "modes": a["names"],
                  "damping": a["damping"], "min_damping": a["min_damping"], "pendulum_damping": a["pendulum_damping"],
                  "stable": a["stable"], "margins": a["margins"]}
+        if "margins_quasi_steady" in a:
+            entry["margins_quasi_steady"] = a["margins_quasi_steady"]
         if noalds in schedule.analysis[k] and noalds != variant:
             entry["pendulum_damping_without_alds"] = schedule.analysis[k][noalds]["pendulum_damping"]
         out.append(entry)
@@ -40,11 +44,17 @@ def table(rep: dict) -> str:
                      f"pendulum damping {pend if pend is None else f'{pend:.2f}'}"
                      + (f" ({e['pendulum_damping_without_alds']:.2f} without ALDS)"
                         if e.get("pendulum_damping_without_alds") is not None else ""))
+        quasi = {m["loop"]: m for m in e.get("margins_quasi_steady", [])}
         for m in e["margins"]:
             gm = m["gain_margin_db"]
             pm = m["phase_margin_deg"]
+            cost = ""
+            if m["loop"] in quasi:  # what the dynamic inflow's lag costs this loop
+                pq = quasi[m["loop"]]["phase_margin_deg"]
+                cost = f" ({pq - pm:+.1f} deg to the dynamic inflow)" if math.isfinite(pq) and math.isfinite(pm) \
+                    else ""
             lines.append(f"      loop {m['loop']:9s} gain margin {'inf' if gm is None else f'{gm:5.1f}'} dB, "
-                         f"phase margin {'inf' if pm is None else f'{pm:5.1f}'} deg")
+                         f"phase margin {'inf' if pm is None else f'{pm:5.1f}'} deg{cost}")
         modes = ", ".join(f"{n} {re:+.2f}{im:+.2f}j" for (re, im), n in zip(e["eigenvalues"], e["modes"], strict=True)
                           if re > -3.0)
         lines.append(f"      slow modes: {modes}")

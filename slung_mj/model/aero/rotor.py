@@ -1,10 +1,13 @@
 """Main- and tail-rotor models at the level of Padfield's Helisim level 1.
 
 Compiled twin: ``slung_mj/model/_hotpath.c`` repeats MainRotorModel.compute (with the steps it calls:
-_hub_wind, _inflow (its ground effect included), _vortex_ring_inflow, _flapping, _compressibility_power), _glauert and
+_hub_wind, _inflow (its ground effect included), _vortex_ring_inflow, _skew_gradient, _flapping,
+_dynamic_rates, _compressibility_power), the inflow module's _glauert and _vortex_ring_blend, and
 TailRotorModel.compute expression by expression, in Python's order of evaluation (its main_rotor, which
-inlines those steps in the same sequence, glauert and tail_rotor). A change here is made there too, in the
-same order, or ``tests/model/test_hotpath.py`` fails; a parameter it reads is a field of ``_hotpath_fields.h``.
+inlines most of those steps in the same sequence, flapping, dynamic_rates, vortex_ring_blend, glauert and
+tail_rotor); the dynamic inflow's steady solve (_steady_state, a trim's) stays in Python. A change here is made
+there too, in the same order, or ``tests/model/test_hotpath.py`` fails; a parameter it reads is a field of
+``_hotpath_fields.h``.
 A change that moves the numbers on purpose: re-record the golden runs with
 ``python tests/golden/golden.py --write`` and say so in the commit.
 
@@ -21,6 +24,8 @@ Main rotor (Padfield 2007, ch. 3.2):
   iteration to 1e-10 at every call, warm-started from the last solution; in
   the vortex-ring region of steep descent, where momentum theory has no
   physical solution, Leishman's empirical axial-flow curve is blended in;
+* or (``dynamic_inflow``) Pitt and Peters' three inflow states, driven by the thrust and the aerodynamic hub
+  moments, their rates written to MuJoCo activations (:meth:`MainRotorModel._dynamic_rates`);
 * quasi-steady first-harmonic flapping of a centre-spring rotor
   (``lambda_beta^2 = 1 + K_beta / (I_beta Omega^2)``, stiffness number
   ``S_beta = 8 (lambda_beta^2 - 1) / gamma``), from harmonic balance of the
@@ -82,12 +87,8 @@ import math
 import numpy as np
 
 from ...config import MainRotor, TailRotor
+from .inflow import PITT_PETERS_KX, PITT_PETERS_M, _glauert, _vortex_ring_blend, _vortex_ring_inflow
 
-#: Pitt and Peters' static inflow gradient relative to Coleman's tan(chi/2)
-PITT_PETERS_KX = 15.0 * math.pi / 32.0
-#: Pitt and Peters' apparent-mass matrix: the uniform state's 8/(3 pi) and the first harmonics' 16/(45 pi)
-#: (Peters and HaQuang 1988)
-PITT_PETERS_M = (8.0 / (3.0 * math.pi), 16.0 / (45.0 * math.pi))
 _INFLOW_KX = {"coleman": 1.0, "pitt-peters": PITT_PETERS_KX, "none": 0.0}
 #: the least height of the hub above the ground [in rotor radii] that the ground effect takes (see module docstring)
 GROUND_EFFECT_MIN_HEIGHT = 0.3
@@ -96,75 +97,6 @@ _GROUND_EFFECT_NEGLIGIBLE = 1e-6
 #: advance-ratio grid of the compressibility power table
 _MU_STEP = 0.005
 _MU_MAX = 1.0
-
-# Leishman (2006), Principles of Helicopter Aerodynamics, 2nd ed., eq. 2.124:
-# empirical induced velocity in axial descent, v_i/v_h = k0 + k1 x + ... for -2 <= x = V_c/v_h <= 0
-_VRS_K = (1.0, -1.125, -1.372, -1.718, -0.655)
-
-
-def _glauert(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float, restart: float) -> float:
-    """Solve lambda_0 = C_T(lambda_0) / (2 sqrt(mu^2 + (lambda_0 - mu_z)^2)) by Newton iteration.
-
-    ``ct_of_lam`` is C_T at lambda_0 = 0 and ``k_lam`` = -dC_T/dlambda_0, so
-    ``C_T = ct_of_lam - k_lam lambda_0`` (C_T is linear in lambda_0).  Starts from the warm start
-    ``lam0``; an answer outside (-1, 1), which no physical inflow ratio reaches, is solved again from
-    ``restart`` and clamped to [-1, 1].
-    """
-    lam = _newton_inflow(ct_of_lam, k_lam, mu, mu_z, lam0)
-    if not (-1.0 < lam < 1.0):
-        lam = max(-1.0, min(1.0, _newton_inflow(ct_of_lam, k_lam, mu, mu_z, restart)))
-    return lam
-
-
-def _newton_inflow(ct_of_lam, k_lam: float, mu: float, mu_z: float, lam0: float) -> float:
-    lam = lam0
-    for _ in range(30):
-        d = lam - mu_z
-        root = math.sqrt(mu * mu + d * d) + 1e-12
-        ct = ct_of_lam - k_lam * lam
-        g = 2.0 * lam * root - ct
-        dg = 2.0 * root + 2.0 * lam * d / root + k_lam
-        if dg <= 1e-9:  # Newton would step the wrong way: fall back to the hover-like start
-            dg = 2.0 * root + k_lam
-        step = g / dg
-        # limit the step so the iteration cannot jump between momentum branches
-        if step > 0.05:
-            step = 0.05
-        elif step < -0.05:
-            step = -0.05
-        lam -= step
-        if abs(step) < 1e-11:
-            break
-    return lam
-
-
-def _vortex_ring_blend(ct: float, mu: float, muz: float) -> tuple[float, float, float]:
-    """The vortex-ring state's blend: (the empirical curve's weight, its v_i / v_h, lambda_h) for C_T ``ct`` at
-    advance ratio ``mu`` and descent ``muz``: the weight rises smoothly from 0 at a descent rate of 0.25 v_h to 1
-    at 0.75 v_h and falls with mu / lambda_h (it is an axial-flow curve)."""
-    lam_h = math.sqrt(max(0.5 * ct, 1e-10))
-    x = max(-2.0, min(0.0, -muz / lam_h))
-    ramp = min(1.0, max(0.0, (-x - 0.25) / 0.5))
-    wgt = ramp * ramp * (3.0 - 2.0 * ramp) * max(0.0, 1.0 - (mu / lam_h) ** 2)
-    ratio = _VRS_K[0] + x * (_VRS_K[1] + x * (_VRS_K[2] + x * (_VRS_K[3] + x * _VRS_K[4])))
-    return wgt, ratio, lam_h
-
-
-def _vortex_ring_inflow(ct0: float, kl: float, lam: float, ct: float, mu: float, muz: float) -> tuple[float, float]:
-    """Induced inflow ratio lambda_0 [-] and C_T [-] in the vortex-ring state, blending Leishman's empirical
-    axial-descent curve (``_VRS_K``) into the momentum solution ``lam`` (with its ``ct``).
-
-    A relaxed fixed point on (lambda_0, C_T = ct0 - kl lambda_0), 12 steps, kept inside [0, 3 lambda_h]
-    (lambda_h the hover inflow of the current C_T) so that it cannot run away; the blend of
-    :func:`_vortex_ring_blend`."""
-    lam_b = lam
-    for _ in range(12):
-        wgt, ratio, lam_h = _vortex_ring_blend(ct, mu, muz)
-        target = wgt * ratio * lam_h + (1.0 - wgt) * lam
-        lam_b = min(3.0 * lam_h, max(0.0, 0.5 * (lam_b + target)))
-        ct = ct0 - kl * lam_b
-    return lam_b, ct
-
 
 def compressibility_power(solidity: float, tip_mach: float, drag_divergence_mach: float,
                           advance_ratios: np.ndarray) -> np.ndarray:
@@ -253,7 +185,7 @@ class MainRotorModel:
         self.compressibility_power = 0.0  # [W], of the last call
         self.lam = self.INITIAL_INFLOW  # warm start for the inflow
         # Pitt and Peters' dynamic inflow (dynamic_inflow): the states, their rates and the steady solve
-        self.dynamic = r.dynamic_inflow
+        self.dynamic_inflow = r.dynamic_inflow
         #: (lambda_0, lambda_1c, lambda_1s) [-], shaft axes of the rotor's own sense (mirrored for a clockwise one):
         #: set from MjData.act before each call (lambda_0 the rotor's own, before the ground's k_G)
         self.inflow_state = [self.INITIAL_INFLOW, 0.0, 0.0]
@@ -305,17 +237,12 @@ class MainRotorModel:
         ct0 = k * a_part
         kl = 0.5 * k
         lam = _glauert(ct0, kl, mu, muz, self.lam, restart=0.05)
-        kg = 1.0
-        if self.ground_effect:
-            z = height if height > self.ground_min else self.ground_min
-            g = self.R / (4.0 * z)
-            g = g * g
-            if g > self.ground_negligible:
-                # Cheeseman and Bennett: k_G = 1 - (R/4z)^2 lambda^2 / (lambda^2 + mu^2), lambda out of ground
-                # effect; the thrust C_T = ct0 - kl k_G lambda with the rotor's own inflow lambda from momentum
-                l2 = lam * lam + 1e-12
-                kg = 1.0 - g * l2 / (l2 + mu2)
-                lam = kg * _glauert(ct0, kl * kg, mu, muz, lam, restart=0.05)
+        kg = self._ground_factor(lam, mu2, height)
+        if kg is None:
+            kg = 1.0
+        else:
+            # the thrust C_T = ct0 - kl k_G lambda with the rotor's own inflow lambda from momentum
+            lam = kg * _glauert(ct0, kl * kg, mu, muz, lam, restart=0.05)
         self.ground_factor = kg
         ct = ct0 - kl * lam
         # vortex-ring state: blend in Leishman's empirical axial-descent curve where momentum theory fails.
@@ -329,6 +256,20 @@ class MainRotorModel:
                 self.vortex_ring = True
         self.lam = lam
         return lam, ct
+
+    def _ground_factor(self, lam: float, mu2: float, height: float) -> float | None:
+        """Cheeseman and Bennett's k_G = 1 - (R/4z)^2 lambda^2 / (lambda^2 + mu^2) [-] for the rotor's own inflow
+        ``lam`` (out of ground effect) with the hub ``height`` [m] above the ground (held at ``ground_min`` or
+        more); None where the ground effect is off or negligible (z above 250 R)."""
+        if not self.ground_effect:
+            return None
+        z = height if height > self.ground_min else self.ground_min
+        g = self.R / (4.0 * z)
+        g = g * g
+        if g > self.ground_negligible:
+            l2 = lam * lam + 1e-12
+            return 1.0 - g * l2 / (l2 + mu2)
+        return None
 
     def _dynamic(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, mu: float, mu2: float,
                  muz: float, cx: float, sx: float, height: float) -> tuple[float, float, float, float, float]:
@@ -375,14 +316,9 @@ class MainRotorModel:
         # the harmonics to hub-wind axes (psi_w = psi + chi, as the cyclic in _hub_wind)
         l1cw = l1c * cx - l1s * sx
         l1sw = l1c * sx + l1s * cx
-        kg = 1.0
-        if self.ground_effect:
-            z = height if height > self.ground_min else self.ground_min
-            g = self.R / (4.0 * z)
-            g = g * g
-            if g > self.ground_negligible:
-                l2 = l0 * l0 + 1e-12
-                kg = 1.0 - g * l2 / (l2 + mu2)
+        kg = self._ground_factor(l0, mu2, height)
+        if kg is None:
+            kg = 1.0
         lam = kg * l0
         k = self.k_ct
         tw = self.twist
@@ -523,7 +459,7 @@ class MainRotorModel:
         else:
             cx, sx = 1.0, 0.0
         pw, qw, t1sw, t1cw = self._hub_wind(p, q, theta_1s, theta_1c, cx, sx)
-        if self.dynamic:
+        if self.dynamic_inflow:
             lam, ct, beta0, b1c, b1s = self._dynamic(theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height)
         else:
             lam, ct = self._inflow(theta_0, t1sw, pw, mu, mu2, muz, height)
