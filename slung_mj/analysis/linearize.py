@@ -12,7 +12,8 @@ Three state sets (``model=``):
   trim, ``v`` = qvel), for any sling: it adds the bounce and, for the chain, the sling's own modes.
 
 With ``airframe.main_rotor.dynamic_inflow`` each set ends with the rotor's three inflow states
-(:data:`INFLOW_STATES`, ``MjData.act``; their rates the actuators' ``act_dot``); :meth:`LinearModel.quasi_steady`
+(:data:`INFLOW_STATES`, ``MjData.act``; their rates the actuators' ``act_dot``), and with
+``airframe.main_rotor.flap_dynamics`` with the disc's two (:data:`FLAP_STATES`); :meth:`LinearModel.quasi_steady`
 eliminates them.
 
 Method: a state set is a pair of maps, x -> MuJoCo state (``put``) and MuJoCo state -> x (``get``).
@@ -56,10 +57,14 @@ SLUNG_STATES = STATES + ("theta_c", "phi_c", "theta_c_dot", "phi_c_dot")
 #: the main rotor's dynamic-inflow states (airframe.main_rotor.dynamic_inflow), after any state set's own:
 #: Pitt and Peters' lambda_0, lambda_1c, lambda_1s [-], shaft axes (MjData.act)
 INFLOW_STATES = ("lambda_0", "lambda_1c", "lambda_1s")
+#: the main rotor's flapping states (airframe.main_rotor.flap_dynamics), after the inflow's: the disc's tilts
+#: beta_1c, beta_1s [rad], shaft axes (MjData.act)
+FLAP_STATES = ("beta_1c", "beta_1s")
+ROTOR_STATES = INFLOW_STATES + FLAP_STATES
 CONTROLS = CONTROL_NAMES
 UNITS = {"u": "m/s", "w": "m/s", "v": "m/s", "q": "rad/s", "p": "rad/s", "r": "rad/s", "theta": "rad", "phi": "rad",
          "psi": "rad", "theta_c": "rad", "phi_c": "rad", "theta_c_dot": "rad/s", "phi_c_dot": "rad/s",
-         **{s: "-" for s in INFLOW_STATES}}
+         **{s: "-" for s in INFLOW_STATES}, **{s: "rad" for s in FLAP_STATES}}
 MODELS = ("helicopter", "slung", "full")
 
 
@@ -86,27 +91,28 @@ class LinearModel:
         """The model restricted to the states ``names`` (e.g. Padfield's 8 without psi).
 
         Raises:
-            ValueError: ``names`` leaves out a dynamic-inflow state (:data:`INFLOW_STATES`): that would hold
-                the inflow at its trim value; take :meth:`quasi_steady` first.
+            ValueError: ``names`` leaves out a rotor state (:data:`ROTOR_STATES`): that would hold the inflow or
+                the disc at its trim value; take :meth:`quasi_steady` first.
         """
-        dropped = [n for n in INFLOW_STATES if n in self.states and n not in names]
+        dropped = [n for n in self.rotor_states if n not in names]
         if dropped:
-            raise ValueError(f"LinearModel.sub: the states leave out the inflow's {', '.join(dropped)}, which would "
-                             "hold it at its trim value; use .quasi_steady() to eliminate them first")
+            raise ValueError(f"LinearModel.sub: the states leave out the rotor's {', '.join(dropped)}, which would "
+                             "hold them at their trim values; use .quasi_steady() to eliminate them first")
         idx = [self.states.index(n) for n in names]
         return LinearModel(self.A[np.ix_(idx, idx)], self.B[idx, :], tuple(names), self.controls, self.kind, self.trim,
                            self.x0[idx] if len(self.x0) else self.x0, self.u0, {}, self.pendulum_frequency)
 
     @property
-    def inflow_states(self) -> tuple[str, ...]:
-        """Its dynamic-inflow states (:data:`INFLOW_STATES`; none with the quasi-steady inflow)."""
-        return tuple(n for n in self.states if n in INFLOW_STATES)
+    def rotor_states(self) -> tuple[str, ...]:
+        """Its rotor states (:data:`ROTOR_STATES`: a dynamic inflow's, a flapping's; none with the quasi-steady
+        rotor)."""
+        return tuple(n for n in self.states if n in ROTOR_STATES)
 
     def quasi_steady(self) -> LinearModel:
-        """The model with its dynamic-inflow states eliminated by residualisation (their rates set to zero:
+        """The model with its rotor states eliminated by residualisation (their rates set to zero:
         ``A_r = A_11 - A_12 A_22^-1 A_21``, ``B_r = B_1 - A_12 A_22^-1 B_2``): the quasi-steady inflow's model
         about the same trim, exact at zero frequency; itself without them."""
-        fast = [self.states.index(n) for n in self.inflow_states]
+        fast = [self.states.index(n) for n in self.rotor_states]
         if not fast:
             return self
         slow = [i for i in range(len(self.states)) if i not in fast]
@@ -188,8 +194,8 @@ class _Maps:
         self._steady(tp)
         self.q0 = self.d.qpos.copy()
         self.v0 = self.d.qvel.copy()
-        #: the dynamic-inflow states' slots in MjData.act (None: quasi-steady inflow), after the state set's own
-        self.act = sim.helicopters[0].inflow_act
+        #: the rotor states' slots in MjData.act (None: a quasi-steady rotor), after the state set's own
+        self.act = sim.helicopters[0].rotor_act
         sling = sim.sling
         if kind == "helicopter":
             if sling is not None and not freeze_load:
@@ -235,8 +241,9 @@ class _Maps:
     def put(self, x) -> None:
         d, m = self.d, self.m
         if self.act is not None:
-            d.act[self.act] = x[-len(INFLOW_STATES):]
-            x = x[:-len(INFLOW_STATES)]
+            n = self.act.stop - self.act.start
+            d.act[self.act] = x[-n:]
+            x = x[:-n]
         if self.kind == "full":
             put_full_state(m, d, self.q0, x)
             return
@@ -350,8 +357,10 @@ def linearize(sim: Simulator, tp: TrimPoint, *, model: str = "helicopter", freez
         states = STATES if model == "helicopter" else SLUNG_STATES
         groups = {}
     if maps.act is not None:
-        groups |= {len(states) + k: n for k, n in enumerate(INFLOW_STATES)} if model == "full" else {}
-        states = states + INFLOW_STATES
+        mr = sim.config.airframe.main_rotor
+        extra = (INFLOW_STATES if mr.dynamic_inflow else ()) + (FLAP_STATES if mr.flap_dynamics else ())
+        groups |= {len(states) + k: n for k, n in enumerate(extra)} if model == "full" else {}
+        states = states + extra
     cfg = sim.config
     pend = None
     if sim.load is not None:

@@ -10,9 +10,11 @@ lateral (v p phi r psi), cable angles (longitudinal, lateral), sling stretch.  R
   ``longitudinal pendulum`` / ``lateral pendulum``; the box's yaw on its swivel: ``load yaw``; a box rocking
   in pitch or roll on its bridle's legs: ``load pitch`` / ``load roll``;
 * the rotor's dynamic-inflow states (``lambda_*``) dominant: ``inflow (uniform)`` or ``inflow (first harmonic)``;
+  its flapping states (``beta_*``): ``flapping``;
 * otherwise the helicopter's modes: longitudinal oscillatory ``phugoid`` (``pitch oscillation`` when fast and
   pitch-dominated: the pitch subsidence coupled with a dynamic inflow), lateral oscillatory
-  ``dutch roll``, a fast oscillation of roll and pitch together ``pitch-roll oscillation`` (the Puma's
+  ``dutch roll`` (``roll oscillation`` when fast and roll-dominated: the roll subsidence coupled with the
+  flapping), a fast oscillation of roll and pitch together ``pitch-roll oscillation`` (the Puma's
   coupled subsidences); real: ``heave`` (w), ``pitch subsidence`` (q, theta), ``roll subsidence``
   (p, phi, fast), ``spiral`` (other real lateral), ``surge`` (u); zero eigenvalues: ``heading`` /
   ``position``.  A pair with damping ratio above 0.995 counts as real (two coupled subsidences).
@@ -65,7 +67,7 @@ def _roles(model) -> list[str]:
 
 def _groups(roles, part):
     g = {"long": 0.0, "lat": 0.0, "load_long": 0.0, "load_lat": 0.0, "bounce": 0.0, "bend": 0.0, "twist": 0.0,
-         "load_yaw": 0.0, "load_pitch": 0.0, "load_roll": 0.0, "inflow": 0.0}
+         "load_yaw": 0.0, "load_pitch": 0.0, "load_roll": 0.0, "inflow": 0.0, "flap": 0.0}
     top = {}
     for role, p in zip(roles, part, strict=True):
         top[role] = top.get(role, 0.0) + p
@@ -91,6 +93,8 @@ def _groups(roles, part):
             g["load_roll"] += p
         elif role.startswith("lambda_"):  # the rotor's dynamic inflow
             g["inflow"] += p
+        elif role.startswith("beta_"):  # the rotor's flapping
+            g["flap"] += p
     return g, top
 
 
@@ -166,10 +170,13 @@ def _longitudinal_name(lam: complex, top: dict, osc: bool) -> str:
 
 
 def _lateral_name(lam: complex, top: dict, osc: bool) -> str:
-    """A helicopter mode that is mostly lateral: ``dutch roll`` if oscillatory, ``roll subsidence`` if real,
+    """A helicopter mode that is mostly lateral: ``dutch roll`` if oscillatory (``roll oscillation`` when fast,
+    above 5 rad/s, and dominated by roll: the roll subsidence coupled with the flapping), ``roll subsidence`` if real,
     fast (|lambda| > 1 rad/s) and dominated by roll (p, phi, roll), otherwise ``spiral``."""
     if osc:
-        return "dutch roll"
+        # a fast roll oscillation: the roll subsidence coupled with the disc's own flapping (flap_dynamics)
+        return "roll oscillation" if abs(lam) > 5.0 and _dominant(top, HELI_LAT) in ("p", "phi", "roll") \
+            else "dutch roll"
     if _dominant(top, HELI_LAT) in ("p", "phi", "roll") and abs(lam) > 1.0:
         return "roll subsidence"
     return "spiral"
@@ -183,6 +190,8 @@ def _name(lam: complex, g: dict, top: dict, pend_freq: float | None) -> str:
         return _zero_mode_name(top)
     if g["inflow"] > 0.5:  # the rotor's dynamic inflow: its uniform (heave) or first-harmonic states
         return "inflow (uniform)" if top.get("lambda_0", 0.0) >= 0.5 * g["inflow"] else "inflow (first harmonic)"
+    if g["flap"] > 0.5:  # the tip-path plane's own motion
+        return "flapping"
     load_name = _sling_load_name(lam, g, top, pend_freq, osc)
     if load_name is not None:
         return load_name
@@ -200,7 +209,8 @@ def _relative_coordinates(model, roles) -> np.ndarray:
     zero mode) is not mistaken for a pendulum."""
     n = len(roles)
     M = np.eye(n)
-    nv = n // 2
+    # [dq (nv), v (nv)], then any rotor states (a dynamic inflow's lambda_*, a flapping's beta_*), left alone
+    nv = sum(1 for r in roles if not r.startswith(("lambda_", "beta_"))) // 2
     heli: dict[str, list[int]] = {}
     for i, r in enumerate(roles[:nv]):
         if r in ("x", "y", "z"):

@@ -22,7 +22,16 @@ import mujoco
 import numpy as np
 
 from ..model.state import CONTROL_NAMES
-from .linearize import LinearModel, flow_rate, full_state, full_state_names, jacobians, put_full_state
+from .linearize import (
+    FLAP_STATES,
+    INFLOW_STATES,
+    LinearModel,
+    flow_rate,
+    full_state,
+    full_state_names,
+    jacobians,
+    put_full_state,
+)
 from .modes import Mode, analyse
 
 __all__ = ["linearize_rig", "rig_modes", "PART_SHARE"]
@@ -76,24 +85,35 @@ def linearize_rig(rig, *, eps: float = 1e-5) -> LinearModel:
         for i, h in enumerate(rig.helicopters):
             h.controls = type(h.controls)(*(float(c) for c in u[4 * i:4 * i + 4]))
 
+    # each helicopter's rotor states (a dynamic inflow's, a flapping's: MjData.act), after [dq, v]
+    act0, na = d.act.copy(), m.na
+
     def xdot(x, u):
         put_u(u)
-        put_full_state(m, d, q0, x)
-        return flow_rate(m, d, lambda q, v: full_state(m, q0, q, v))
+        put_full_state(m, d, q0, x[:2 * nv])
+        d.act[:] = x[2 * nv:]
+        rate = flow_rate(m, d, lambda q, v: full_state(m, q0, q, v))
+        return np.concatenate([rate, d.act_dot]) if na else rate
 
-    x0 = np.concatenate([np.zeros(nv), v0])
+    x0 = np.concatenate([np.zeros(nv), v0, act0])
     try:
         A, B = jacobians(xdot, x0, u0, eps)
     finally:
         put_u(u0)
-        d.qpos[:], d.qvel[:] = q0, v0
+        d.qpos[:], d.qvel[:], d.act[:] = q0, v0, act0
         mujoco.mj_forward(m, d)
     controls = tuple(f"{h.name}.{c}" for h in rig.helicopters for c in CONTROL_NAMES)
     # the pendulum below the middle of the formation: its length is the load's depth below the hooks' centroid
     hooks = np.mean([d.site_xpos[h.hook_sid] for h in rig.helicopters], axis=0)
     depth = float(hooks[2] - d.xpos[rig.loads[0].model.bid][2])
     pendulum = float(np.sqrt(rig.spec.config.environment.gravity / depth))
-    return LinearModel(A, B, full_state_names(m), controls, "full", None, x0, u0, _roles(rig)[0], pendulum)
+    states, roles = full_state_names(m), _roles(rig)[0]
+    for h in rig.helicopters:  # the rotor states in actuator order, named and given their role (their name)
+        mr = h.config.airframe.main_rotor
+        own = (INFLOW_STATES if mr.dynamic_inflow else ()) + (FLAP_STATES if mr.flap_dynamics else ())
+        roles |= {len(states) + k: n for k, n in enumerate(own)}
+        states += tuple(f"{h.name}.{n}" for n in own)
+    return LinearModel(A, B, states, controls, "full", None, x0, u0, roles, pendulum)
 
 
 def _parts_moving(vec: np.ndarray, left: np.ndarray, part: dict[int, str], names: list[str],

@@ -50,6 +50,10 @@ class MainRotor:
                                   "states with their own time constants (about 0.85 / (4 lambda_0 Omega) for the "
                                   "uniform one in hover), driven by the thrust and the aerodynamic hub moments; "
                                   "false: solved to equilibrium at every step (quasi-steady, Helisim)")
+    flap_dynamics: bool = _f(default=False,
+                             doc="first-harmonic tip-path-plane dynamics (Chen's first-order flapping): the disc "
+                                 "tilts beta_1c, beta_1s are two states with the rotor's flap time constant, about "
+                                 "16 / (gamma Omega); false: quasi-steady (Helisim)")
     compressibility: bool = _f(default=True,
                                doc="profile-drag rise with blade Mach number (Lock's fourth-power law above "
                                    "drag_divergence_mach); Helisim has none")

@@ -164,23 +164,38 @@ static int ground_factor(const SlungSim *s, double lam, double mu2, double heigh
     return 0;
 }
 
-/* MainRotorModel._flapping: out = beta_0, beta_1c, beta_1s (shaft axes, within the stops), a_c, a_s */
-static void flapping(const SlungSim *s, double theta_0, double t1sw, double t1cw, double pw, double qw, double lam,
-                     double mu, double mu2, double muz, double cx, double sx, double lam1c, double lam1s,
-                     double out[5]) {
+/* the rotor's states (names.rotor_actuators): a dynamic inflow's 3, a flapping's 2 */
+static inline int n_states(const SlungSim *s) { return 3 * s->mr_dynamic_inflow + 2 * s->mr_flap_dynamics; }
+
+/* MainRotorModel._flap_forcing: out = beta_0, r1, r2, c12, c21 */
+static void flap_forcing(const SlungSim *s, double theta_0, double t1sw, double t1cw, double pw, double qw,
+                         double lam, double mu, double mu2, double muz, double lam1c, double lam1s, double out[5]) {
     double tw = s->mr_twist;
     double lam_up = muz - lam;
     double g8 = s->mr_gamma / 8.0;
     double beta0 = g8 / s->mr_lb2 * (4.0 / 3.0 * lam_up + 2.0 / 3.0 * mu * pw + 4.0 / 3.0 * mu * t1sw
                                      + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8) - 2.0 / 3.0 * mu * lam1s);
-    double s_b = s->mr_s_beta;
     double g16 = 16.0 / s->mr_gamma;
     double r1 = qw - lam1c + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0;
     double r2 = (2.0 * lam_up * mu + 8.0 / 3.0 * mu * theta_0 + 2.0 * mu * tw + pw
                  + t1sw * (1.0 + 1.5 * mu2) - g16 * qw) - lam1s;
     double mu2f = mu2 < 1.0 ? mu2 : 1.0;
-    double c12 = 1.0 + 0.5 * mu2f;
-    double c21 = 0.5 * mu2f - 1.0;
+    out[0] = beta0;
+    out[1] = r1;
+    out[2] = r2;
+    out[3] = 1.0 + 0.5 * mu2f;
+    out[4] = 0.5 * mu2f - 1.0;
+}
+
+/* MainRotorModel._flapping: out = beta_0, beta_1c, beta_1s (shaft axes, within the stops), a_c, a_s */
+static void flapping(const SlungSim *s, double theta_0, double t1sw, double t1cw, double pw, double qw, double lam,
+                     double mu, double mu2, double muz, double cx, double sx, double lam1c, double lam1s,
+                     double out[5]) {
+    double f[5];
+    flap_forcing(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, lam1c, lam1s, f);
+    double r1 = f[1], r2 = f[2], c12 = f[3], c21 = f[4];
+    double s_b = s->mr_s_beta;
+    double g16 = 16.0 / s->mr_gamma;
     double det = s_b * s_b - c12 * c21;
     double b1cw = (s_b * r1 - c12 * r2) / det;
     double b1sw = (s_b * r2 - c21 * r1) / det;
@@ -188,7 +203,33 @@ static void flapping(const SlungSim *s, double theta_0, double t1sw, double t1cw
     out[4] = r2 + g16 * qw - c21 * b1cw;
     double b1c = b1cw * cx + b1sw * sx;
     double b1s = -b1cw * sx + b1sw * cx;
-    out[0] = beta0;
+    out[0] = f[0];
+    out[1] = pmax(-0.35, pmin(0.35, b1c));
+    out[2] = pmax(-0.35, pmin(0.35, b1s));
+}
+
+/* RotorStates._flap_motion: out as flapping's at the disc tilt (b1c, b1s), rate = its time derivative */
+static void flap_motion(const SlungSim *s, double theta_0, double t1sw, double t1cw, double pw, double qw, double lam,
+                        double mu, double mu2, double muz, double cx, double sx, double lam1c, double lam1s,
+                        double b1c, double b1s, double out[5], double rate[2]) {
+    double f[5];
+    flap_forcing(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, lam1c, lam1s, f);
+    double r1 = f[1], r2 = f[2], c12 = f[3], c21 = f[4];
+    double s_b = s->mr_s_beta;
+    double g16 = 16.0 / s->mr_gamma;
+    double b1cw = b1c * cx - b1s * sx;
+    double b1sw = b1c * sx + b1s * cx;
+    double e1 = r1 - s_b * b1cw - c12 * b1sw;
+    double e2 = r2 - c21 * b1cw - s_b * b1sw;
+    double dd = 1.0 + g16 * g16;
+    double dcw = (e1 - g16 * e2) / dd;
+    double dsw = (g16 * e1 + e2) / dd;
+    out[3] = r1 - g16 * pw - c12 * b1sw - dcw;
+    out[4] = r2 + g16 * qw - c21 * b1cw - dsw;
+    double w = s->mr_omega;
+    rate[0] = w * (dcw * cx + dsw * sx);
+    rate[1] = w * (-dcw * sx + dsw * cx);
+    out[0] = f[0];
     out[1] = pmax(-0.35, pmin(0.35, b1c));
     out[2] = pmax(-0.35, pmin(0.35, b1s));
 }
@@ -197,22 +238,9 @@ static void flapping(const SlungSim *s, double theta_0, double t1sw, double t1cw
 #define PITT_PETERS_M0 (8.0 / (3.0 * M_PI))
 #define PITT_PETERS_M1 (16.0 / (45.0 * M_PI))
 
-/* MainRotorModel._dynamic_rates: the states' rates (shaft axes, [1/s]), C_T and the flapping (fl as flapping's);
-   returns lambda_0 at the disc */
-static double dynamic_rates(SlungSim *s, double l0, double l1c, double l1s, double theta_0, double t1sw,
-                            double t1cw, double pw, double qw, double mu, double mu2, double muz, double cx,
-                            double sx, double height, double rate[3], double *ct_out, double fl[5]) {
-    double l1cw = l1c * cx - l1s * sx;
-    double l1sw = l1c * sx + l1s * cx;
-    double kg = 1.0;
-    ground_factor(s, l0, mu2, height, &kg);
-    double lam = kg * l0;
-    double k = s->mr_k_ct;
-    double tw = s->mr_twist;
-    double a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * l1sw)
-                     + 0.25 * (1.0 + mu2) * tw + 0.5 * muz);
-    double ct = k * a_part - 0.5 * k * lam;
-    flapping(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx, l1cw, l1sw, fl);
+/* RotorStates._inflow_rates: the rates of (lambda_0, lambda_1c, lambda_1s), shaft axes [1/s] */
+static void inflow_rates(SlungSim *s, double l0, double l1cw, double l1sw, double ct, double a_c, double a_s,
+                         double mu, double mu2, double muz, double cx, double sx, double rate[3]) {
     double lt = l0 - muz;
     double vt = sqrt(mu2 + lt * lt) + 1e-12;
     double vm = (mu2 + lt * (lt + l0)) / vt;
@@ -220,10 +248,10 @@ static double dynamic_rates(SlungSim *s, double l0, double l1c, double l1s, doub
     double a = PITT_PETERS_KX * 0.5 * x;
     double c = 2.0 * (1.0 - x * x);
     double det = 0.5 * c + a * a;
-    double km = 0.125 * k;
+    double km = 0.125 * s->mr_k_ct;
     double r0 = ct - vt * (c * l0 + a * l1cw) / det;
-    double rc = km * fl[3] - vm * (0.5 * l1cw - a * l0) / det;
-    double rs = km * fl[4] - vm * l1sw / (2.0 * (1.0 + x * x));
+    double rc = km * a_c - vm * (0.5 * l1cw - a * l0) / det;
+    double rs = km * a_s - vm * l1sw / (2.0 * (1.0 + x * x));
     int vortex_ring = 0;
     if (ct > 0.0 && muz > 0.0) {
         double lam_h = sqrt(0.5 * ct);
@@ -239,12 +267,97 @@ static double dynamic_rates(SlungSim *s, double l0, double l1c, double l1s, doub
     double dc = w * rc / PITT_PETERS_M1;
     double ds = w * rs / PITT_PETERS_M1;
     s->vortex_ring = vortex_ring;
-    s->ground_factor = kg;
     rate[0] = d0;
     rate[1] = dc * cx + ds * sx;
     rate[2] = -dc * sx + ds * cx;
+}
+
+/* MainRotorModel._inflow: the quasi-steady lambda_0 (returned; kept as the warm start) and C_T */
+static double inflow_qs(SlungSim *s, double theta_0, double t1sw, double pw, double mu, double mu2, double muz,
+                        double height, double *ct_out) {
+    double tw = s->mr_twist;
+    double k = s->mr_k_ct;
+    double a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw
+                    + 0.5 * muz;
+    double ct0 = k * a_part;
+    double kl = 0.5 * k;
+    double lam = glauert(ct0, kl, mu, muz, s->lam, 0.05);
+    double kg = 1.0;
+    if (ground_factor(s, lam, mu2, height, &kg))
+        lam = kg * glauert(ct0, kl * kg, mu, muz, lam, 0.05);
+    s->ground_factor = kg;
+    double ct = ct0 - kl * lam;
+    s->vortex_ring = 0;
+    if (ct > 0.0 && muz > 0.0) {
+        double lam_h = sqrt(0.5 * ct);
+        if (muz > 0.25 * lam_h && muz < 2.0 * lam_h && mu < lam_h) {
+            double lam_b = lam;
+            for (int it = 0; it < 12; it++) {
+                double wgt, ratio;
+                vortex_ring_blend(ct, mu, muz, &wgt, &ratio, &lam_h);
+                double target = wgt * ratio * lam_h + (1.0 - wgt) * lam;
+                lam_b = pmin(3.0 * lam_h, pmax(0.0, 0.5 * (lam_b + target)));
+                ct = ct0 - kl * lam_b;
+            }
+            lam = lam_b;
+            s->vortex_ring = 1;
+        }
+    }
+    s->lam = lam;
     *ct_out = ct;
     return lam;
+}
+
+/* MainRotorModel._skew_gradient */
+static double skew_gradient(const SlungSim *s, double lam, double mu, double muz) {
+    double chi = atan2(mu, fabs(lam - muz));
+    return s->mr_kx * lam * tan(0.5 * chi);
+}
+
+/* RotorStates._dynamic_rates at the states x (MjData.act): their n rates (returned n), lambda_0 at the disc, C_T
+   and the flapping (fl as flapping's) */
+static int dynamic_rates(SlungSim *s, const double *x, double theta_0, double t1sw, double t1cw, double pw,
+                         double qw, double mu, double mu2, double muz, double cx, double sx, double height,
+                         double rate[5], double *lam_out, double *ct_out, double fl[5]) {
+    double lam, ct, l0 = 0.0, l1cw, l1sw, kg = 1.0;
+    int nx = 0;
+    if (s->mr_dynamic_inflow) {
+        l0 = x[0];
+        double l1c = x[1], l1s = x[2];
+        l1cw = l1c * cx - l1s * sx;
+        l1sw = l1c * sx + l1s * cx;
+        ground_factor(s, l0, mu2, height, &kg);
+        lam = kg * l0;
+        double k = s->mr_k_ct;
+        double a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * l1sw)
+                         + 0.25 * (1.0 + mu2) * s->mr_twist + 0.5 * muz);
+        ct = k * a_part - 0.5 * k * lam;
+        nx = 3;
+    } else {
+        lam = inflow_qs(s, theta_0, t1sw, pw, mu, mu2, muz, height, &ct);
+        l1cw = skew_gradient(s, lam, mu, muz);
+        l1sw = 0.0;
+    }
+    double frate[2];
+    if (s->mr_flap_dynamics)
+        flap_motion(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx, l1cw, l1sw, x[nx], x[nx + 1], fl,
+                    frate);
+    else
+        flapping(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx, l1cw, l1sw, fl);
+    int n = 0;
+    if (s->mr_dynamic_inflow) {
+        inflow_rates(s, l0, l1cw, l1sw, ct, fl[3], fl[4], mu, mu2, muz, cx, sx, rate);
+        s->ground_factor = kg;
+        n = 3;
+    }
+    if (s->mr_flap_dynamics) {
+        rate[n] = frate[0];
+        rate[n + 1] = frate[1];
+        n += 2;
+    }
+    *lam_out = lam;
+    *ct_out = ct;
+    return n;
 }
 
 /* MainRotorModel.compute: (u, v, w) [m/s], (p, q) [rad/s] in shaft axes; out: Fx Fy Fz Mx My Mz */
@@ -267,46 +380,19 @@ static void main_rotor(SlungSim *s, double u, double v, double w, double p, doub
     double t1sw = theta_1c * sx + theta_1s * cx;
     double t1cw = theta_1c * cx - theta_1s * sx;
     double lam, ct, fl[5];
-    if (s->mr_dynamic_inflow) {  /* MainRotorModel._dynamic, from the states in MjData.act */
-        double l0 = s->act[0], l1c = s->act[1], l1s = s->act[2], rate[3];
-        lam = dynamic_rates(s, l0, l1c, l1s, theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height, rate, &ct,
-                            fl);
-        for (int i = 0; i < 3; i++) s->inflow_rate[i] = rate[i];
-        s->inflow_1c = l1c;
-        s->inflow_1s = l1s;
-        s->lam = lam;
-    } else {
-        double tw = s->mr_twist;
-        double k = s->mr_k_ct;
-        double a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw
-                        + 0.5 * muz;
-        double ct0 = k * a_part;
-        double kl = 0.5 * k;
-        lam = glauert(ct0, kl, mu, muz, s->lam, 0.05);
-        double kg = 1.0;
-        if (ground_factor(s, lam, mu2, height, &kg))  /* MainRotorModel._inflow */
-            lam = kg * glauert(ct0, kl * kg, mu, muz, lam, 0.05);
-        s->ground_factor = kg;
-        ct = ct0 - kl * lam;
-        s->vortex_ring = 0;
-        if (ct > 0.0 && muz > 0.0) {
-            double lam_h = sqrt(0.5 * ct);
-            if (muz > 0.25 * lam_h && muz < 2.0 * lam_h && mu < lam_h) {
-                double lam_b = lam;
-                for (int it = 0; it < 12; it++) {
-                    double wgt, ratio;
-                    vortex_ring_blend(ct, mu, muz, &wgt, &ratio, &lam_h);
-                    double target = wgt * ratio * lam_h + (1.0 - wgt) * lam;
-                    lam_b = pmin(3.0 * lam_h, pmax(0.0, 0.5 * (lam_b + target)));
-                    ct = ct0 - kl * lam_b;
-                }
-                lam = lam_b;
-                s->vortex_ring = 1;
-            }
+    if (s->mr_dynamic_inflow || s->mr_flap_dynamics) {  /* RotorStates._dynamic, from the states in MjData.act */
+        double rate[5];
+        int n = dynamic_rates(s, s->act, theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height, rate, &lam, &ct,
+                              fl);
+        for (int i = 0; i < n; i++) s->dynamic_rate[i] = rate[i];
+        if (s->mr_dynamic_inflow) {
+            s->inflow_1c = s->act[1];
+            s->inflow_1s = s->act[2];
         }
         s->lam = lam;
-        double chi = atan2(mu, fabs(lam - muz));  /* MainRotorModel._skew_gradient */
-        flapping(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx, s->mr_kx * lam * tan(0.5 * chi), 0.0, fl);
+    } else {
+        lam = inflow_qs(s, theta_0, t1sw, pw, mu, mu2, muz, height, &ct);
+        flapping(s, theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx, skew_gradient(s, lam, mu, muz), 0.0, fl);
     }
     double beta0 = fl[0], b1c = fl[1], b1s = fl[2];
     double thrust = ct * s->mr_force_scale;
@@ -622,8 +708,7 @@ static void apply_forces(SlungSim *s, const void *m) {
     if (s->mode == MODE_QUIET) {
         for (int i = 0; i < 8; i++) ctrl[i] = 0.0;
         for (int i = 0; i < 6; i++) ctrl[8 + i] = s->applied[i];
-        if (s->mr_dynamic_inflow)  /* HelicopterPart.hold_inflow */
-            for (int i = 0; i < 3; i++) ctrl[s->inflow_ctrl + i] = 0.0;
+        for (int i = 0; i < n_states(s); i++) ctrl[s->rotor_ctrl + i] = 0.0;  /* HelicopterPart.hold_rotor_states */
         return;
     }
     const double *xm = s->xmat;
@@ -658,8 +743,8 @@ static void apply_forces(SlungSim *s, const void *m) {
         for (int i = 0; i < 8; i++) ctrl[i] = 0.0;
         for (int i = 0; i < 6; i++) ctrl[8 + i] = s->applied[i];
     }
-    if (s->mr_dynamic_inflow)  /* the inflow states' rates (HelicopterPart.apply_wrench), held without the rotor */
-        for (int i = 0; i < 3; i++) ctrl[s->inflow_ctrl + i] = s->mode == MODE_AERO ? s->inflow_rate[i] : 0.0;
+    /* the rotor states' rates (HelicopterPart.apply_wrench), held without the rotor's loads */
+    for (int i = 0; i < n_states(s); i++) ctrl[s->rotor_ctrl + i] = s->mode == MODE_AERO ? s->dynamic_rate[i] : 0.0;
     if (s->rest & REST_PYTHON) {
         s->python_rest(s->d);
         return;

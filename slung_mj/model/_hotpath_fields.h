@@ -81,12 +81,15 @@
     X(double, mr_ground_negligible) \
     X(int, mr_ground_effect) \
     X(int, pad_ground) \
-    /* Pitt and Peters' dynamic inflow (on/off): the states' MjData.act slots (act, 3) and their actuators' \
-       ctrl slot (the rates, 3); the rates and the first harmonics of the last call */ \
+    /* the rotor's states (on/off: Pitt and Peters' dynamic inflow, 3; the flapping's dynamics, 2): their \
+       MjData.act slots (act) and their actuators' first ctrl slot (the rates); the rates and a dynamic \
+       inflow's first harmonics of the last call */ \
     X(int, mr_dynamic_inflow) \
-    X(int, inflow_ctrl) \
+    X(int, mr_flap_dynamics) \
     X(dptr, act) \
-    X1(double, inflow_rate, 3) \
+    X(int, rotor_ctrl) \
+    X(int, pad_states) \
+    X1(double, dynamic_rate, 5) \
     X(double, inflow_1c) \
     X(double, inflow_1s) \
     /* compressibility Delta C_P on the mu grid (NULL: off); NaN = not yet computed */ \

@@ -80,7 +80,7 @@ class CallbackOwner:
         Raises:
             SimulatorClosedError: after :meth:`close`; or what the force callback raised.
         """
-        rotors = [part.helicopter.rotor for part in self.helicopters if part.inflow_act is not None]
+        rotors = [part.helicopter.rotor for part in self.helicopters if part.rotor_act is not None]
         if rotors:
             self._forward_holding(rotors)
         # then the state's evaluation as any other (the rates zero to round-off), whichever callback held them

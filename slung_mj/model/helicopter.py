@@ -80,11 +80,12 @@ def size_helicopter(spec: mujoco.MjSpec, cfg: Config, mount: str, position_world
     spec.site(prefix + names.HOOK).pos = frd_to_flu(cfg.hook_position)
 
 
-def add_inflow_states(spec: mujoco.MjSpec, prefix: str = "") -> None:
-    """The main rotor's three dynamic-inflow states (``names.INFLOW_ACTUATORS``) in ``spec``: integrator
-    actuators on the hub site with zero gain (no force), so that MuJoCo integrates them with the rest of the
-    state and ``mjd_transitionFD`` sees them; the force callback writes their rates into ``ctrl``."""
-    for name in names.INFLOW_ACTUATORS:
+def add_rotor_states(spec: mujoco.MjSpec, rotor, prefix: str = "") -> None:
+    """The main rotor's states (``names.rotor_actuators(rotor)``: its dynamic inflow's three, its flapping's two)
+    in ``spec``: integrator actuators on the hub site with zero gain (no force), so that MuJoCo integrates them
+    with the rest of the state and ``mjd_transitionFD`` sees them; the force callback writes their rates into
+    ``ctrl``.  ``rotor``: the ``MainRotor`` configuration."""
+    for name in names.rotor_actuators(rotor):
         spec.add_actuator(name=prefix + name, trntype=mujoco.mjtTrn.mjTRN_SITE, target=prefix + names.MAIN_HUB,
                           dyntype=mujoco.mjtDyn.mjDYN_INTEGRATOR, gaintype=mujoco.mjtGain.mjGAIN_FIXED,
                           gainprm=[0.0] * 10, biastype=mujoco.mjtBias.mjBIAS_NONE, gear=[0.0] * 6,

@@ -409,8 +409,8 @@ def attach(sim) -> SlungSim | None:
     hub = sim.helicopters[0].hub_sid  # the rotor's height above the ground, for its ground effect
     s.hub_xpos, s.hub_xmat = _address(d.site_xpos, 3 * hub), _address(d.site_xmat, 9 * hub)
     _point_at_sling_load(s, sim, rest)
-    if (part := sim.helicopters[0]).inflow_act is not None:  # a dynamic inflow's states and their rates' slots
-        s.act, s.inflow_ctrl = _address(d.act, part.inflow_act.start), part.inflow_ctrl.start
+    if (part := sim.helicopters[0]).rotor_act is not None:  # a dynamic inflow's states and their rates' slots
+        s.act, s.rotor_ctrl = _address(d.act, part.rotor_act.start), part.rotor_ctrl.start
     if len(af.surfaces) > MAX_SURFACES or len(sim.helicopter.part_positions()) > MAX_PARTS:
         s.mode = MODE_PYTHON
     else:
@@ -510,9 +510,10 @@ def sync(s: SlungSim, helicopter) -> None:
     mr.beta_0, mr.beta_1c, mr.beta_1s, mr.power = s.beta_0, s.beta_1c, s.beta_1s, s.power
     mr.induced_power, mr.profile_power, mr.torque, mr.ground_factor = (s.induced_power, s.profile_power, s.torque,
                                                                        s.ground_factor)
-    if mr.dynamic_inflow:
-        mr.inflow_state, mr.inflow_rate, mr.inflow_1c, mr.inflow_1s = ([s.act[i] for i in range(3)],
-                                                                       tuple(s.inflow_rate), s.inflow_1c, s.inflow_1s)
+    if mr.n_states:
+        mr.dynamic_state, mr.dynamic_rate, mr.inflow_1c, mr.inflow_1s = ([s.act[i] for i in range(mr.n_states)],
+                                                                       tuple(s.dynamic_rate)[:mr.n_states],
+                                                                       s.inflow_1c, s.inflow_1s)
     mr.advance_ratio, mr.compressibility_power, mr.vortex_ring = s.advance_ratio, s.compressibility_power, \
         bool(s.vortex_ring)
     tr.thrust, tr.rotor_thrust, tr.ct, tr.inflow = s.t_thrust, s.t_rotor_thrust, s.t_ct, s.t_inflow

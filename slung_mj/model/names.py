@@ -90,6 +90,14 @@ CTRL_SLING = 14  #: the elastic sling's tension [N] (only when that actuator exi
 #: their activations lambda_0, lambda_1c, lambda_1s [-] and their ctrl the states' rates [1/s]; after every other
 #: actuator of the model
 INFLOW_ACTUATORS = ("inflow_0", "inflow_1c", "inflow_1s")
+#: the main rotor's flapping states (airframe.main_rotor.flap_dynamics), as the inflow's: beta_1c, beta_1s [rad]
+#: (shaft axes) and their rates [rad/s]; after the inflow's
+FLAP_ACTUATORS = ("flap_1c", "flap_1s")
+
+
+def rotor_actuators(rotor) -> tuple[str, ...]:
+    """The state actuators of a main rotor's configuration (``MainRotor``): the inflow's, then the flapping's."""
+    return (INFLOW_ACTUATORS if rotor.dynamic_inflow else ()) + (FLAP_ACTUATORS if rotor.flap_dynamics else ())
 
 # ----------------------------------------------------------------------------- contact bits
 

@@ -64,13 +64,13 @@ class HelicopterPart:
             self.qadr, self.vadr = int(model.jnt_qposadr[jnt]), int(model.jnt_dofadr[jnt])
         self.controls = PilotControls()
         self.hub_sid = model.site(prefix + names.MAIN_HUB).id
-        #: its main rotor's dynamic-inflow states (``names.INFLOW_ACTUATORS``): their ctrl slots (the rates) and
-        #: their act slots (the states), or None with the quasi-steady inflow
-        self.inflow_ctrl = self.inflow_act = None
-        if spec.config.airframe.main_rotor.dynamic_inflow:
-            i = model.actuator(prefix + names.INFLOW_ACTUATORS[0]).id
+        #: its main rotor's states (``names.rotor_actuators``: a dynamic inflow's, then a flapping's): their ctrl
+        #: slots (the rates) and their act slots (the states), or None with the quasi-steady rotor
+        self.rotor_ctrl = self.rotor_act = None
+        if states := names.rotor_actuators(spec.config.airframe.main_rotor):
+            i = model.actuator(prefix + states[0]).id
             a = int(model.actuator_actadr[i])
-            self.inflow_ctrl, self.inflow_act = slice(i, i + 3), slice(a, a + 3)
+            self.rotor_ctrl, self.rotor_act = slice(i, i + len(states)), slice(a, a + len(states))
         #: its main rotor's slipstream (wind.rotor_wake), or None
         self.wake = RotorWake(self.helicopter.rotor.R) if spec.config.wind.rotor_wake else None
 
@@ -129,7 +129,7 @@ class HelicopterPart:
         d = self.data
         if not aero:
             d.ctrl[self.ctrl] = 0.0
-            self.hold_inflow()
+            self.hold_rotor_states()
             return None
         xm = d.xmat[self.bid].tolist()
         vw0, vw1, vw2, o0, o1, o2 = self.velocity()
@@ -145,22 +145,22 @@ class HelicopterPart:
             local = [(xm[0] * dn - xm[3] * de - xm[6] * dd, -(xm[1] * dn - xm[4] * de - xm[7] * dd),
                       -(xm[2] * dn - xm[5] * de - xm[8] * dd)) for dn, de, dd in part_air]
         rotor = self.helicopter.rotor
-        if self.inflow_act is not None:
-            rotor.inflow_state = d.act[self.inflow_act].tolist()
+        if self.rotor_act is not None:
+            rotor.dynamic_state = d.act[self.rotor_act].tolist()
         # the hub's height above the ground plane (MuJoCo world z up; the scene's ground is the plane z = 0)
         d.ctrl[self.ctrl] = self.helicopter.wrench(u, v, w, o0, -o1, -o2, self.controls.as_tuple(), local,
                                                    float(d.site_xpos[self.hub_sid, 2]))
-        if self.inflow_act is not None:
-            d.ctrl[self.inflow_ctrl] = rotor.inflow_rate
+        if self.rotor_act is not None:
+            d.ctrl[self.rotor_ctrl] = rotor.dynamic_rate
             if rotor.hold_steady:  # the states at their equilibrium for this state of the aircraft (a trim)
-                d.act[self.inflow_act] = rotor.inflow_state
+                d.act[self.rotor_act] = rotor.dynamic_state
         return xm, (o0, o1, o2)
 
-    def hold_inflow(self) -> None:
-        """Hold its rotor's dynamic-inflow states where they are (their rates zero: the rotor's loads are off
-        or frozen); nothing with the quasi-steady inflow."""
-        if self.inflow_ctrl is not None:
-            self.data.ctrl[self.inflow_ctrl] = 0.0
+    def hold_rotor_states(self) -> None:
+        """Hold its rotor's states (a dynamic inflow's, a flapping's) where they are (their rates zero: the
+        rotor's loads are off or frozen); nothing with the quasi-steady rotor."""
+        if self.rotor_ctrl is not None:
+            self.data.ctrl[self.rotor_ctrl] = 0.0
 
     def flight_state(self, wind_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> FlightState:
         """Its flight-mechanics state from ``qpos``/``qvel`` (current after a step); ``wind_ned``: the air's

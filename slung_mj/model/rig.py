@@ -46,7 +46,7 @@ from ..config import Config
 from . import hotpath, names
 from .build import _INTEGRATORS, MJCF_DIR
 from .callback import CallbackOwner, install_warning_handler
-from .helicopter import add_inflow_states, frd_to_flu, size_helicopter
+from .helicopter import add_rotor_states, frd_to_flu, size_helicopter
 from .load import make_load
 from .parts import make_parts
 from .sling import SlingBase, TendonSling, make_sling
@@ -367,10 +367,9 @@ def compose(rig: RigSpec, slings: Sequence[SlingBase]) -> mujoco.MjSpec:
                                  rig.helicopters[rig.suspensions[i].helicopter].config) for i in holders]
             sling.add_to_spec(spec, _shared_hang_point(rig, s.load, hooks, sling.load)
                               + [0.0, 0.0, sling.sling.length])
-    # the rotors' inflow states come last: every other actuator keeps its ctrl slot
+    # the rotors' states come last: every other actuator keeps its ctrl slot
     for i, h in enumerate(rig.helicopters):
-        if h.config.airframe.main_rotor.dynamic_inflow:
-            add_inflow_states(spec, rig.prefix("helicopter", i))
+        add_rotor_states(spec, h.config.airframe.main_rotor, rig.prefix("helicopter", i))
     return spec
 
 

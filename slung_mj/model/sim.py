@@ -354,7 +354,7 @@ class Simulator(CallbackOwner):
         # lam: the slipstream blows with the rotor's last inflow, unless its loads are off (then it blows nothing)
         if self._frozen_aero is not None:
             ctrl[names.CTRL_HELICOPTER] = self._frozen_aero
-            self.helicopters[0].hold_inflow()
+            self.helicopters[0].hold_rotor_states()
             lam = self.helicopter.rotor.lam
         elif self._aero:
             kinematics = self.helicopters[0].apply_wrench(self._wind_world, part_air=self._part_air)
@@ -363,7 +363,7 @@ class Simulator(CallbackOwner):
             ctrl[names.CTRL_MAIN_ROTOR] = 0.0
             ctrl[names.CTRL_TAIL_ROTOR] = 0.0
             ctrl[names.CTRL_AIRFRAME] = self._applied_wrench
-            self.helicopters[0].hold_inflow()
+            self.helicopters[0].hold_rotor_states()
             if self._quiet:  # aerodynamics off, and no sling or load force from Python
                 return
             lam = 0.0

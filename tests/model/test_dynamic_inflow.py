@@ -106,9 +106,9 @@ def test_quasi_steady_reduction_keeps_the_slow_modes_and_sub_refuses_to_drop_inf
     sim, tp = trim_condition(cfg, airspeed=0.0)
     lm = linearize(sim, tp)
     sim.close()
-    assert lm.inflow_states == INFLOW_STATES
+    assert lm.rotor_states == INFLOW_STATES
     qs = lm.quasi_steady()
-    assert qs.inflow_states == () and qs.A.shape == (9, 9)
+    assert qs.rotor_states == () and qs.A.shape == (9, 9)
     # the eliminated states are much faster than the flight-mechanics ones: the slow modes stay put
     slow = sorted((z for z in np.linalg.eigvals(lm.A) if abs(z) < 1.0), key=lambda z: (z.real, z.imag))
     slow_qs = sorted((z for z in np.linalg.eigvals(qs.A) if abs(z) < 1.0), key=lambda z: (z.real, z.imag))

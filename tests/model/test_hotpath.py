@@ -3,7 +3,8 @@
 The C code evaluates every expression as Python does, so the check is equality of doubles, not a tolerance:
 * the helicopter's 14 actuator values on random states, controls and part winds, for each airframe, with the
   options that change the formulas (Helisim's set-up, Pitt and Peters' inflow gradient, the large-angle
-  fuselage tables, the dynamic inflow on random inflow states), including the vortex-ring blend of steep descent;
+  fuselage tables, the dynamic inflow and the flapping's dynamics on random states), including the vortex-ring
+  blend of steep descent;
 * whole runs, each array of the log, for the sling and load kinds it covers and those it hands to Python,
   in a gust and with turbulence (the part winds);
 * the bookkeeping: several simulators in one process, unregistering, the diagnostics it copies back.
@@ -38,6 +39,8 @@ OPTIONS = {
     "Helisim's set-up": list(HELISIM),
     "Pitt-Peters, tables": ["airframe.main_rotor.inflow_gradient=pitt-peters", "airframe.fuselage.model=tables"],
     "dynamic inflow": ["airframe.main_rotor.dynamic_inflow=true"],
+    "flapping dynamics": ["airframe.main_rotor.flap_dynamics=true"],
+    "both rotor states": ["airframe.main_rotor.dynamic_inflow=true", "airframe.main_rotor.flap_dynamics=true"],
 }
 
 
@@ -67,15 +70,17 @@ def test_compiled_wrench_is_python_s_to_the_bit(airframe, options):
     for k in range(4000):
         (u, v, w), (p, q, r), controls, local, height = _random_inputs(rng, len(python.part_positions()), k)
         s.lam, s.lam_t = python.rotor.lam, python.tail.lam  # the same warm starts
-        if python.rotor.dynamic_inflow:  # the same inflow states, Python's attribute and the C code's MjData.act
-            state = [rng.uniform(-0.02, 0.12), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)]
-            python.rotor.inflow_state = state
-            sim.data.act[:3] = state
+        n = python.rotor.n_states  # the same rotor states, Python's attribute and the C code's MjData.act
+        state = ([rng.uniform(-0.02, 0.12), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)]
+                 if python.rotor.dynamic_inflow else []) + \
+            ([rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)] if python.rotor.flap_dynamics else [])
+        python.rotor.dynamic_state = state
+        sim.data.act[:n] = state
         expected = python.wrench(u, v, w, p, q, r, controls, local, height)
         got = hotpath.wrench(s, u, v, w, p, q, r, controls, local, height)
         assert got == expected, (k, [a - b for a, b in zip(got, expected, strict=True)])
         assert (s.lam, s.lam_t) == (python.rotor.lam, python.tail.lam)
-        assert tuple(s.inflow_rate) == (python.rotor.inflow_rate if python.rotor.dynamic_inflow else (0.0,) * 3)
+        assert tuple(s.dynamic_rate)[:n] == python.rotor.dynamic_rate
         vortex += python.rotor.vortex_ring
         if k % 97 == 0:  # the diagnostics the C code hands back
             hotpath.sync(s, sim.helicopter)
@@ -112,6 +117,10 @@ CASES = {
     "gust": ["hover-hold-gust"],
     "dynamic inflow in a gust": ["hover-hold-gust", "--set", "airframe.main_rotor.dynamic_inflow=true"],
     "dynamic inflow, Heli-Dyn+ roll": ["heli-dyn-roll", "--set", "airframe.main_rotor.dynamic_inflow=true"],
+    "flapping dynamics and dynamic inflow, Puma in turbulence": [
+        "hover", "--set", "airframe=puma", "--set", "wind.turbulence=dryden", "--set", "wind.intensity=moderate",
+        "--set", "airframe.main_rotor.flap_dynamics=true", "--set", "airframe.main_rotor.dynamic_inflow=true"],
+    "flapping dynamics, a descent": ["heli-dyn-decel", "--set", "airframe.main_rotor.flap_dynamics=true"],
     "long line in turbulence": ["longline-turbulence"],
     "rescue hoist (the rope paid out)": ["hoist-rescue", "--duration", "20"],
     "Heli-Dyn+ acceleration": ["heli-dyn-accel"],

@@ -37,7 +37,7 @@ import numpy as np
 from scipy.linalg import solve_continuous_are
 
 from ... import frames
-from ...analysis.linearize import INFLOW_STATES, linearize
+from ...analysis.linearize import FLAP_STATES, INFLOW_STATES, linearize
 from ...analysis.trim import trim
 from ...config import Config, override
 from ...model.sim import Simulator
@@ -245,14 +245,14 @@ def expand(k: np.ndarray, states: Sequence[str], onto: Sequence[str]) -> np.ndar
 _GROUPS = {"surge": ("u", "x", "int_x"), "heave": ("w", "z", "int_z"), "pitch": ("q", "theta"),
            "sway": ("v", "y", "int_y"), "roll": ("p", "phi"), "yaw": ("r", "psi"),
            "longitudinal pendulum": ("theta_c", "theta_c_dot"), "lateral pendulum": ("phi_c", "phi_c_dot"),
-           "actuator": ACTUATORS, "inflow": INFLOW_STATES}
+           "actuator": ACTUATORS, "inflow": INFLOW_STATES, "flapping": FLAP_STATES}
 
 
 #: deviations of similar significance, for naming modes (independent of the design weights)
 _NAME_SCALES = {"u": 1.0, "w": 1.0, "v": 1.0, "q": 0.1, "p": 0.1, "r": 0.1, "theta": 0.05, "phi": 0.05,
                 "psi": 0.05, "theta_c": 0.05, "phi_c": 0.05, "theta_c_dot": 0.05, "phi_c_dot": 0.05,
                 "x": 1.0, "y": 1.0, "z": 1.0, "int_x": 5.0, "int_y": 5.0, "int_z": 5.0,
-                **{s: 0.005 for s in INFLOW_STATES}}
+                **{s: 0.005 for s in INFLOW_STATES}, **{s: 0.01 for s in FLAP_STATES}}
 
 
 def name_modes(a_cl: np.ndarray, states: Sequence[str]) -> list[tuple[complex, str, float]]:
@@ -368,7 +368,7 @@ def _design_variants(lm, frozen, tau: float, hook, length: float | None, speed: 
         if variant.endswith("-noalds") or not has_load:
             plant_design = augment(frozen.quasi_steady(), base, tau, hook, length)
         else:
-            plant_design = augment(lm.quasi_steady(), base, tau, hook, length) if lm.inflow_states else plant_full
+            plant_design = augment(lm.quasi_steady(), base, tau, hook, length) if lm.rotor_states else plant_full
         k = lqr(plant_design, speed, variant)
         gains[variant] = (k, plant_design.states)
         plants[variant] = plant_full
@@ -390,11 +390,11 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     """Trim, linearise and design every variant at airspeed ``speed`` [m/s] (``cfg`` as flown: the design
     model is :func:`design_config` of it).
 
-    With a dynamic inflow (``airframe.main_rotor.dynamic_inflow``) the gains are designed on the linear models
-    with the inflow states eliminated (:meth:`~slung_mj.analysis.linearize.LinearModel.quasi_steady`: the
-    autopilot feeds back what it measures, not the inflow), and every analysis closes the loop on the model
-    with them; ``margins_quasi_steady`` keeps each loop's margins without them, so that the difference is the
-    phase (and gain) the inflow's lag costs."""
+    With rotor states (``airframe.main_rotor.dynamic_inflow``, ``flap_dynamics``) the gains are designed on the
+    linear models with them eliminated (:meth:`~slung_mj.analysis.linearize.LinearModel.quasi_steady`: the
+    autopilot feeds back what it measures, not the inflow or the disc), and every analysis closes the loop on the
+    model with them; ``margins_quasi_steady`` keeps each loop's margins without them, so that the difference is
+    the phase (and gain) their lags cost."""
     dcfg = design_config(cfg)
     ap = cfg.autopilot
     has_load = dcfg.load.kind != "none"
@@ -409,7 +409,7 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     analysis = {}
     for variant, plant in plants.items():
         analysis[variant] = analyse(plant, out_gains[variant][:, [states.index(s) for s in plant.states]], delay)
-        if lm.inflow_states:
+        if lm.rotor_states:
             quasi = augment(lm.quasi_steady(), variant.removesuffix("-noalds"), ap.actuator_lag, hook, length)
             k = out_gains[variant][:, [states.index(s) for s in quasi.states]]
             analysis[variant]["margins_quasi_steady"] = loop_margins(quasi, k, delay)

@@ -1,9 +1,8 @@
 """The rotors' inflow: Glauert's momentum inflow solved by Newton iteration, Leishman's vortex-ring blend, and
-Pitt and Peters' constants (the dynamic inflow itself is :meth:`MainRotorModel._dynamic_rates
-<slung_mj.model.aero.rotor.MainRotorModel._dynamic_rates>`).
+Pitt and Peters' constants (the dynamic inflow itself is in :mod:`slung_mj.model.aero.rotor_states`).
 
 Compiled twin: ``slung_mj/model/_hotpath.c`` repeats _newton_inflow, _glauert and _vortex_ring_blend expression
-by expression (newton_inflow, glauert, vortex_ring_blend and main_rotor's vortex-ring loop); see
+by expression (newton_inflow, glauert, vortex_ring_blend and inflow_qs's vortex-ring loop); see
 :mod:`slung_mj.model.aero.rotor`.
 """
 from __future__ import annotations

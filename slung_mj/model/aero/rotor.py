@@ -1,11 +1,11 @@
 """Main- and tail-rotor models at the level of Padfield's Helisim level 1.
 
 Compiled twin: ``slung_mj/model/_hotpath.c`` repeats MainRotorModel.compute (with the steps it calls:
-_hub_wind, _inflow (its ground effect included), _vortex_ring_inflow, _skew_gradient, _flapping,
-_dynamic_rates, _compressibility_power), the inflow module's _glauert and _vortex_ring_blend, and
-TailRotorModel.compute expression by expression, in Python's order of evaluation (its main_rotor, which
-inlines most of those steps in the same sequence, flapping, dynamic_rates, vortex_ring_blend, glauert and
-tail_rotor); the dynamic inflow's steady solve (_steady_state, a trim's) stays in Python. A change here is made
+_hub_wind, _inflow (its ground effect included: _ground_factor), _vortex_ring_inflow, _skew_gradient,
+_flap_forcing, _flapping, _compressibility_power, and the rotor states' module's), the inflow module's _glauert
+and _vortex_ring_blend, and TailRotorModel.compute expression by expression, in Python's order of evaluation
+(main_rotor, inflow_qs, ground_factor, skew_gradient, flap_forcing, flapping, vortex_ring_blend, glauert and
+tail_rotor); the rotor states' steady solve (a trim's) stays in Python. A change here is made
 there too, in the same order, or ``tests/model/test_hotpath.py`` fails; a parameter it reads is a field of
 ``_hotpath_fields.h``.
 A change that moves the numbers on purpose: re-record the golden runs with
@@ -25,7 +25,7 @@ Main rotor (Padfield 2007, ch. 3.2):
   the vortex-ring region of steep descent, where momentum theory has no
   physical solution, Leishman's empirical axial-flow curve is blended in;
 * or (``dynamic_inflow``) Pitt and Peters' three inflow states, driven by the thrust and the aerodynamic hub
-  moments, their rates written to MuJoCo activations (:meth:`MainRotorModel._dynamic_rates`);
+  moments, their rates written to MuJoCo activations (:mod:`~slung_mj.model.aero.rotor_states`);
 * quasi-steady first-harmonic flapping of a centre-spring rotor
   (``lambda_beta^2 = 1 + K_beta / (I_beta Omega^2)``, stiffness number
   ``S_beta = 8 (lambda_beta^2 - 1) / gamma``), from harmonic balance of the
@@ -34,7 +34,8 @@ Main rotor (Padfield 2007, ch. 3.2):
       beta'' + lambda_beta^2 beta = gamma/2 int r (U_T^2 theta + U_T U_P) dr
                                     + 2 (p cos psi - q sin psi)
 
-  (derived for this package; the coefficients are Padfield's eqs. 3.70-3.72);
+  (derived for this package; the coefficients are Padfield's eqs. 3.70-3.72), or (``flap_dynamics``) the
+  first-order tip-path-plane dynamics of its first harmonics (:mod:`~slung_mj.model.aero.rotor_states`);
 * thrust normal to the tip-path plane, plus the profile H-force
   ``C_H = s delta mu / 4``; hub moments from the centre spring,
   ``(N_b/2) K_beta beta_1``;
@@ -87,7 +88,8 @@ import math
 import numpy as np
 
 from ...config import MainRotor, TailRotor
-from .inflow import PITT_PETERS_KX, PITT_PETERS_M, _glauert, _vortex_ring_blend, _vortex_ring_inflow
+from .inflow import PITT_PETERS_KX, _glauert, _vortex_ring_inflow
+from .rotor_states import RotorStates
 
 _INFLOW_KX = {"coleman": 1.0, "pitt-peters": PITT_PETERS_KX, "none": 0.0}
 #: the least height of the hub above the ground [in rotor radii] that the ground effect takes (see module docstring)
@@ -143,8 +145,9 @@ def _compressibility_table(solidity: float, tip_mach: float, drag_divergence_mac
     return _CompressibilityTable(solidity, tip_mach, drag_divergence_mach)
 
 
-class MainRotorModel:
-    """Quasi-steady main rotor.  One instance per simulator (it keeps the inflow as warm start)."""
+class MainRotorModel(RotorStates):
+    """The main rotor: quasi-steady, or with the states of :class:`~slung_mj.model.aero.rotor_states.RotorStates`.
+    One instance per simulator (it keeps the inflow as warm start)."""
 
     #: the inflow iteration's first warm start, lambda_0 of C_T = 0.005 in hover (sqrt(C_T / 2))
     INITIAL_INFLOW = math.sqrt(0.005 / 2.0)
@@ -184,16 +187,20 @@ class MainRotorModel:
             self._dcp = _compressibility_table(self.sigma, self.tip_mach, r.drag_divergence_mach)
         self.compressibility_power = 0.0  # [W], of the last call
         self.lam = self.INITIAL_INFLOW  # warm start for the inflow
-        # Pitt and Peters' dynamic inflow (dynamic_inflow): the states, their rates and the steady solve
+        # the rotor's states (rotor_states.RotorStates): Pitt and Peters' dynamic inflow, the flapping's dynamics
         self.dynamic_inflow = r.dynamic_inflow
-        #: (lambda_0, lambda_1c, lambda_1s) [-], shaft axes of the rotor's own sense (mirrored for a clockwise one):
-        #: set from MjData.act before each call (lambda_0 the rotor's own, before the ground's k_G)
-        self.inflow_state = [self.INITIAL_INFLOW, 0.0, 0.0]
-        #: their time derivatives [1/s] at the last call (the inflow actuators' ctrl)
-        self.inflow_rate = (0.0, 0.0, 0.0)
+        self.flap_dynamics = r.flap_dynamics
+        #: the states [-, rad]: (lambda_0, lambda_1c, lambda_1s) of a dynamic inflow (lambda_0 the rotor's own,
+        #: before the ground's k_G), then (beta_1c, beta_1s) of the flapping's; shaft axes of the rotor's own sense
+        #: (mirrored for a clockwise one); set from MjData.act before each call
+        self.dynamic_state = ([self.INITIAL_INFLOW, 0.0, 0.0] if r.dynamic_inflow else []) + \
+            ([0.0, 0.0] if r.flap_dynamics else [])
+        self.n_states = len(self.dynamic_state)
+        #: their time derivatives [1/s, rad/s] at the last call (their actuators' ctrl)
+        self.dynamic_rate = (0.0,) * self.n_states
         #: solve the states' equilibrium at each call instead of taking them as given (a trim)
         self.hold_steady = False
-        self.inflow_1c = 0.0  # lambda_1c, lambda_1s of the last call [-], shaft axes (zero lateral when quasi-steady)
+        self.inflow_1c = 0.0  # a dynamic inflow's lambda_1c, lambda_1s of the last call [-], shaft axes
         self.inflow_1s = 0.0
         # outputs of the last call (SI unless noted)
         self.thrust = 0.0
@@ -271,116 +278,6 @@ class MainRotorModel:
             return 1.0 - g * l2 / (l2 + mu2)
         return None
 
-    def _dynamic(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, mu: float, mu2: float,
-                 muz: float, cx: float, sx: float, height: float) -> tuple[float, float, float, float, float]:
-        """The rotor with Pitt and Peters' three inflow states: (lambda_0 at the disc, C_T, beta_0, beta_1c,
-        beta_1s) from :attr:`inflow_state` (or from its equilibrium, :attr:`hold_steady`, which it then keeps),
-        setting :attr:`inflow_rate`."""
-        args = (theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height)
-        if self.hold_steady:
-            self.inflow_state = self._steady_state(args)
-        l0, l1c, l1s = self.inflow_state
-        out = self._dynamic_rates(l0, l1c, l1s, *args)
-        self.inflow_rate = out[0]
-        self.inflow_1c, self.inflow_1s = l1c, l1s
-        self.lam = out[1]
-        return out[1:6]
-
-    def _dynamic_rates(self, l0: float, l1c: float, l1s: float, theta_0: float, t1sw: float, t1cw: float,
-                       pw: float, qw: float, mu: float, mu2: float, muz: float, cx: float, sx: float,
-                       height: float) -> tuple:
-        """Pitt and Peters' dynamic inflow (Pitt and Peters, "Theoretical prediction of dynamic-inflow
-        derivatives", Vertica 5, 1981; in Peters and HaQuang's form, "Dynamic inflow for practical applications",
-        J. AHS 33(4), 1988), hub-wind axes, time in rotor revolutions psi = Omega t::
-
-            M d/dpsi [lambda_0 lambda_1c lambda_1s] + V L^-1 [lambda_0 lambda_1c lambda_1s] = [C_T C_1c C_1s]
-
-        ``M = diag(8/(3 pi), 16/(45 pi), 16/(45 pi))`` (an impermeable disc's apparent mass), ``V = diag(V_T,
-        V_m, V_m)`` with ``V_T = sqrt(mu^2 + lambda^2)`` and the mass-flow parameter ``V_m = (mu^2 + lambda
-        (lambda + lambda_0)) / V_T`` (lambda = lambda_0 - mu_z the flow through the disc), and, with
-        ``X = tan(chi/2)`` of the wake skew chi::
-
-            L = [[1/2, -15 pi X/64, 0], [15 pi X/64, 2 (1 - X^2), 0], [0, 0, 2 (1 + X^2)]]
-
-        (rows lambda_0, lambda_1c, lambda_1s).  C_1c, C_1s are the first harmonics (cos psi_w, sin psi_w) of the
-        rotor's aerodynamic hub moment, ``(a_0 s / 16)`` times the normalised flap moments of :meth:`_flapping`:
-        positive where they put lift, and so downwash, at psi_w = 0 and 90 deg.  Steady, L reproduces Glauert's
-        lambda_0 = C_T / (2 V_T) and the gradient lambda_1c = (15 pi/32) X lambda_0 with no hub moment.  The
-        states are the rotor's own inflow: in ground effect the disc sees k_G lambda_0 (k_G of the state
-        lambda_0, as :meth:`_inflow`); in the vortex-ring region of :meth:`_inflow` the uniform row is blended
-        with ``2 lambda_h (lambda_emp - lambda_0)`` towards Leishman's empirical curve (the same weight).
-
-        Returns ((dlambda_0/dt, dlambda_1c/dt, dlambda_1s/dt) [1/s] in shaft axes, lambda_0 at the disc, C_T,
-        beta_0, beta_1c, beta_1s, the vortex-ring flag, k_G).
-        """
-        # the harmonics to hub-wind axes (psi_w = psi + chi, as the cyclic in _hub_wind)
-        l1cw = l1c * cx - l1s * sx
-        l1sw = l1c * sx + l1s * cx
-        kg = self._ground_factor(l0, mu2, height)
-        if kg is None:
-            kg = 1.0
-        lam = kg * l0
-        k = self.k_ct
-        tw = self.twist
-        a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * l1sw)
-                  + 0.25 * (1.0 + mu2) * tw + 0.5 * muz)
-        ct = k * a_part - 0.5 * k * lam
-        beta0, b1c, b1s, a_c, a_s = self._flapping(theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, cx, sx,
-                                                   l1cw, l1sw)
-        lt = l0 - muz
-        vt = math.sqrt(mu2 + lt * lt) + 1e-12
-        vm = (mu2 + lt * (lt + l0)) / vt
-        x = mu / (vt + abs(lt))  # tan(chi/2), chi = atan2(mu, |lambda|)
-        a = PITT_PETERS_KX * 0.5 * x  # 15 pi X / 64
-        c = 2.0 * (1.0 - x * x)
-        det = 0.5 * c + a * a
-        km = 0.125 * k  # a_0 s / 16
-        r0 = ct - vt * (c * l0 + a * l1cw) / det
-        rc = km * a_c - vm * (0.5 * l1cw - a * l0) / det
-        rs = km * a_s - vm * l1sw / (2.0 * (1.0 + x * x))
-        vortex_ring = False
-        if ct > 0.0 and muz > 0.0:
-            lam_h = math.sqrt(0.5 * ct)
-            if muz > 0.25 * lam_h and muz < 2.0 * lam_h and mu < lam_h:
-                wgt, ratio, lam_h = _vortex_ring_blend(ct, mu, muz)
-                r0 = (1.0 - wgt) * r0 + wgt * 2.0 * lam_h * (ratio * lam_h - l0)
-                vortex_ring = True
-        w = self.omega
-        d0 = w * r0 / PITT_PETERS_M[0]
-        dc = w * rc / PITT_PETERS_M[1]
-        ds = w * rs / PITT_PETERS_M[1]
-        self.vortex_ring = vortex_ring
-        self.ground_factor = kg
-        return ((d0, dc * cx + ds * sx, -dc * sx + ds * cx), lam, ct, beta0, b1c, b1s)
-
-    def _steady_state(self, args: tuple) -> list[float]:
-        """The inflow states' equilibrium (:meth:`_dynamic_rates` zero) for the inputs ``args``: Newton's method
-        with a forward-difference Jacobian, from the quasi-steady solution (Glauert's lambda_0, Pitt and
-        Peters' static gradient without hub moments)."""
-        theta_0, t1sw, _, pw, _, mu, mu2, muz, cx, sx, _ = args
-        k = self.k_ct
-        ct0 = k * (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw)
-                   + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
-        l0 = self.inflow_state[0]
-        l0 = _glauert(ct0, 0.5 * k, mu, muz, l0 if math.isfinite(l0) else 0.05, restart=0.05)
-        l1cw = PITT_PETERS_KX * l0 * mu / (math.hypot(mu, l0 - muz) + abs(l0 - muz) + 1e-12)
-        x = np.array([l0, l1cw * cx, -l1cw * sx])
-        for _ in range(30):
-            f = np.array(self._dynamic_rates(*x, *args)[0])
-            jac = np.empty((3, 3))
-            for j in range(3):
-                xj = x.copy()
-                xj[j] += 1e-7
-                jac[:, j] = (np.array(self._dynamic_rates(*xj, *args)[0]) - f) / 1e-7
-            try:
-                dx = np.linalg.solve(jac, f)
-            except np.linalg.LinAlgError:
-                break
-            x = x - np.clip(dx, -0.05, 0.05)
-            if not np.all(np.isfinite(x)) or float(np.max(np.abs(dx))) < 1e-13:
-                break
-        return [float(v) for v in x]
-
     def _skew_gradient(self, lam: float, mu: float, muz: float) -> float:
         """The quasi-steady first-harmonic inflow lambda_1cw [-] of the skewed wake, hub-wind axes:
         ``k_x lambda_0 tan(chi/2)`` (Glauert/Coleman), chi the wake skew angle from the disc normal (Padfield
@@ -388,30 +285,36 @@ class MainRotorModel:
         chi = math.atan2(mu, abs(lam - muz))
         return self.kx * lam * math.tan(0.5 * chi)
 
-    def _flapping(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, lam: float, mu: float,
-                  mu2: float, muz: float, cx: float, sx: float, lam1c: float,
-                  lam1s: float) -> tuple[float, float, float, float, float]:
-        """Quasi-steady flapping [rad]: coning beta_0 and the disc tilts beta_1c, beta_1s in shaft axes (each
-        held within the flap stops, 0.35 rad), from the harmonic balance of the flap equation in hub-wind
-        axes (see the module docstring) with the first-harmonic inflow ``lam1c``, ``lam1s`` (hub-wind axes;
-        U_P = ... - r (lambda_1c cos psi_w + lambda_1s sin psi_w)).  Also returns the aerodynamic flap moment's
-        first harmonics (cos psi_w, sin psi_w) per blade, in units of I_beta Omega^2 gamma / 8: the balance's
-        aerodynamic part, without the hub spring and the gyroscopic terms (Pitt and Peters' loads, see
-        :meth:`_dynamic`)."""
+    def _flap_forcing(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, lam: float, mu: float,
+                      mu2: float, muz: float, lam1c: float, lam1s: float) -> tuple[float, float, float, float, float]:
+        """The flap equation's harmonic balance in hub-wind axes (see the module docstring): coning beta_0 [rad]
+        (quasi-steady) and, for the first harmonics, the cos and sin rows' right-hand sides r1, r2 and their
+        aerodynamic cross-coupling c12, c21: ``s_beta b_1cw + c12 b_1sw = r1``, ``c21 b_1cw + s_beta b_1sw = r2``
+        (each row in units of gamma/8), with the first-harmonic inflow ``lam1c``, ``lam1s`` (hub-wind axes;
+        U_P = ... - r (lambda_1c cos psi_w + lambda_1s sin psi_w))."""
         tw = self.twist
         lam_up = muz - lam  # U_P constant part (upflow positive)
-        # quasi-steady flapping, harmonic balance (see module docstring)
         g8 = self.gamma / 8.0
         beta0 = g8 / self.lb2 * (4.0 / 3.0 * lam_up + 2.0 / 3.0 * mu * pw + 4.0 / 3.0 * mu * t1sw
                                   + theta_0 * (1.0 + mu2) + tw * (2.0 / 3.0 * mu2 + 0.8) - 2.0 / 3.0 * mu * lam1s)
-        s_b = self.s_beta
         g16 = 16.0 / self.gamma
         r1 = qw - lam1c + t1cw * (1.0 + 0.5 * mu2) + g16 * pw - 4.0 / 3.0 * mu * beta0
         r2 = (2.0 * lam_up * mu + 8.0 / 3.0 * mu * theta_0 + 2.0 * mu * tw + pw
               + t1sw * (1.0 + 1.5 * mu2) - g16 * qw) - lam1s
         mu2f = mu2 if mu2 < 1.0 else 1.0  # the first-harmonic flap solution is not valid beyond mu ~ 1
-        c12 = 1.0 + 0.5 * mu2f
-        c21 = 0.5 * mu2f - 1.0
+        return beta0, r1, r2, 1.0 + 0.5 * mu2f, 0.5 * mu2f - 1.0
+
+    def _flapping(self, theta_0: float, t1sw: float, t1cw: float, pw: float, qw: float, lam: float, mu: float,
+                  mu2: float, muz: float, cx: float, sx: float, lam1c: float,
+                  lam1s: float) -> tuple[float, float, float, float, float]:
+        """Quasi-steady flapping [rad]: coning beta_0 and the disc tilts beta_1c, beta_1s in shaft axes (each
+        held within the flap stops, 0.35 rad), solving :meth:`_flap_forcing`'s balance.  Also returns the
+        aerodynamic flap moment's first harmonics (cos psi_w, sin psi_w) per blade, in units of
+        I_beta Omega^2 gamma / 8: the balance's aerodynamic part, without the hub spring and the gyroscopic terms
+        (Pitt and Peters' loads, see :mod:`~slung_mj.model.aero.rotor_states`)."""
+        beta0, r1, r2, c12, c21 = self._flap_forcing(theta_0, t1sw, t1cw, pw, qw, lam, mu, mu2, muz, lam1c, lam1s)
+        s_b = self.s_beta
+        g16 = 16.0 / self.gamma
         det = s_b * s_b - c12 * c21
         b1cw = (s_b * r1 - c12 * r2) / det
         b1sw = (s_b * r2 - c21 * r1) / det
@@ -459,7 +362,7 @@ class MainRotorModel:
         else:
             cx, sx = 1.0, 0.0
         pw, qw, t1sw, t1cw = self._hub_wind(p, q, theta_1s, theta_1c, cx, sx)
-        if self.dynamic_inflow:
+        if self.n_states:
             lam, ct, beta0, b1c, b1s = self._dynamic(theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height)
         else:
             lam, ct = self._inflow(theta_0, t1sw, pw, mu, mu2, muz, height)
