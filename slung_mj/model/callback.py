@@ -73,9 +73,9 @@ class CallbackOwner:
             self._fast.lam, self._fast.lam_t = h.rotor.lam, h.tail.lam
 
     def forward_steady_inflow(self) -> None:
-        """``mj_forward`` with every dynamic-inflow rotor's states (``MjData.act``, ``names.INFLOW_ACTUATORS``)
-        first put at their equilibrium for the state and controls: a steady flight condition's inflow (a trim's,
-        and where a run starts from it).  With the quasi-steady inflow, :meth:`forward`.
+        """``mj_forward`` with every rotor's states (``MjData.act``, ``names.rotor_actuators``: a dynamic inflow's,
+        a flapping's) first put at their equilibrium for the state and controls: a steady flight condition's
+        (a trim's, and where a run starts from it).  With a quasi-steady rotor, :meth:`forward`.
 
         Raises:
             SimulatorClosedError: after :meth:`close`; or what the force callback raised.
@@ -87,8 +87,8 @@ class CallbackOwner:
         self.forward()
 
     def _forward_holding(self, rotors) -> None:
-        """``mj_forward`` with ``rotors`` solving their inflow states' equilibrium (and writing it to act).  The
-        solve is Python's (MainRotorModel._steady_state): a compiled callback hands the evaluation back whole,
+        """``mj_forward`` with ``rotors`` solving their states' equilibrium (and writing it to act).  The solve is
+        Python's (RotorStates._steady_state): a compiled callback hands the evaluation back whole,
         from its warm starts, which then take the Python models'."""
         f = self._fast
         compiled = f is not None and f.mode != hotpath.MODE_PYTHON

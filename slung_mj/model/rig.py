@@ -470,7 +470,7 @@ class Rig(CallbackOwner):
         # the compiled callback takes this MjData in its Python mode only: a C structure describes one
         # helicopter, and this model has other offsets
         self._register(hotpath.attach_python)
-        self.forward()
+        self.forward_steady_inflow()  # rotor states (if any) at rest, not zero
 
     _noun = "rig"
 

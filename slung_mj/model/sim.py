@@ -133,7 +133,7 @@ class Simulator(CallbackOwner):
         self.hoist = None  # the rescue hoist's winch (slung_mj.model.hoist.Hoist), set by a run that has one
         if self._register(hotpath.attach) and self._fast is not None:
             self._fast_push()
-        self.forward()
+        self.forward_steady_inflow()  # rotor states (if any) at rest, not zero: a trim or set-up moves them on
 
     # ------------------------------------------------------------------ lifecycle (CallbackOwner)
 
