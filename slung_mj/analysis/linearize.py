@@ -104,15 +104,15 @@ class LinearModel:
 
     @property
     def rotor_states(self) -> tuple[str, ...]:
-        """Its rotor states (:data:`ROTOR_STATES`: a dynamic inflow's, a flapping's; none with the quasi-steady
-        rotor)."""
-        return tuple(n for n in self.states if n in ROTOR_STATES)
+        """Its rotor states (:data:`ROTOR_STATES`: a dynamic inflow's, a flapping's, each helicopter's in a
+        formation's ``helicopter_1.lambda_0``; none with the quasi-steady rotor)."""
+        return tuple(n for n in self.states if n.rsplit(".", 1)[-1] in ROTOR_STATES)
 
-    def quasi_steady(self) -> LinearModel:
-        """The model with its rotor states eliminated by residualisation (their rates set to zero:
-        ``A_r = A_11 - A_12 A_22^-1 A_21``, ``B_r = B_1 - A_12 A_22^-1 B_2``): the quasi-steady inflow's model
-        about the same trim, exact at zero frequency; itself without them."""
-        fast = [self.states.index(n) for n in self.rotor_states]
+    def quasi_steady(self, names: Sequence[str] = ROTOR_STATES) -> LinearModel:
+        """The model with its rotor states among ``names`` (by default all) eliminated by residualisation (their
+        rates set to zero: ``A_r = A_11 - A_12 A_22^-1 A_21``, ``B_r = B_1 - A_12 A_22^-1 B_2``): the quasi-steady
+        rotor's model about the same trim, exact at zero frequency; itself without them."""
+        fast = [self.states.index(n) for n in self.rotor_states if n.rsplit(".", 1)[-1] in names]
         if not fast:
             return self
         slow = [i for i in range(len(self.states)) if i not in fast]

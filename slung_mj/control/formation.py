@@ -124,7 +124,8 @@ def design_formation(rig: Rig, *, delay: float = 0.005) -> FormationDesign:
     """The coordinated autopilot of the formation ``rig`` about its current state, its trim
     (:func:`~slung_mj.analysis.rig_trim.trim_rig` leaves it there), its loops' margins measured with ``delay``
     [s] (the single autopilot's: half a 100 Hz control period).  Leaves ``rig`` at its trim."""
-    lm = linearize_rig(rig)
+    # the rotors' states (a dynamic inflow's, a flapping's) eliminated: quasi-steady, design and analysis alike
+    lm = linearize_rig(rig).quasi_steady()
     plant, integrated = _plant(lm, rig, rig.spec.config.autopilot.actuator_lag)
     k = riccati_gain(plant, *_weights(plant, lm.B.shape[1]))
     lam = np.linalg.eigvals(plant.A - plant.B @ k)

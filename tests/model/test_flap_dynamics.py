@@ -6,7 +6,7 @@
   ``-Omega (S_beta + i) / (1 + 16 i / gamma)`` and its conjugate, written here from the airframe data.
 * At rest the states are the quasi-steady flapping: the trim does not move.
 * The linearisation with the flapping and inflow states against MuJoCo's ``mjd_transitionFD``, mode by mode, and
-  the autopilot's margins with both.
+  the autopilot's margins with both: kept by feeding back the disc's tilt, lost in the cyclic loops without.
 """
 from __future__ import annotations
 
@@ -93,18 +93,37 @@ def test_the_body_flap_roll_mode_of_the_bo105():
         [(m.name, m.frequency, m.damping) for m in fast]
 
 
-def test_the_flapping_lag_costs_the_autopilot_s_cyclic_loops_their_phase():
-    # the gains are designed quasi-steady; the disc's lag (about 0.07 s) sits near the cyclic loops' crossover:
-    # the loop stays stable with its gain margin, but loses tens of degrees of phase, which is why
-    # flap_dynamics is off by default until the autopilot is designed with it (the collective and pedal
-    # loops, far slower, lose almost nothing)
-    from slung_mj.control.autopilot.design import design_point
+def test_the_autopilot_with_flapping_and_inflow_keeps_its_margins_by_feeding_back_the_disc():
+    from slung_mj.control.autopilot import design
+
+    cfg = override(make_config("bo105"), ["airframe.main_rotor.dynamic_inflow=true",
+                                          "airframe.main_rotor.flap_dynamics=true", "controller=autopilot"])
+    point = design.design_point(cfg, 20.0)
+    a = point.analysis["position"]
+    assert a["stable"] and a["min_damping"] >= 0.15
+    for m in a["margins"]:
+        assert m["gain_margin_db"] > 6.0 and m["phase_margin_deg"] > 45.0
+    k = point.gains["position"]
+    assert np.all(k[:, [point.states.index(s) for s in INFLOW_STATES]] == 0.0)  # the inflow is not measured
+    assert np.max(np.abs(k[1:3, [point.states.index(s) for s in FLAP_STATES]])) > 0.1  # the disc's tilt is
+    assert point.trim_flap != (0.0, 0.0)
+
+
+def test_gains_designed_without_the_disc_lose_the_cyclic_loops_phase():
+    # why the disc's tilt is fed back: the quasi-steady design, closed on the plant with the disc's lag (about
+    # 0.07 s, near the cyclic loops' crossover), loses tens of degrees of phase there and little elsewhere
+    from slung_mj.control.autopilot import design
 
     cfg = override(make_config("bo105"), ["airframe.main_rotor.flap_dynamics=true", "controller=autopilot"])
-    a = design_point(cfg, 20.0).analysis["position"]
-    assert a["stable"]
-    quasi = {m["loop"]: m["phase_margin_deg"] for m in a["margins_quasi_steady"]}
-    cost = {m["loop"]: quasi[m["loop"]] - m["phase_margin_deg"] for m in a["margins"]}
-    assert all(m["gain_margin_db"] > 6.0 and m["phase_margin_deg"] > 25.0 for m in a["margins"])
+    dcfg = design.design_config(cfg)
+    lm, _, length = design._linear(dcfg, 0.0, freeze_load=False)
+    tau, hook = cfg.autopilot.actuator_lag, dcfg.hook_position
+    full = design.augment(lm, "position", tau, hook, length)
+    quasi = design.augment(lm.quasi_steady(), "position", tau, hook, length)
+    k = design.lqr(quasi, 0.0, "position")
+    with_lag = {m["loop"]: m["phase_margin_deg"]
+                for m in design.analyse(full, design.expand(k, quasi.states, full.states))["margins"]}
+    without = {m["loop"]: m["phase_margin_deg"] for m in design.loop_margins(quasi, k)}
+    cost = {n: without[n] - with_lag[n] for n in without}
     assert cost["theta_1s"] > 20.0 and cost["theta_1c"] > 20.0
     assert abs(cost["theta_0"]) < 10.0 and abs(cost["theta_0t"]) < 10.0

@@ -54,7 +54,9 @@ VARIANTS = ("position", "velocity", "load", "attitude", "position-noalds", "velo
 SCALES = {"u": 1.0, "w": 0.5, "v": 1.0, "q": 0.15, "p": 0.15, "r": 0.1, "theta": 0.08, "phi": 0.08, "psi": 0.05,
           "theta_c": 0.05, "phi_c": 0.05, "theta_c_dot": 0.05, "phi_c_dot": 0.05,
           "x": 1.5, "y": 1.5, "z": 0.8, "int_x": 6.0, "int_y": 6.0, "int_z": 3.0,
-          **{a: 1.0 for a in ACTUATORS}}
+          **{a: 1.0 for a in ACTUATORS},
+          # the disc's tilt, fed back where the rotor's flapping is a state (flap_dynamics; blade flap sensors)
+          **{s: 0.05 for s in FLAP_STATES}}
 CONTROL_SCALES = (0.04, 0.04, 0.04, 0.08)
 #: the position states of each variant: (names, which point: "cg" or "load" for x and y)
 _POSITIONS = {"position": (("x", "y", "z"), "cg"), "velocity": (("x", "y", "z"), "cg"),
@@ -117,6 +119,9 @@ class DesignPoint:
     #: the plant each variant's analysis closes the loop on, by base variant (a "-noalds" variant shares its
     #: base's): what a cached schedule is checked against (:func:`slung_mj.control.autopilot.schedule.verify`)
     plants: dict[str, Plant] = field(default_factory=dict)
+    #: the disc's tilt (beta_1c, beta_1s) at the trim [rad], shaft axes of the rotor's sense, where the
+    #: flapping is a state (flap_dynamics; else zeros)
+    trim_flap: tuple[float, float] = (0.0, 0.0)
 
 
 def _jacobian(f, x0: np.ndarray, h: float = 1e-6) -> np.ndarray:
@@ -353,7 +358,9 @@ def _design_variants(lm, frozen, tau: float, hook, length: float | None, speed: 
     ``lm`` is the linear model with the load swinging, ``frozen`` with it frozen (its weight and inertia
     carried); ``tau`` [s] the actuator lag, ``hook`` and ``length`` [m] the sling's geometry.  A variant
     with ALDS is designed on the full plant; one without (and every variant without a load) on the frozen
-    model's, so that its gain has no cable-angle columns.  Returns ``(gains, plants, states)``: each
+    model's, so that its gain has no cable-angle columns; either with a dynamic inflow's states eliminated (their
+    quasi-steady reduction: only the analysis plants keep them) and a flapping's kept (the gains feed back the
+    disc's tilt).  Returns ``(gains, plants, states)``: each
     variant's gain K with the states it is on, each variant's full plant (what its analysis closes the
     loop on), and the longest state list of the full plants (the one every gain is expanded onto)."""
     full_states = None
@@ -366,9 +373,10 @@ def _design_variants(lm, frozen, tau: float, hook, length: float | None, speed: 
         if full_states is None or len(plant_full.states) > len(full_states):
             full_states = plant_full.states
         if variant.endswith("-noalds") or not has_load:
-            plant_design = augment(frozen.quasi_steady(), base, tau, hook, length)
+            plant_design = augment(frozen.quasi_steady(INFLOW_STATES), base, tau, hook, length)
         else:
-            plant_design = augment(lm.quasi_steady(), base, tau, hook, length) if lm.rotor_states else plant_full
+            plant_design = augment(lm.quasi_steady(INFLOW_STATES), base, tau, hook, length) if lm.rotor_states \
+                else plant_full
         k = lqr(plant_design, speed, variant)
         gains[variant] = (k, plant_design.states)
         plants[variant] = plant_full
@@ -390,11 +398,13 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     """Trim, linearise and design every variant at airspeed ``speed`` [m/s] (``cfg`` as flown: the design
     model is :func:`design_config` of it).
 
-    With rotor states (``airframe.main_rotor.dynamic_inflow``, ``flap_dynamics``) the gains are designed on the
-    linear models with them eliminated (:meth:`~slung_mj.analysis.linearize.LinearModel.quasi_steady`: the
-    autopilot feeds back what it measures, not the inflow or the disc), and every analysis closes the loop on the
-    model with them; ``margins_quasi_steady`` keeps each loop's margins without them, so that the difference is
-    the phase (and gain) their lags cost."""
+    With a dynamic inflow (``airframe.main_rotor.dynamic_inflow``) the gains are designed on the linear models
+    with its states eliminated (:meth:`~slung_mj.analysis.linearize.LinearModel.quasi_steady`: the autopilot
+    cannot measure the inflow), and every analysis closes the loop on the model with them;
+    ``margins_quasi_steady`` keeps each loop's margins without them, so that the difference is the phase (and
+    gain) the inflow's lag costs.  With the flapping's dynamics (``flap_dynamics``) the disc's tilt is a state
+    of the design too, fed back as blade flap sensors measure it: designed without it, the disc's lag near the
+    cyclic loops' crossover cost them 40-58 deg of phase margin."""
     dcfg = design_config(cfg)
     ap = cfg.autopilot
     has_load = dcfg.load.kind != "none"
@@ -409,8 +419,9 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     analysis = {}
     for variant, plant in plants.items():
         analysis[variant] = analyse(plant, out_gains[variant][:, [states.index(s) for s in plant.states]], delay)
-        if lm.rotor_states:
-            quasi = augment(lm.quasi_steady(), variant.removesuffix("-noalds"), ap.actuator_lag, hook, length)
+        if set(INFLOW_STATES) & set(lm.states):
+            quasi = augment(lm.quasi_steady(INFLOW_STATES), variant.removesuffix("-noalds"), ap.actuator_lag, hook,
+                            length)
             k = out_gains[variant][:, [states.index(s) for s in quasi.states]]
             analysis[variant]["margins_quasi_steady"] = loop_margins(quasi, k, delay)
     cable = (tp.cable_angle_long, tp.cable_angle_lat) if has_load else (0.0, 0.0)
@@ -418,7 +429,9 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
                         trim_velocity_body=tp.velocity_body,
                         trim_cable=tuple(0.0 if not math.isfinite(c) else float(c) for c in cable),
                         states=states, gains=out_gains, analysis=analysis,
-                        plants={v: p for v, p in plants.items() if not v.endswith("-noalds")})
+                        plants={v: p for v, p in plants.items() if not v.endswith("-noalds")},
+                        trim_flap=tuple(float(lm.x0[lm.states.index(s)]) if s in lm.states else 0.0
+                                        for s in FLAP_STATES))
     if has_load:
         pendulum = _pendulum_without_alds(analysis["position-noalds"])
         if pendulum is not None:

@@ -88,12 +88,16 @@ class AutopilotLaw:
         # the run's own trim against the schedule's at the start's airspeed: the design model (a point load on
         # a rigid sling, still air) trims a little differently from the configuration flown (a box, an
         # elastic sling, wind); that difference is carried through the run as a bias on the trims
-        self._bias = {"trim_controls": np.zeros(4), "trim_attitude": np.zeros(2), "trim_cable": np.zeros(2)}
+        self._bias = {"trim_controls": np.zeros(4), "trim_attitude": np.zeros(2), "trim_cable": np.zeros(2),
+                      "trim_flap": np.zeros(2)}
         if trim is not None:
             v0 = np.asarray(sim.flight_state().velocity_earth) - self.wind
             sch = schedule.at(float(math.hypot(v0[0], v0[1])))
             self._bias["trim_controls"] = np.array(trim.controls.as_tuple()) - sch["trim_controls"]
             self._bias["trim_attitude"] = np.array([trim.phi, trim.theta]) - sch["trim_attitude"]
+            if "beta_1c" in self._idx:  # the run's disc tilt at its trim (the simulator is there now)
+                rs = sim.rotor_state()
+                self._bias["trim_flap"] = np.array([rs.beta_1c, rs.beta_1s]) - sch["trim_flap"]
             if self.has_load and math.isfinite(trim.cable_angle_long):
                 self._bias["trim_cable"] = (np.array([trim.cable_angle_long, trim.cable_angle_lat])
                                             - sch["trim_cable"])
@@ -186,6 +190,10 @@ class AutopilotLaw:
                             ("p", p), ("q", q), ("r", r - r_ref), ("theta", theta - theta_e),
                             ("phi", phi - phi_ref), ("psi", dpsi)):
             z[idx[name]] = value
+        if "beta_1c" in idx:  # the rotor's flapping is a state: the disc's tilt, as blade flap sensors give it
+            rs = self.sim.rotor_state()
+            fc, fs = sch["trim_flap"]  # the bias of the run's trim included, as every trim value
+            z[idx["beta_1c"]], z[idx["beta_1s"]] = rs.beta_1c - fc, rs.beta_1s - fs
         point = np.asarray(state.position, dtype=float)
         if self.has_load and "theta_c" in idx:
             cm = self.sensor.read(t)

@@ -31,7 +31,7 @@ from . import design
 
 _log = logging.getLogger("slung_mj.autopilot")
 #: raise when the design method changes, so that old caches are not used
-DESIGN_VERSION = 4
+DESIGN_VERSION = 5
 #: the loops' delay in the margins: half a control period at 100 Hz (zero-order hold)
 HOLD_DELAY = 0.005
 #: how far past the schedule's last design point [m/s] (about 5 kt) a flight goes before the schedule warns
@@ -81,6 +81,8 @@ class Schedule:
     #: the speeds of ``autopilot.schedule_speeds`` left out, and why: [(speed [m/s], reason)] (a trim beyond the
     #: power or control limits, or a loop the design could not make stable there)
     dropped: list[tuple[float, str]] = field(default_factory=list)
+    #: (n, 2) the disc's tilt at each trim [rad] (a flapping's states, fed back; zeros without), None: zeros
+    trim_flap: np.ndarray | None = None
     #: the schedule was asked for a speed beyond its last design point and said so (once)
     _warned_beyond: bool = field(default=False, init=False, repr=False, compare=False)
 
@@ -108,7 +110,8 @@ class Schedule:
 
         return {"gains": {v: lerp(k) for v, k in self.gains.items()}, "trim_controls": lerp(self.trim_controls),
                 "trim_attitude": lerp(self.trim_attitude), "trim_velocity_body": lerp(self.trim_velocity_body),
-                "trim_cable": lerp(self.trim_cable)}
+                "trim_cable": lerp(self.trim_cable),
+                "trim_flap": lerp(self.trim_flap) if self.trim_flap is not None else np.zeros(2)}
 
     def to_json(self) -> dict:
         return {"key": self.key, "design_version": DESIGN_VERSION, "speeds": self.speeds.tolist(),
@@ -118,6 +121,7 @@ class Schedule:
                 "analysis": self.analysis, "pendulum_frequency": self.pendulum_frequency,
                 "pendulum_damping_open": self.pendulum_damping_open, "has_load": self.has_load,
                 "dropped": [[v, why] for v, why in self.dropped],
+                "trim_flap": None if self.trim_flap is None else self.trim_flap.tolist(),
                 "plants": [{v: {"A": p.A.tolist(), "B": p.B.tolist(), "states": list(p.states)}
                             for v, p in point.items()} for point in self.plants]}
 
@@ -131,7 +135,8 @@ class Schedule:
                    pendulum_damping_open=d["pendulum_damping_open"], has_load=d["has_load"],
                    plants=[{v: design.Plant(np.array(p["A"], dtype=float), np.array(p["B"], dtype=float),
                                             tuple(p["states"])) for v, p in point.items()} for point in d["plants"]],
-                   dropped=[(float(v), str(why)) for v, why in d["dropped"]])
+                   dropped=[(float(v), str(why)) for v, why in d["dropped"]],
+                   trim_flap=None if d.get("trim_flap") is None else np.array(d["trim_flap"], dtype=float))
 
 
 def design_schedule(cfg: Config) -> Schedule:
@@ -192,7 +197,8 @@ def _schedule(cfg: Config, points: list, dropped: list[tuple[float, str]]) -> Sc
                     analysis=[_clean(p.analysis) for p in points],
                     pendulum_frequency=[p.pendulum_frequency for p in points],
                     pendulum_damping_open=[p.pendulum_damping_open for p in points],
-                    has_load=cfg.load.kind != "none", plants=[p.plants for p in points], dropped=dropped)
+                    has_load=cfg.load.kind != "none", plants=[p.plants for p in points], dropped=dropped,
+                    trim_flap=np.array([p.trim_flap for p in points]))
 
 
 def cache_path(cfg: Config) -> Path:
@@ -222,8 +228,8 @@ def verify(schedule: Schedule) -> str | None:
     """Why ``schedule`` must not be flown (None if it may): a number that is not finite, or a variant whose
     loop, closed again on its stored design plant, is unstable or has other eigenvalues than its analysis
     recorded (gains edited or corrupted)."""
-    for name in ("speeds", "trim_controls", "trim_attitude", "trim_velocity_body", "trim_cable"):
-        if not np.all(np.isfinite(getattr(schedule, name))):
+    for name in ("speeds", "trim_controls", "trim_attitude", "trim_velocity_body", "trim_cable", "trim_flap"):
+        if getattr(schedule, name) is not None and not np.all(np.isfinite(getattr(schedule, name))):
             return f"{name} not finite"
     if len(schedule.plants) != len(schedule.speeds) or len(schedule.analysis) != len(schedule.speeds):
         return "design plants or analyses missing"
