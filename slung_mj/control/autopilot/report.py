@@ -16,9 +16,9 @@ from .schedule import Schedule
 
 def report(schedule: Schedule, variant: str) -> dict:
     """``{"variant", "key", "speeds": [{"speed", "eigenvalues", "modes", "min_damping", "pendulum_damping",
-    "pendulum_damping_without_alds", "stable", "margins"}]}`` (SI; the closed loop with the load); with rotor
-    states (a dynamic inflow, flapping dynamics) also ``margins_quasi_steady``, each loop's margins with them
-    eliminated (the difference is what their lags cost)."""
+    "pendulum_damping_without_alds", "stable", "margins"}]}`` (SI; the closed loop with the load); with a dynamic
+    inflow also ``margins_quasi_steady``, each loop's margins with its states eliminated (the difference is what
+    its lag costs)."""
     out = []
     noalds = variant if variant.endswith("-noalds") or variant == "load" else f"{variant}-noalds"
     for k, speed in enumerate(schedule.speeds):
@@ -49,9 +49,9 @@ def table(rep: dict) -> str:
             gm = m["gain_margin_db"]
             pm = m["phase_margin_deg"]
             cost = ""
-            if m["loop"] in quasi:  # what the rotor states' lags cost this loop
+            if m["loop"] in quasi:  # what the dynamic inflow's lag costs this loop
                 pq = quasi[m["loop"]]["phase_margin_deg"]
-                cost = f" ({pq - pm:+.1f} deg to the rotor's lags)" if math.isfinite(pq) and math.isfinite(pm) \
+                cost = f" ({pq - pm:+.1f} deg to the inflow's lag)" if math.isfinite(pq) and math.isfinite(pm) \
                     else ""
             lines.append(f"      loop {m['loop']:9s} gain margin {'inf' if gm is None else f'{gm:5.1f}'} dB, "
                          f"phase margin {'inf' if pm is None else f'{pm:5.1f}'} deg{cost}")
