@@ -39,7 +39,9 @@ import numpy as np
 #: the step-ratio cases: name -> --set assignments
 STEP_CASES = {"helicopter alone": ["load.kind=none"],
               "elastic tendon + point load": ["sling.kind=elastic", "load.kind=point"],
-              "rigid tendon + box load": ["sling.kind=rigid", "load.kind=box"]}
+              "rigid tendon + box load": ["sling.kind=rigid", "load.kind=box"],
+              "helicopter alone, rotor states": ["load.kind=none", "airframe.main_rotor.dynamic_inflow=true",
+                                                 "airframe.main_rotor.flap_dynamics=true"]}
 CHAIN_NS = (2, 4, 8, 16, 20, 32)  # a chain has at least 2 links (sling.segments)
 _INSTALLED = object()  # the step benchmark's "whatever force callback is installed"
 
