@@ -61,6 +61,12 @@ INFLOW_STATES = ("lambda_0", "lambda_1c", "lambda_1s")
 #: beta_1c, beta_1s [rad], shaft axes (MjData.act)
 FLAP_STATES = ("beta_1c", "beta_1s")
 ROTOR_STATES = INFLOW_STATES + FLAP_STATES
+
+
+def rotor_state_names(rotor) -> tuple[str, ...]:
+    """The linear-model states a main rotor's configuration (``MainRotor``) adds, in ``MjData.act``'s order
+    (``names.rotor_actuators``): a dynamic inflow's, then a flapping's."""
+    return (INFLOW_STATES if rotor.dynamic_inflow else ()) + (FLAP_STATES if rotor.flap_dynamics else ())
 CONTROLS = CONTROL_NAMES
 UNITS = {"u": "m/s", "w": "m/s", "v": "m/s", "q": "rad/s", "p": "rad/s", "r": "rad/s", "theta": "rad", "phi": "rad",
          "psi": "rad", "theta_c": "rad", "phi_c": "rad", "theta_c_dot": "rad/s", "phi_c_dot": "rad/s",
@@ -357,8 +363,7 @@ def linearize(sim: Simulator, tp: TrimPoint, *, model: str = "helicopter", freez
         states = STATES if model == "helicopter" else SLUNG_STATES
         groups = {}
     if maps.act is not None:
-        mr = sim.config.airframe.main_rotor
-        extra = (INFLOW_STATES if mr.dynamic_inflow else ()) + (FLAP_STATES if mr.flap_dynamics else ())
+        extra = rotor_state_names(sim.config.airframe.main_rotor)
         groups |= {len(states) + k: n for k, n in enumerate(extra)} if model == "full" else {}
         states = states + extra
     cfg = sim.config

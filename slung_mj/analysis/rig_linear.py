@@ -23,14 +23,13 @@ import numpy as np
 
 from ..model.state import CONTROL_NAMES
 from .linearize import (
-    FLAP_STATES,
-    INFLOW_STATES,
     LinearModel,
     flow_rate,
     full_state,
     full_state_names,
     jacobians,
     put_full_state,
+    rotor_state_names,
 )
 from .modes import Mode, analyse
 
@@ -109,8 +108,7 @@ def linearize_rig(rig, *, eps: float = 1e-5) -> LinearModel:
     pendulum = float(np.sqrt(rig.spec.config.environment.gravity / depth))
     states, roles = full_state_names(m), _roles(rig)[0]
     for h in rig.helicopters:  # the rotor states in actuator order, named and given their role (their name)
-        mr = h.config.airframe.main_rotor
-        own = (INFLOW_STATES if mr.dynamic_inflow else ()) + (FLAP_STATES if mr.flap_dynamics else ())
+        own = rotor_state_names(h.config.airframe.main_rotor)
         roles |= {len(states) + k: n for k, n in enumerate(own)}
         states += tuple(f"{h.name}.{n}" for n in own)
     return LinearModel(A, B, states, controls, "full", None, x0, u0, roles, pendulum)

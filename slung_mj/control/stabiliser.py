@@ -31,8 +31,9 @@ def control_sensitivity(sim: Simulator, delta: float = 1e-4) -> np.ndarray:
     """d[a_down, pdot, qdot, rdot]/d[theta_0, theta_1s, theta_1c, theta_0t] at the current state, shape (4, 4).
 
     Central differences of the full model; a_down [m/s^2] in earth axes, angular
-    accelerations [rad/s^2] in body FRD.  A dynamic inflow is put at its equilibrium for each control (the
-    sensitivity a quasi-steady inflow has: the inversion asks for responses far slower than the inflow's).
+    accelerations [rad/s^2] in body FRD.  The rotor's states (a dynamic inflow's, a flapping's) are put at their
+    equilibrium for each control (the sensitivity of a quasi-steady rotor: the inversion asks for responses far
+    slower than theirs).
     Leaves the state and controls as found.
     """
     m, d = sim.model, sim.data

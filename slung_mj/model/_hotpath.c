@@ -272,15 +272,19 @@ static void inflow_rates(SlungSim *s, double l0, double l1cw, double l1sw, doubl
     rate[2] = -dc * sx + ds * cx;
 }
 
+/* MainRotorModel._thrust_without_inflow: C_T at lambda_0 = 0 */
+static double thrust_without_inflow(const SlungSim *s, double theta_0, double t1sw, double pw, double mu, double mu2,
+                                    double muz, double lam1s) {
+    double a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * lam1s)
+                     + 0.25 * (1.0 + mu2) * s->mr_twist + 0.5 * muz);
+    return s->mr_k_ct * a_part;
+}
+
 /* MainRotorModel._inflow: the quasi-steady lambda_0 (returned; kept as the warm start) and C_T */
 static double inflow_qs(SlungSim *s, double theta_0, double t1sw, double pw, double mu, double mu2, double muz,
                         double height, double *ct_out) {
-    double tw = s->mr_twist;
-    double k = s->mr_k_ct;
-    double a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw
-                    + 0.5 * muz;
-    double ct0 = k * a_part;
-    double kl = 0.5 * k;
+    double ct0 = thrust_without_inflow(s, theta_0, t1sw, pw, mu, mu2, muz, 0.0);
+    double kl = 0.5 * s->mr_k_ct;
     double lam = glauert(ct0, kl, mu, muz, s->lam, 0.05);
     double kg = 1.0;
     if (ground_factor(s, lam, mu2, height, &kg))
@@ -328,10 +332,7 @@ static int dynamic_rates(SlungSim *s, const double *x, double theta_0, double t1
         l1sw = l1c * sx + l1s * cx;
         ground_factor(s, l0, mu2, height, &kg);
         lam = kg * l0;
-        double k = s->mr_k_ct;
-        double a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * l1sw)
-                         + 0.25 * (1.0 + mu2) * s->mr_twist + 0.5 * muz);
-        ct = k * a_part - 0.5 * k * lam;
+        ct = thrust_without_inflow(s, theta_0, t1sw, pw, mu, mu2, muz, l1sw) - 0.5 * s->mr_k_ct * lam;
         nx = 3;
     } else {
         lam = inflow_qs(s, theta_0, t1sw, pw, mu, mu2, muz, height, &ct);

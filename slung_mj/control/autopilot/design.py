@@ -365,6 +365,8 @@ def _design_variants(lm, frozen, tau: float, hook, length: float | None, speed: 
     loop on), and the longest state list of the full plants (the one every gain is expanded onto)."""
     full_states = None
     gains, plants = {}, {}
+    # the design models: a dynamic inflow's states eliminated (themselves without one)
+    lm_design, frozen_design = lm.quasi_steady(INFLOW_STATES), frozen.quasi_steady(INFLOW_STATES)
     for variant in VARIANTS:
         base = variant.removesuffix("-noalds")
         if variant == "load" and not has_load:
@@ -373,10 +375,9 @@ def _design_variants(lm, frozen, tau: float, hook, length: float | None, speed: 
         if full_states is None or len(plant_full.states) > len(full_states):
             full_states = plant_full.states
         if variant.endswith("-noalds") or not has_load:
-            plant_design = augment(frozen.quasi_steady(INFLOW_STATES), base, tau, hook, length)
+            plant_design = augment(frozen_design, base, tau, hook, length)
         else:
-            plant_design = augment(lm.quasi_steady(INFLOW_STATES), base, tau, hook, length) if lm.rotor_states \
-                else plant_full
+            plant_design = plant_full if lm_design is lm else augment(lm_design, base, tau, hook, length)
         k = lqr(plant_design, speed, variant)
         gains[variant] = (k, plant_design.states)
         plants[variant] = plant_full
@@ -417,11 +418,11 @@ def design_point(cfg: Config, speed: float, delay: float = 0.0) -> DesignPoint:
     states = full_states
     out_gains = {v: expand(k, s, states) for v, (k, s) in gains.items()}
     analysis = {}
+    lm_quasi = lm.quasi_steady(INFLOW_STATES)
     for variant, plant in plants.items():
         analysis[variant] = analyse(plant, out_gains[variant][:, [states.index(s) for s in plant.states]], delay)
-        if set(INFLOW_STATES) & set(lm.states):
-            quasi = augment(lm.quasi_steady(INFLOW_STATES), variant.removesuffix("-noalds"), ap.actuator_lag, hook,
-                            length)
+        if lm_quasi is not lm:
+            quasi = augment(lm_quasi, variant.removesuffix("-noalds"), ap.actuator_lag, hook, length)
             k = out_gains[variant][:, [states.index(s) for s in quasi.states]]
             analysis[variant]["margins_quasi_steady"] = loop_margins(quasi, k, delay)
     cable = (tp.cable_angle_long, tp.cable_angle_lat) if has_load else (0.0, 0.0)

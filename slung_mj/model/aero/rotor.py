@@ -1,10 +1,12 @@
 """Main- and tail-rotor models at the level of Padfield's Helisim level 1.
 
 Compiled twin: ``slung_mj/model/_hotpath.c`` repeats MainRotorModel.compute (with the steps it calls:
-_hub_wind, _inflow (its ground effect included: _ground_factor), _vortex_ring_inflow, _skew_gradient,
+_hub_wind, _thrust_without_inflow, _inflow (its ground effect included: _ground_factor), _vortex_ring_inflow,
+_skew_gradient,
 _flap_forcing, _flapping, _compressibility_power, and the rotor states' module's), the inflow module's _glauert
 and _vortex_ring_blend, and TailRotorModel.compute expression by expression, in Python's order of evaluation
-(main_rotor, inflow_qs, ground_factor, skew_gradient, flap_forcing, flapping, vortex_ring_blend, glauert and
+(main_rotor, thrust_without_inflow, inflow_qs, ground_factor, skew_gradient, flap_forcing, flapping,
+vortex_ring_blend, glauert and
 tail_rotor); the rotor states' steady solve (a trim's) stays in Python. A change here is made
 there too, in the same order, or ``tests/model/test_hotpath.py`` fails; a parameter it reads is a field of
 ``_hotpath_fields.h``.
@@ -237,12 +239,8 @@ class MainRotorModel(RotorStates):
         ground effect (``height``: the hub's above the ground [m]), and in the vortex-ring state the empirical
         curve blended in.  Keeps lambda_0 as the next warm start and sets :attr:`vortex_ring` and
         :attr:`ground_factor`."""
-        tw = self.twist
-        # C_T = k [A - lambda_0 / 2]
-        k = self.k_ct
-        a_part = theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw) + 0.25 * (1.0 + mu2) * tw + 0.5 * muz
-        ct0 = k * a_part
-        kl = 0.5 * k
+        ct0 = self._thrust_without_inflow(theta_0, t1sw, pw, mu, mu2, muz)
+        kl = 0.5 * self.k_ct
         lam = _glauert(ct0, kl, mu, muz, self.lam, restart=0.05)
         kg = self._ground_factor(lam, mu2, height)
         if kg is None:
@@ -263,6 +261,15 @@ class MainRotorModel(RotorStates):
                 self.vortex_ring = True
         self.lam = lam
         return lam, ct
+
+    def _thrust_without_inflow(self, theta_0: float, t1sw: float, pw: float, mu: float, mu2: float, muz: float,
+                               lam1s: float = 0.0) -> float:
+        """The blade-element thrust coefficient at lambda_0 = 0 [-] (Padfield eq. 3.87 form, hub-wind axes): the
+        thrust is linear in the uniform inflow, ``C_T = this - (a_0 s / 4) lambda_0``; ``lam1s`` the lateral
+        first-harmonic inflow (a dynamic inflow's; it enters as the roll rate's opposite)."""
+        a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * lam1s)
+                  + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
+        return self.k_ct * a_part
 
     def _ground_factor(self, lam: float, mu2: float, height: float) -> float | None:
         """Cheeseman and Bennett's k_G = 1 - (R/4z)^2 lambda^2 / (lambda^2 + mu^2) [-] for the rotor's own inflow

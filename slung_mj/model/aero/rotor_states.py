@@ -91,10 +91,7 @@ class RotorStates:
             if kg is None:
                 kg = 1.0
             lam = kg * l0
-            k = self.k_ct
-            a_part = (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw - 0.5 * l1sw)
-                      + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
-            ct = k * a_part - 0.5 * k * lam
+            ct = self._thrust_without_inflow(theta_0, t1sw, pw, mu, mu2, muz, l1sw) - 0.5 * self.k_ct * lam
         else:
             lam, ct = self._inflow(theta_0, t1sw, pw, mu, mu2, muz, height)
             l1cw, l1sw = self._skew_gradient(lam, mu, muz), 0.0
@@ -170,11 +167,9 @@ class RotorStates:
         theta_0, t1sw, t1cw, pw, qw, mu, mu2, muz, cx, sx, height = args
         start = []
         if self.dynamic_inflow:
-            k = self.k_ct
-            ct0 = k * (theta_0 * (1.0 / 3.0 + 0.5 * mu2) + 0.5 * mu * (t1sw + 0.5 * pw)
-                       + 0.25 * (1.0 + mu2) * self.twist + 0.5 * muz)
+            ct0 = self._thrust_without_inflow(theta_0, t1sw, pw, mu, mu2, muz)
             l0 = self.dynamic_state[0]
-            lam = _glauert(ct0, 0.5 * k, mu, muz, l0 if math.isfinite(l0) else 0.05, restart=0.05)
+            lam = _glauert(ct0, 0.5 * self.k_ct, mu, muz, l0 if math.isfinite(l0) else 0.05, restart=0.05)
             l1cw = PITT_PETERS_KX * lam * mu / (math.hypot(mu, lam - muz) + abs(lam - muz) + 1e-12)
             start += [lam, l1cw * cx, -l1cw * sx]
         else:
